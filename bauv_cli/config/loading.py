@@ -15,6 +15,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.mission import Mission
 from bauv_cli.config.scenario import Scenario
 from bauv_cli.config.schema import Vehicle
 
@@ -51,14 +52,35 @@ def builtin_vehicle_path() -> Path:
     return Path(str(resources.files("bauv_cli") / "data" / BUILTIN_VEHICLE))
 
 
-def builtin_scenarios() -> dict[str, Path]:
-    """The scenarios shipped inside the package (``scenarios/`` of a checkout links to them)."""
-    folder = resources.files("bauv_cli") / "data" / "scenarios"
+def _builtin_files(kind: str) -> dict[str, Path]:
+    folder = resources.files("bauv_cli") / "data" / kind
     return {
         Path(entry.name).stem: Path(str(entry))
         for entry in sorted(folder.iterdir(), key=lambda e: e.name)
         if entry.name.endswith(".yaml")
     }
+
+
+def builtin_scenarios() -> dict[str, Path]:
+    """The scenarios shipped inside the package (``scenarios/`` of a checkout links to them)."""
+    return _builtin_files("scenarios")
+
+
+def builtin_missions() -> dict[str, Path]:
+    """The missions shipped inside the package (``missions/`` of a checkout links to them)."""
+    return _builtin_files("missions")
+
+
+def _resolve_builtin(path: str | Path, kind: str) -> Path:
+    path = Path(path)
+    if path.exists():
+        return path
+    builtin = _builtin_files(kind)
+    name = path.stem if path.suffix in (".yaml", ".yml") else path.name
+    names_builtin = path.parent == Path(".") or path.parent == Path(kind)
+    if name in builtin and names_builtin and not path.is_absolute():
+        return builtin[name]
+    return path
 
 
 def resolve_scenario_file(path: str | Path) -> Path:
@@ -68,21 +90,30 @@ def resolve_scenario_file(path: str | Path) -> Path:
     ``scenarios/sideways.yaml`` runs the shipped scenario from any directory; an existing file
     always wins, and any other missing path stays missing (no silent substitution).
     """
-    path = Path(path)
-    if path.exists():
-        return path
-    builtin = builtin_scenarios()
-    name = path.stem if path.suffix in (".yaml", ".yml") else path.name
-    names_builtin = path.parent == Path(".") or path.parent == Path("scenarios")
-    if name in builtin and names_builtin and not path.is_absolute():
-        return builtin[name]
-    return path
+    return _resolve_builtin(path, "scenarios")
+
+
+def resolve_mission_file(path: str | Path) -> Path:
+    """``path`` itself, or the built-in mission it names (as :func:`resolve_scenario_file`)."""
+    return _resolve_builtin(path, "missions")
+
+
+def resolve_any_file(path: str | Path) -> Path:
+    """A file, else the built-in scenario or mission it names (scenarios first)."""
+    resolved = resolve_scenario_file(path)
+    return resolved if resolved.exists() else resolve_mission_file(path)
 
 
 def missing_scenario_error(path: str | Path) -> InputError:
     """The error for a scenario that is neither a file nor a built-in name."""
     names = ", ".join(sorted(builtin_scenarios()))
     return InputError(path, "", f"file does not exist (built-in scenarios: {names})")
+
+
+def missing_mission_error(path: str | Path) -> InputError:
+    """The error for a mission that is neither a file nor a built-in name."""
+    names = ", ".join(sorted(builtin_missions()))
+    return InputError(path, "", f"file does not exist (built-in missions: {names})")
 
 
 def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
@@ -257,7 +288,13 @@ def load_scenario(path: str | Path) -> Scenario:
     return validate_mapping(Scenario, read_yaml_mapping(path), path)
 
 
-def scenario_vehicle_path(scenario: Scenario, scenario_path: str | Path) -> Path | None:
+def load_mission(path: str | Path) -> Mission:
+    """Load and validate a mission file (raises :class:`InputError`)."""
+    path = Path(path)
+    return validate_mapping(Mission, read_yaml_mapping(path), path)
+
+
+def scenario_vehicle_path(scenario: Scenario | Mission, scenario_path: str | Path) -> Path | None:
     """The scenario's vehicle file resolved against the scenario's folder (None: built-in)."""
     if scenario.vehicle is None:
         return None

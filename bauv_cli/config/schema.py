@@ -300,6 +300,11 @@ class Mechanism(FileModel):
     )
     kp: Real = Field(gt=0.0, le=1e8, description="Proportional gain of the limb PD law [1/s^2] (Eq. 28).")
     kv: Real = Field(gt=0.0, le=1e6, description="Derivative gain of the limb PD law [1/s] (Eq. 28).")
+    fin_load_feedforward: Flag = Field(
+        True,
+        description="The limb controller's inverse dynamics include the fin's water load "
+        "(its LAEBT model at the measured vehicle velocity); false: mechanism only.",
+    )
     moving_mass: Real = Field(
         ge=0.0, le=100.0,
         description="Mass m_t of the moving part, moving platform plus caudal fin [kg] (estimate).",

@@ -50,12 +50,12 @@ hydrodynamics:       # Section 2.5, Eqs. 35-48
   overrides: {}      # e.g. {N_rr: -0.5}: replaces a computed coefficient
   surface_radiation_damping: true   # wave-radiation damping at the surface (docs/model.md)
 
-fin:                 # caudal fin and moving platform; not given by the paper (docs/model.md)
+fin:                 # caudal fin: not given by the paper; calibrated free-swimming (docs/calibration.md)
   length: 0.140      # m, pivot {O_M} to trailing edge: 0.081 m to the hull end + 0.059 m chord (estimate)
-  beta_c: 0.012241   # virtual-mass coefficient of m_v = (pi/4) rho s^2 beta_c: `bauv calibrate`
-  # span: 0.278      # m; omitted -> 2 hf
-  root: 0.0          # m, where the plate's virtual mass starts along the fin (0: at the pivot)
-  crossflow_drag_coefficient: 0.0   # resistive crossflow drag of the plate (0: pure Lighthill)
+  span: 0.060        # m, effective span of the fin's virtual mass: `bauv calibrate`
+  beta_c: 1.0        # virtual-mass coefficient of m_v = (pi/4) rho s^2 beta_c: slender-body value
+  root: 0.081        # m, the plate (and its virtual mass) starts at the hull's aft end
+  crossflow_drag_coefficient: 2.0   # resistive drag of the plate moving normal to itself (Hoerner)
 
 mechanism:           # Section 2.3 (Eqs. 13-19) and Section 2.4 (Eqs. 28-31)
   R_A: 0.050         # m, fixed platform radius
@@ -66,6 +66,7 @@ mechanism:           # Section 2.3 (Eqs. 13-19) and Section 2.4 (Eqs. 28-31)
   B_angles_deg: [90.0, 198.0, 342.0]   # Eq. 17
   kp: 2500.0         # limb PD gains (Eq. 28): critically damped, omega_n = 50 rad/s
   kv: 100.0
+  fin_load_feedforward: true   # the inverse dynamics carry the fin's water load (docs/model.md)
   # the moving part (moving platform + caudal fin), one rigid body about {O_M}: not given by
   # the paper (its ref. [22]); estimates in docs/model.md, "The moving part"
   moving_mass: 0.10           # kg, m_t

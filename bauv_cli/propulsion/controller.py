@@ -256,7 +256,7 @@ def build_propulsion_model(
     fin_load: AffineFinLoad | FinLoadFunction,
     *,
     controller: str = PD,
-    feedforward_fin_load: bool = False,
+    feedforward_fin_load: bool | None = None,
     joint: str = CARDAN,
 ) -> PropulsionModel:
     """Build the propulsion model of a vehicle once per run.
@@ -267,6 +267,8 @@ def build_propulsion_model(
     """
     if not isinstance(fin_load, AffineFinLoad):
         fin_load = EvaluatedFinLoad(fin_load)
+    if feedforward_fin_load is None:
+        feedforward_fin_load = vehicle.mechanism.fin_load_feedforward
     return PropulsionModel(
         geometry=mechanism_geometry(vehicle),
         body=moving_body(vehicle),

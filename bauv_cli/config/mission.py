@@ -1,0 +1,171 @@
+"""Schema of a waypoint mission file (the paper's Set 3, Section 2.6.1, Tables 4-5).
+
+```yaml
+name: paper-table4
+vehicle: ../configs/bauv.yaml      # optional, relative to this file; --vehicle overrides
+initial_state:
+  position: [1.0, 0.0, 0.0]        # x, y, z [m], earth frame, z down
+  attitude_deg: [0.0, 0.0, -90.0]  # phi, theta, psi [deg]
+waypoints:                         # x, y, z [m], earth frame; z >= 0 (at or below the surface)
+  - [-5.0, 15.0, 0.0]
+guidance: {law: paper, radius: 0.2, update_period: 2.0}   # every key optional
+simulation: {max_time: 300.0, coast_time: 5.0}             # dt, output_rate, limb_controller
+```
+
+Names follow ``shared/notes/interface.md``; unknown keys are errors. Angles are in degrees in
+the file; :class:`~bauv_cli.guidance.rules.GuidanceSettings` holds them in SI for the run.
+The defaults of the ``guidance`` block are the shipped guidance (docs/model.md, "Guidance").
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from bauv_cli.config.base import FileModel, Real
+from bauv_cli.config.nomenclature import MAX_FREQUENCY, MIN_FREQUENCY
+from bauv_cli.config.scenario import InitialState
+from bauv_cli.config.settings import DEFAULT_DT, SimulationSettings
+
+Vector3 = tuple[Real, Real, Real]
+
+#: Guidance laws a mission can name: the paper's if-then rules, and a proportional bias with
+#: yaw-rate damping (beyond the paper).
+GUIDANCE_LAWS = ("paper", "proportional")
+#: Most waypoints in one mission (a bound on the work a file can ask for).
+MAX_WAYPOINTS = 1000
+#: Largest |coordinate| of a waypoint or start [m] (inside the integrator's sane bound).
+MAX_COORDINATE = 5000.0
+
+
+class Guidance(FileModel):
+    """Guidance settings (Section 2.6.1, Eqs. 51-53, Figure 10); every key has a default."""
+
+    law: Literal["paper", "proportional"] = Field(
+        "paper",
+        description="paper: if-then rules on the heading error (Figure 10); proportional: "
+        "bias proportional to the heading error with yaw-rate damping.",
+    )
+    radius: Real = Field(0.2, gt=0.0, le=100.0, description="Waypoint acceptance radius r [m].")
+    update_period: Real = Field(
+        0.5, gt=0.0, le=60.0,
+        description="Time between two flapping decisions [s] (the paper: 2 s).",
+    )  # fmt: skip
+    arrival_check_period: Real = Field(
+        0.0, ge=0.0, le=10.0,
+        description="0: arrival detected at every integration step (interpolated crossing); "
+        "> 0: E_d <= r checked only every this many seconds (sampled check).",
+    )
+    deadband_deg: Real = Field(
+        10.0, gt=0.0, le=90.0,
+        description="Heading-error band inside which the fin flaps full range, straight [deg].",
+    )
+    lead_time: Real = Field(
+        1.0, ge=0.0, le=60.0,
+        description="paper law: the rules act on the heading error predicted this far ahead "
+        "from the yaw rate averaged over the last period [s] (0: the error alone).",
+    )
+    cruise_frequency: Real = Field(
+        2.0, ge=MIN_FREQUENCY, le=MAX_FREQUENCY,
+        description="Full-range flapping frequency on course [Hz] (the paper: 2 Hz).",
+    )  # fmt: skip
+    turn_frequency: Real = Field(
+        3.5, ge=MIN_FREQUENCY, le=MAX_FREQUENCY,
+        description="Half-span biased flapping frequency in turns [Hz] (the paper: 3.5 Hz).",
+    )  # fmt: skip
+    turn_radius: Real = Field(
+        1.0, ge=0.0, le=100.0,
+        description="Turning radius the rules assume [m]: a target inside the turning circle "
+        "is first opened by swimming straight (0: never).",
+    )
+    gain: Real = Field(
+        1.0, gt=0.0, le=20.0,
+        description="proportional law: bias per heading error [deg/deg].",
+    )  # fmt: skip
+    yaw_rate_gain: Real = Field(
+        0.5, ge=0.0, le=20.0,
+        description="proportional law: bias per yaw rate averaged over the last period [deg per deg/s].",
+    )  # fmt: skip
+    max_bias_deg: Real = Field(
+        15.0, gt=0.0, le=15.0,
+        description="proportional law: largest bias |b| [deg]; the amplitude is 30 deg - |b|.",
+    )
+
+
+class MissionSimulation(FileModel):
+    """Run settings of a mission."""
+
+    max_time: Real = Field(
+        300.0, gt=0.0, le=1e5, description="Longest time to reach every waypoint [s]."
+    )
+    coast_time: Real = Field(
+        5.0, ge=0.0, le=1e4, description="Time the vehicle coasts with the fin off after the last waypoint [s]."
+    )  # fmt: skip
+    dt: Real = Field(DEFAULT_DT, gt=0.0, le=0.1, description="Fixed RK4 step [s].")
+    output_rate: Real = Field(
+        50.0, ge=50.0, le=10000.0, description="Output sampling rate [Hz] (at least 50)."
+    )
+    limb_controller: Literal["pd", "ideal"] = Field(
+        "pd", description="pd: computed-torque limbs (Eqs. 28-31); ideal: exact beta."
+    )
+
+    def settings(self) -> SimulationSettings:
+        """The integrator settings over the longest run (max_time + coast_time)."""
+        return SimulationSettings(
+            dt=self.dt, output_rate=self.output_rate, duration=self.max_time + self.coast_time
+        )
+
+    @model_validator(mode="after")
+    def _valid_settings(self) -> MissionSimulation:
+        self.settings()  # whole number of steps per output interval
+        return self
+
+
+class Mission(FileModel):
+    """A waypoint mission file."""
+
+    name: str = Field(min_length=1, max_length=200, description="Mission name.")
+    vehicle: str | None = Field(
+        None, description="Vehicle file, relative to the mission file (default: built-in)."
+    )
+    initial_state: InitialState
+    waypoints: tuple[Vector3, ...] = Field(
+        min_length=1, max_length=MAX_WAYPOINTS, description="Targets x, y, z [m], earth frame."
+    )
+    guidance: Guidance = Field(default_factory=Guidance)
+    simulation: MissionSimulation = Field(default_factory=MissionSimulation)
+
+    @model_validator(mode="after")
+    def _reachable(self) -> Mission:
+        radius = self.guidance.radius
+        start = self.initial_state.position
+        if max(abs(v) for v in start) > MAX_COORDINATE:
+            raise ValueError(
+                f"initial_state.position: every coordinate must lie within {MAX_COORDINATE:g} m"
+            )
+        previous = start
+        for index, point in enumerate(self.waypoints):
+            if max(abs(v) for v in point) > MAX_COORDINATE:
+                raise ValueError(
+                    f"waypoints.{index}: every coordinate must lie within {MAX_COORDINATE:g} m"
+                )
+            if point[2] < 0.0:
+                raise ValueError(
+                    f"waypoints.{index}: z = {point[2]:g} m lies above the surface (z is down, "
+                    "z >= 0)"
+                )
+            gap = math.dist(point[:2], previous[:2])
+            if index == 0 and gap <= radius:
+                raise ValueError(
+                    f"waypoints.0: the first waypoint lies {gap:.3g} m from the start, inside "
+                    f"the acceptance radius guidance.radius = {radius:g} m"
+                )
+            if index > 0 and gap <= radius:
+                raise ValueError(
+                    f"waypoints.{index}: lies {gap:.3g} m from waypoint {index - 1}, inside the "
+                    f"acceptance radius guidance.radius = {radius:g} m (a repeated waypoint?)"
+                )
+            previous = point
+        return self

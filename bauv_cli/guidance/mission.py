@@ -1,0 +1,330 @@
+"""Waypoint missions (the paper's Set 3): the swimming vehicle under waypoint guidance.
+
+``run_mission(vehicle, mission)`` is a pure function of its inputs returning a
+:class:`MissionRun`. The integrator's discrete parameter is a :class:`MissionState` that the
+guidance owns: the flapping generator, the active waypoint, the time of the next decision and
+the end of the coast. Everything that changes it is an event of the integrator
+(:mod:`bauv_cli.simulation.events`):
+
+* ``update``: at t = t_next (every ``update_period``, and at each arrival) the rules of
+  :mod:`bauv_cli.guidance.rules` choose the flapping parameters, requested from the generator
+  (they take effect at the next neutral position of the running law);
+* ``arrival``: E_d - r crosses zero (Eq. 53), the crossing located by interpolation over the
+  step; or, with ``arrival_check_period`` > 0, E_d <= r checked only at those instants;
+* after the last waypoint the fin stops (``off``) and the vehicle coasts for ``coast_time``;
+* ``max_time`` ends a mission that has not reached every waypoint.
+
+The state carries, after the vehicle's and the propulsion's, the path length s with
+ds/dt = |d(x, y, z)/dt| (Eq. 54), so that R_D is integrated with the states.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from bauv_cli.config.mission import Mission
+from bauv_cli.config.schema import Vehicle
+from bauv_cli.guidance.rules import (
+    GuidanceSettings,
+    decide,
+    desired_heading,
+    distance_to,
+    heading_error,
+    turn_sign,
+    wrap_angle,
+)
+from bauv_cli.propulsion.actuator import ActuatorReport
+from bauv_cli.propulsion.controller import TrackingReport
+from bauv_cli.propulsion.fin_load import FinFlowReport, fin_flow_report, fin_load_model
+from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters, flapping_off
+from bauv_cli.simulation.events import EventOutcome, StateEvent
+from bauv_cli.simulation.integrator import simulate
+from bauv_cli.simulation.results import SimulationResult
+from bauv_cli.simulation.swim import (
+    SWIM_OUTPUT_NAMES,
+    SwimModel,
+    build_swim_model,
+    check_step,
+    initial_swim_state,
+    limb_reports,
+    swim_outputs,
+    swim_rhs,
+)
+
+#: Mission columns sampled after the swimming outputs (interface contract).
+MISSION_OUTPUT_NAMES = ("waypoint", "psi_d", "heading_error", "E_d")
+#: Name of the appended path-length state (Eq. 54).
+PATH_STATE = "path_length"
+
+
+@dataclass(frozen=True)
+class MissionState:
+    """The guidance's discrete state (the integrator's ``params``).
+
+    Attributes
+    ----------
+    generator
+        The flapping law in force and any pending request.
+    leg
+        Index of the active waypoint; ``len(waypoints)`` once every waypoint is reached.
+    command
+        The flapping parameters of the last decision.
+    next_update
+        Time of the next decision [s] (inf once the fin is off).
+    next_check
+        Time of the next sampled arrival check [s] (inf with continuous arrival).
+    psi_at_update, t_at_update
+        Heading [rad, unwrapped] and time [s] of the last decision (mean yaw rate).
+    coast_until
+        End of the coast [s] (inf before the last arrival).
+    decisions
+        Number of decisions so far.
+    """
+
+    generator: FlappingGenerator
+    leg: int
+    command: FlappingParameters
+    next_update: float
+    next_check: float
+    psi_at_update: float
+    t_at_update: float
+    coast_until: float = math.inf
+    decisions: int = 0
+
+
+@dataclass(frozen=True)
+class Arrival:
+    """One waypoint reached: when, where, after how much path.
+
+    Attributes
+    ----------
+    leg
+        Index of the waypoint.
+    time
+        Arrival time [s] (interpolated crossing, or the sampled check instant).
+    state
+        Vehicle state at arrival (12,).
+    path_length
+        Path length s from the start of the mission to the arrival [m] (Eq. 54).
+    distance
+        E_d at arrival [m] (Eq. 53).
+    """
+
+    leg: int
+    time: float
+    state: np.ndarray
+    path_length: float
+    distance: float
+
+
+@dataclass(frozen=True)
+class MissionRun:
+    """A finished mission: the trajectory, the arrivals and what the limbs needed."""
+
+    name: str
+    result: SimulationResult
+    start: tuple[float, float, float]
+    waypoints: tuple[tuple[float, float, float], ...]
+    settings: GuidanceSettings
+    arrivals: tuple[Arrival, ...]
+    reached: bool
+    reason: str
+    max_time: float
+    coast_time: float
+    actuator: ActuatorReport
+    tracking: TrackingReport
+    fin_flow: FinFlowReport
+
+    @property
+    def path_length(self) -> np.ndarray:
+        """Path length s at every sample [m]."""
+        return self.result.state(PATH_STATE)
+
+
+def guidance_settings(vehicle: Vehicle, mission: Mission) -> GuidanceSettings:
+    """The SI guidance settings of a mission, with the turning side of this vehicle's fin."""
+    sign = turn_sign(fin_load_model(vehicle), mission.guidance.turn_frequency)
+    return GuidanceSettings.from_file(mission.guidance, sign)
+
+
+class _Mission:
+    """The events and right-hand side of one mission (per-run constants, no mutable state)."""
+
+    def __init__(
+        self, model: SwimModel, settings: GuidanceSettings, waypoints: np.ndarray,
+        max_time: float, coast_time: float,
+    ) -> None:  # fmt: skip
+        self.model = model
+        self.settings = settings
+        self.waypoints = waypoints
+        self.n_waypoints = len(waypoints)
+        self.max_time = max_time
+        self.coast_time = coast_time
+        self.n_vehicle = model.n_states  # the path length comes after these
+        self.swim = swim_rhs(model)
+        self.sampled = swim_outputs(model)
+
+    # -- right-hand side and outputs ------------------------------------------------------
+    def rhs(self, t: float, x: np.ndarray, state: MissionState) -> np.ndarray:
+        n = self.n_vehicle
+        out = np.empty(n + 1)
+        out[:n] = self.swim(t, x[:n], state.generator)
+        out[n] = math.sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2])  # Eq. 54
+        return out
+
+    def target(self, state: MissionState) -> np.ndarray:
+        return self.waypoints[min(state.leg, self.n_waypoints - 1)]
+
+    def outputs(self, t: float, x: np.ndarray, state: MissionState) -> list[float]:
+        row = self.sampled(t, x[: self.n_vehicle], state.generator)
+        x_d, y_d, _ = self.target(state).tolist()
+        psi_d = desired_heading(x[0], x[1], x_d, y_d)
+        return [
+            *row, float(min(state.leg, self.n_waypoints - 1) + 1), psi_d,
+            heading_error(psi_d, x[5]), distance_to(x[0], x[1], x_d, y_d),
+        ]  # fmt: skip
+
+    # -- decisions ------------------------------------------------------------------------
+    def decision(self, t: float, x: np.ndarray, state: MissionState) -> FlappingParameters:
+        x_d, y_d, _ = self.target(state).tolist()
+        error = heading_error(desired_heading(x[0], x[1], x_d, y_d), x[5])
+        elapsed = t - state.t_at_update
+        mean_rate = wrap_angle(x[5] - state.psi_at_update) / elapsed if elapsed > 0.0 else x[11]
+        return decide(self.settings, error, distance_to(x[0], x[1], x_d, y_d), mean_rate)
+
+    def apply(self, t: float, x: np.ndarray, state: MissionState) -> MissionState:
+        """A decision at ``t``: request the chosen law unless it is already the last one."""
+        command = self.decision(t, x, state)
+        generator = state.generator
+        if command != state.command:
+            generator = generator.request(command, t)
+        return replace(
+            state, generator=generator, command=command, psi_at_update=float(x[5]),
+            t_at_update=t, next_update=t + self.settings.update_period,
+            decisions=state.decisions + 1,
+        )  # fmt: skip
+
+    def initial(self, t0: float, x0: np.ndarray) -> MissionState:
+        probe = MissionState(
+            generator=FlappingGenerator.start(flapping_off(), t0), leg=0, command=flapping_off(),
+            next_update=t0, next_check=math.inf, psi_at_update=float(x0[5]), t_at_update=t0,
+        )  # fmt: skip
+        command = self.decision(t0, x0, probe)
+        check = self.settings.arrival_check_period
+        return replace(
+            probe, generator=FlappingGenerator.start(command, t0), command=command,
+            next_update=t0 + self.settings.update_period,
+            next_check=t0 + check if check > 0.0 else math.inf, decisions=1,
+        )  # fmt: skip
+
+    # -- events ---------------------------------------------------------------------------
+    def arrive(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
+        leg = state.leg + 1
+        info = {"leg": state.leg}
+        if leg < self.n_waypoints:
+            new = self.apply(t, x, replace(state, leg=leg))
+            return EventOutcome(params=new, info=info)
+        off = flapping_off()
+        new = replace(
+            state, leg=leg, generator=state.generator.request(off, t), command=off,
+            next_update=math.inf, next_check=math.inf, coast_until=t + self.coast_time,
+        )  # fmt: skip
+        return EventOutcome(params=new, terminal=self.coast_time <= 0.0, info=info)
+
+    def arrival_gap(self, t: float, x: np.ndarray, state: MissionState) -> float:
+        if state.leg >= self.n_waypoints or self.settings.arrival_check_period > 0.0:
+            return 1.0
+        x_d, y_d, _ = self.waypoints[state.leg].tolist()
+        return math.hypot(x_d - x[0], y_d - x[1]) - self.settings.radius
+
+    def check(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
+        x_d, y_d, _ = self.waypoints[state.leg].tolist()
+        if math.hypot(x_d - x[0], y_d - x[1]) <= self.settings.radius:
+            outcome = self.arrive(t, x, state)
+            info = {**outcome.info, "sampled": True}
+            return replace(outcome, info=info)
+        return EventOutcome(
+            params=replace(state, next_check=t + self.settings.arrival_check_period)
+        )
+
+    def events(self) -> list[StateEvent]:
+        n = self.n_waypoints
+        return [
+            StateEvent(
+                "update", lambda t, x, p: t - p.next_update,
+                lambda t, x, p: EventOutcome(params=self.apply(t, x, p)), direction=1, locate=False,
+            ),
+            StateEvent("arrival", self.arrival_gap, self.arrive, direction=-1, locate=True),
+            StateEvent(
+                "arrival_check", lambda t, x, p: t - p.next_check, self.check, direction=1,
+                locate=False,
+            ),
+            StateEvent(
+                "max_time", lambda t, x, p: t - self.max_time if p.leg < n else -1.0,
+                direction=1, terminal=True, locate=False,
+            ),
+            StateEvent(
+                "coast_end", lambda t, x, p: t - p.coast_until, direction=1, terminal=True,
+                locate=False,
+            ),
+        ]  # fmt: skip
+
+
+def arrivals_from_log(result: SimulationResult, n_vehicle: int) -> tuple[Arrival, ...]:
+    """The waypoint arrivals recorded in a mission's event log."""
+    found = []
+    for record in result.events:
+        if record.name in ("arrival", "arrival_check") and "leg" in record.info:
+            state = record.state
+            found.append(
+                Arrival(
+                    leg=int(record.info["leg"]), time=record.located_time,
+                    state=state[:12].copy(), path_length=float(state[n_vehicle]),
+                    distance=-1.0,
+                )
+            )  # fmt: skip
+    return tuple(found)
+
+
+def run_mission(
+    vehicle: Vehicle, mission: Mission, progress: Callable[[float], None] | None = None
+) -> MissionRun:
+    """Fly ``mission`` with ``vehicle`` under its guidance (pure function of its inputs)."""
+    sim = mission.simulation
+    model = build_swim_model(vehicle, controller=sim.limb_controller)
+    check_step(model.propulsion, sim.dt)
+    settings = guidance_settings(vehicle, mission)
+    waypoints = np.array(mission.waypoints, dtype=float)
+    flight = _Mission(model, settings, waypoints, sim.max_time, sim.coast_time)
+    eta0, nu0 = mission.initial_state.eta, mission.initial_state.velocity
+    probe_state = np.concatenate((np.asarray(eta0, float), np.asarray(nu0, float)))
+    state0 = flight.initial(0.0, probe_state)
+    x0 = np.append(initial_swim_state(model, state0.generator, eta0, nu0), 0.0)
+    result = simulate(
+        flight.rhs, x0, sim.settings(), params=state0,
+        state_names=(*model.state_names, PATH_STATE), state_events=flight.events(),
+        outputs=flight.outputs, output_names=(*SWIM_OUTPUT_NAMES, *MISSION_OUTPUT_NAMES),
+        progress=progress,
+    )  # fmt: skip
+    arrivals = tuple(
+        replace(a, distance=distance_to(a.state[0], a.state[1], *waypoints[a.leg][:2].tolist()))
+        for a in arrivals_from_log(result, model.n_states)
+    )  # fmt: skip
+    reached = len(arrivals) == len(waypoints)
+    reason = "" if reached else (
+        f"max_time = {sim.max_time:g} s ran out with {len(arrivals)} of {len(waypoints)} "
+        f"waypoints reached (E_d = {result.output('E_d')[-1]:.3g} m to waypoint "
+        f"{len(arrivals) + 1})"
+    )  # fmt: skip
+    actuator, tracking = limb_reports(vehicle, result.output)
+    return MissionRun(
+        name=mission.name, result=result, start=tuple(mission.initial_state.position),
+        waypoints=tuple(tuple(w) for w in mission.waypoints), settings=settings,
+        arrivals=arrivals, reached=reached, reason=reason, max_time=sim.max_time,
+        coast_time=sim.coast_time, actuator=actuator, tracking=tracking,
+        fin_flow=fin_flow_report(result.output("fin_axial_flow")),
+    )  # fmt: skip

@@ -1,0 +1,235 @@
+"""Waypoint guidance decisions (Section 2.6.1, Eqs. 51-53, Figure 10): pure functions.
+
+At every update instant the guidance computes the desired heading psi_d (Eq. 51), the wrapped
+heading error e (Eq. 52) and the distance E_d (Eq. 53) to the active waypoint, and chooses the
+flapping parameters that the fin runs until the next update (each change taking effect at the
+next neutral position of the running law, docs/model.md, "Flapping law"). Two laws:
+
+* ``paper``: the if-then rules of Figure 10 (the paper describes them but does not print the
+  flowchart): |e| inside the dead-band -> full range at the cruise frequency (Table 3 case 1);
+  outside it -> half span biased to the side that turns the vehicle toward the target, at the
+  turn frequency (case 2 or 3); and, beyond the paper, a target inside the turning circle on
+  that side (E_d < 2 R sin|e|) is first opened by swimming straight, since turning toward it
+  would orbit it.
+* ``proportional`` (beyond the paper): the bias b = clip(k_e e - k_r r_mean, +-b_max) with the
+  amplitude 30 deg - |b| at the cruise frequency, r_mean the yaw rate averaged over the last
+  update period (the raw rate swings at the flapping frequency; a sampled rule would alias it).
+
+The side is derived from the propulsion model (:func:`turn_sign`), not assumed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from bauv_cli.config.mission import Guidance
+from bauv_cli.propulsion.fin_load import FinLoadModel, mean_captive_side_force
+from bauv_cli.propulsion.flapping import (
+    MAX_BETA_DEG,
+    SIDEWAYS,
+    FlappingParameters,
+    flapping_case,
+)
+
+#: Table 3's half-span case whose bias is positive (centre to starboard).
+POSITIVE_BIAS_CASE = 2
+#: Table 3's half-span case whose bias is negative (centre to port).
+NEGATIVE_BIAS_CASE = 3
+#: Bias below which the proportional law flaps full range [rad].
+SMALLEST_BIAS = math.radians(0.01)
+
+
+@dataclass(frozen=True)
+class GuidanceSettings:
+    """Guidance parameters in SI units (from a mission file's ``guidance`` block).
+
+    Attributes
+    ----------
+    law
+        ``"paper"`` or ``"proportional"``.
+    radius
+        Acceptance radius r [m].
+    update_period
+        Time between decisions [s].
+    arrival_check_period
+        0: arrival at every step (interpolated); > 0: sampled check period [s].
+    deadband
+        Heading-error band of straight swimming [rad].
+    cruise_frequency, turn_frequency
+        Full-range and half-span flapping frequencies [Hz].
+    turn_radius
+        Turning radius the paper law assumes for its open-the-distance rule [m] (0: off).
+    lead_time
+        Paper law: horizon of the predicted heading error e - r_mean T_lead [s].
+    gain
+        Proportional law: bias per heading error [-].
+    yaw_rate_gain
+        Proportional law: bias per mean yaw rate [s].
+    max_bias
+        Proportional law: largest |b| [rad].
+    turn_sign
+        +1 when a positive bias (Table 3 case 2) turns the nose toward increasing psi, else -1
+        (:func:`turn_sign`).
+    """
+
+    law: str
+    radius: float
+    update_period: float
+    arrival_check_period: float
+    deadband: float
+    cruise_frequency: float
+    turn_frequency: float
+    turn_radius: float
+    lead_time: float
+    gain: float
+    yaw_rate_gain: float
+    max_bias: float
+    turn_sign: float
+
+    @classmethod
+    def from_file(cls, guidance: Guidance, sign: float) -> GuidanceSettings:
+        """Settings of a validated ``guidance`` block (degrees to radians)."""
+        return cls(
+            law=guidance.law,
+            radius=guidance.radius,
+            update_period=guidance.update_period,
+            arrival_check_period=guidance.arrival_check_period,
+            deadband=math.radians(guidance.deadband_deg),
+            cruise_frequency=guidance.cruise_frequency,
+            turn_frequency=guidance.turn_frequency,
+            turn_radius=guidance.turn_radius,
+            lead_time=guidance.lead_time,
+            gain=guidance.gain,
+            yaw_rate_gain=guidance.yaw_rate_gain,
+            max_bias=math.radians(guidance.max_bias_deg),
+            turn_sign=sign,
+        )
+
+
+def turn_sign(fin: FinLoadModel, frequency: float) -> float:
+    """Sign of the yaw rate that a positive bias (Table 3 case 2) gives, +1 or -1.
+
+    The cycle-mean yaw moment about the CB of the biased fin is that of its mean side force
+    at the pivot (F10: the mean moment about the pivot vanishes), N = x_P F_y; its sign is
+    the sign of the turn (psi grows with r, Eq. 9 at level attitude).
+    """
+    half = math.radians(MAX_BETA_DEG / 2.0)
+    side_force = mean_captive_side_force(fin, half, half, frequency)
+    moment = fin.pivot[0] * side_force
+    if moment == 0.0:
+        raise ValueError("the biased fin gives no yaw moment: the vehicle cannot be steered")
+    return 1.0 if moment > 0.0 else -1.0
+
+
+def desired_heading(x: float, y: float, x_d: float, y_d: float) -> float:
+    """psi_d = atan2(y_d - y, x_d - x) (Eq. 51) [rad], in [-pi, pi]."""
+    return math.atan2(y_d - y, x_d - x)
+
+
+def wrap_angle(angle: float) -> float:
+    """``angle`` wrapped to (-pi, pi] [rad]."""
+    wrapped = math.fmod(angle + math.pi, 2.0 * math.pi)
+    if wrapped <= 0.0:
+        wrapped += 2.0 * math.pi
+    return wrapped - math.pi
+
+
+def heading_error(psi_d: float, psi: float) -> float:
+    """e = psi_d - psi (Eq. 52), wrapped to (-pi, pi] [rad] (psi itself is not wrapped)."""
+    return wrap_angle(psi_d - psi)
+
+
+def distance_to(x: float, y: float, x_d: float, y_d: float) -> float:
+    """E_d = sqrt((x_d - x)^2 + (y_d - y)^2) (Eq. 53) [m]."""
+    return math.hypot(x_d - x, y_d - y)
+
+
+def inside_turning_circle(distance: float, error: float, turn_radius: float) -> bool:
+    """Whether a target at ``distance`` [m] and bearing ``error`` [rad] lies inside the circle
+    of radius ``turn_radius`` [m] that a turn toward it would fly (d < 2 R sin|e|).
+
+    The circle's centre lies R abeam on the turning side; the target is at distance
+    sqrt(d^2 + R^2 - 2 d R sin|e|) from it, which is below R exactly when d < 2 R sin|e|.
+    """
+    return distance < 2.0 * turn_radius * math.sin(min(abs(error), 0.5 * math.pi))
+
+
+def full_range(settings: GuidanceSettings) -> FlappingParameters:
+    """Table 3 case 1 at the cruise frequency."""
+    return flapping_case(SIDEWAYS, 1, settings.cruise_frequency)
+
+
+def paper_rule(
+    settings: GuidanceSettings, error: float, distance: float, mean_yaw_rate: float = 0.0
+) -> FlappingParameters:
+    """The if-then rules of Figure 10 (see the module docstring).
+
+    The rules act on the heading error predicted ``lead_time`` ahead, e_p = e - r_mean T_lead
+    (the hull keeps turning for about a second after the bias stops: with e alone the heading
+    overshoots the dead-band at every update and the vehicle orbits its waypoints, measured in
+    docs/model.md, "Guidance").
+
+    Parameters
+    ----------
+    settings
+        Guidance settings.
+    error
+        Heading error e [rad] (Eq. 52).
+    distance
+        Distance E_d to the active waypoint [m] (Eq. 53).
+    mean_yaw_rate
+        d psi / dt averaged over the last update period [rad/s].
+    """
+    predicted = wrap_angle(error - settings.lead_time * mean_yaw_rate)
+    if abs(predicted) <= settings.deadband:
+        return full_range(settings)
+    if settings.turn_radius > 0.0 and inside_turning_circle(distance, error, settings.turn_radius):
+        return full_range(settings)
+    case = POSITIVE_BIAS_CASE if predicted * settings.turn_sign > 0.0 else NEGATIVE_BIAS_CASE
+    return flapping_case(SIDEWAYS, case, settings.turn_frequency)
+
+
+def biased_flapping(bias: float, frequency: float) -> FlappingParameters:
+    """Sideways flapping with bias ``bias`` [rad] and amplitude 30 deg - |b| at ``frequency``.
+
+    The phase phi = -asin(b / A) starts the law at beta = 0 moving upward (Eq. 10); b = +-15 deg
+    is Table 3's case 2 or 3.
+    """
+    limit = math.radians(MAX_BETA_DEG)
+    bias = max(-0.5 * limit, min(0.5 * limit, bias))
+    amplitude = limit - abs(bias)
+    phase = -math.asin(max(-1.0, min(1.0, bias / amplitude)))
+    return FlappingParameters(
+        mode=SIDEWAYS, amplitude=amplitude, frequency=frequency, phase=phase, bias=bias
+    )
+
+
+def proportional_rule(
+    settings: GuidanceSettings, error: float, mean_yaw_rate: float
+) -> FlappingParameters:
+    """Bias proportional to the heading error with yaw-rate damping (beyond the paper).
+
+    Parameters
+    ----------
+    settings
+        Guidance settings.
+    error
+        Heading error e [rad].
+    mean_yaw_rate
+        d psi / dt averaged over the last update period [rad/s].
+    """
+    command = settings.gain * error - settings.yaw_rate_gain * mean_yaw_rate
+    bias = settings.turn_sign * max(-settings.max_bias, min(settings.max_bias, command))
+    if abs(bias) < SMALLEST_BIAS:
+        return full_range(settings)
+    return biased_flapping(bias, settings.cruise_frequency)
+
+
+def decide(
+    settings: GuidanceSettings, error: float, distance: float, mean_yaw_rate: float
+) -> FlappingParameters:
+    """The flapping parameters the guidance law chooses at an update instant."""
+    if settings.law == "proportional":
+        return proportional_rule(settings, error, mean_yaw_rate)
+    return paper_rule(settings, error, distance, mean_yaw_rate)

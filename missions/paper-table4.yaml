@@ -1,0 +1,1 @@
+../bauv_cli/data/missions/paper-table4.yaml
