@@ -1,4 +1,4 @@
-"""The ``bauv`` command line: parse, call, print. No physics here.
+"""The ``bauv`` application, its shared options and helpers, and every command but ``mission``.
 
 Every command funnels bad input through :func:`_fail`, which prints one line
 (``FILE: field.path: problem``) to stderr and exits with code 2, writing nothing.
@@ -33,7 +33,9 @@ from bauv_cli.config.loading import (
     load_scenario,
     load_vehicle,
     missing_scenario_error,
+    load_mission,
     read_yaml_mapping,
+    resolve_any_file,
     resolve_scenario_file,
     scenario_vehicle_path,
 )
@@ -62,6 +64,8 @@ app = typer.Typer(
         "  bauv sweep --mode dorsoventral   Set 1: thrust and moment staircases\n"
         "  bauv openloop scenarios/sideways.yaml   Set 2: a flapping schedule, no guidance\n"
         "  bauv openloop dorsoventral   a built-in scenario by name, from any directory\n"
+        "  bauv mission missions/square.yaml   Set 3: waypoint guidance, the leg table\n"
+        "  bauv mission paper-table5    Table 5 of the paper, beside the paper's numbers\n"
         "  bauv calibrate --out docs    recalibrate the fin (docs/calibration.md)\n"
         "  bauv validate configs/bauv.yaml\n"
         "  bauv report outputs/sweep/sideways"
@@ -437,7 +441,7 @@ def validate(
     """
 
     def action() -> None:
-        path = resolve_scenario_file(file)  # a built-in scenario may be named
+        path = resolve_any_file(file)  # a built-in scenario or mission may be named
         data = read_yaml_mapping(path)
         kind = _file_kind(data)
         if kind == "vehicle":
@@ -456,7 +460,18 @@ def validate(
             )
             return
         if kind == "mission":
-            raise InputError(file, "", "mission files are not supported by this version yet")
+            plan = load_mission(path)
+            vehicle_path = scenario_vehicle_path(plan, path)
+            model = load_vehicle(vehicle_path)
+            with _about(vehicle_path):
+                check_runnable(model, plan.simulation.dt, plan.simulation.limb_controller)
+            count = len(plan.waypoints)
+            console.print(
+                f"{file}: valid mission file ({plan.name}, {count} waypoint"
+                f"{'s' if count != 1 else ''}, {plan.guidance.law} guidance, vehicle {model.name})",
+                markup=False, highlight=False, soft_wrap=True,
+            )
+            return
         raise InputError(
             file, "", "not a vehicle file (no 'hull' section), scenario or mission file"
         )
@@ -484,6 +499,12 @@ def report(
         )
         if summary.is_file():
             document = read_json(summary)
+            if document["schema"] == "bauv.mission/1":
+                from bauv_cli.cli.mission import print_mission
+
+                with _fields(summary):
+                    print_mission(document)
+                return
             if document["schema"] != "bauv.openloop/1":
                 raise InputError(summary, "schema", f"{document['schema']} cannot be reported yet")
             with _fields(summary):

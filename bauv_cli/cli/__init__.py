@@ -1,0 +1,11 @@
+"""The ``bauv`` command line: parse, call, print. No physics here.
+
+One module per command family: :mod:`bauv_cli.cli.app` holds the application, the shared
+options and helpers and the coefficient, sweep, open-loop, calibration, validate and report
+commands; :mod:`bauv_cli.cli.mission` the waypoint missions.
+"""
+
+from bauv_cli.cli import mission as _mission  # noqa: F401 - registers ``bauv mission``
+from bauv_cli.cli.app import app, main
+
+__all__ = ["app", "main"]

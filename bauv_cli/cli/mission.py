@@ -1,0 +1,116 @@
+"""``bauv mission``: the paper's Set 3, waypoint guidance and the leg table of Tables 4-5."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from bauv_cli.cli.app import (
+    VehicleOption,
+    _about,
+    _guarded,
+    _print_actuator,
+    _print_warning,
+    _progress,
+    app,
+    console,
+)
+from bauv_cli.config.errors import InputError
+from bauv_cli.config.loading import (
+    load_mission,
+    load_vehicle,
+    missing_mission_error,
+    resolve_mission_file,
+    scenario_vehicle_path,
+)
+from bauv_cli.config.mission import Mission
+from bauv_cli.guidance.mission import run_mission
+from bauv_cli.io.files import check_output_dir
+from bauv_cli.io.mission import leg_rich_table, mission_document, mission_notes, write_mission
+from bauv_cli.simulation.checks import check_runnable
+
+
+def mission_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Mission, Any, Path | None]:
+    """Load a mission and its vehicle (--vehicle wins over the mission's own)."""
+    file = resolve_mission_file(file)
+    if not file.exists():
+        raise missing_mission_error(file)
+    mission = load_mission(file)
+    path = vehicle if vehicle is not None else scenario_vehicle_path(mission, file)
+    model = load_vehicle(path)
+    with _about(path):
+        check_runnable(model, mission.simulation.dt, mission.simulation.limb_controller)
+    return mission, model, path
+
+
+def print_mission(document: dict[str, Any]) -> None:
+    """The leg table, the notes and the actuator block of a mission document."""
+    console.print(leg_rich_table(document))
+    for note in mission_notes(document):
+        console.print(note, markup=False, highlight=False, soft_wrap=True)
+    _print_actuator(document["actuator"])
+
+
+@app.command()
+def mission(
+    ctx: typer.Context,
+    mission_file: Annotated[
+        Path,
+        typer.Argument(
+            help="Mission file (YAML), or the name of a built-in one (paper-table4, "
+            "paper-table5, square).",
+            metavar="MISSION.yaml",
+        ),
+    ],
+    vehicle: VehicleOption = None,
+    law: Annotated[
+        str | None,
+        typer.Option(
+            "--law", help="Guidance law instead of the file's: paper or proportional.",
+            metavar="LAW",
+        ),
+    ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out", help="Output directory (default: outputs/mission/STEM).", file_okay=False
+        ),
+    ] = None,
+) -> None:
+    """The paper's Set 3: fly a waypoint mission and print its leg table (Tables 4-5).
+
+    Writes summary.json (bauv.mission/1: per leg I_D, R_D, E_rel, E_d and arrival time, the
+    means, limb demand and tracking error) and trajectory.csv (with waypoint, psi_d,
+    heading_error, E_d). Exits 1, with the results written, when max_time runs out before
+    every waypoint is reached.
+
+    \b
+    Examples:
+      bauv mission missions/square.yaml
+      bauv mission paper-table5                  a built-in mission by name
+      bauv mission paper-table4 --law proportional --out results/t4
+    """
+
+    def action() -> None:
+        target = check_output_dir(out or Path("outputs/mission") / mission_file.stem)
+        plan, model, vehicle_path = mission_and_vehicle(mission_file, vehicle)
+        if law is not None:
+            if law not in ("paper", "proportional"):
+                raise InputError(None, "--law", f"{law!r} is not a guidance law (paper, proportional)")
+            plan = plan.model_copy(update={"guidance": plan.guidance.model_copy(update={"law": law})})
+        start = time.perf_counter()
+        total = plan.simulation.max_time + plan.simulation.coast_time
+        with _progress(total, plan.name) as advance, _about(vehicle_path):
+            run = run_mission(model, plan, progress=advance)
+        document = mission_document(run, time.perf_counter() - start, model.name)
+        paths = write_mission(target, run, document)
+        print_mission(document)
+        _print_warning(run.fin_flow.warning())
+        console.print("wrote " + ", ".join(str(p) for p in paths), markup=False, highlight=False)
+        if not document["completed"]:
+            raise typer.Exit(code=1)
+
+    _guarded(ctx, action)

@@ -1,0 +1,152 @@
+"""Mission results: ``summary.json`` (``bauv.mission/1``), ``trajectory.csv`` and the leg table."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from rich.table import Table
+
+from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
+from bauv_cli.guidance.mission import MISSION_OUTPUT_NAMES, PATH_STATE, MissionRun
+from bauv_cli.io.files import write_series_and_summary
+from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS
+from bauv_cli.metrics.legs import LegTable, leg_table, paper_legs
+
+MISSION_SCHEMA = "bauv.mission/1"
+MISSION_UNITS = {
+    **UNITS, "psi_d": "rad", "heading_error": "rad", "E_d": "m", PATH_STATE: "m",
+    "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",
+    "arrival_time": "s", "sim_time": "s", "wall_time": "s",
+}  # fmt: skip
+
+
+def mission_columns(run: MissionRun) -> tuple[tuple[str, ...], np.ndarray]:
+    """Header and rows of a mission's trajectory.csv (SI, angles in rad)."""
+    result = run.result
+    outputs = (*CONTRACT_OUTPUTS, *MISSION_OUTPUT_NAMES, *EXTRA_OUTPUTS)
+    header = ("t", *VEHICLE_STATE_NAMES, *outputs, PATH_STATE)
+    columns = [result.time, result.states[:, :12]]
+    columns += [result.output(name)[:, None] for name in outputs]
+    columns.append(run.path_length[:, None])
+    return header, np.column_stack(columns)
+
+
+def guidance_block(run: MissionRun) -> dict[str, Any]:
+    """The guidance settings of the run, in file units (degrees)."""
+    s = run.settings
+    return {
+        "law": s.law, "radius": s.radius, "update_period": s.update_period,
+        "arrival_check_period": s.arrival_check_period, "deadband_deg": math.degrees(s.deadband),
+        "lead_time": s.lead_time, "cruise_frequency": s.cruise_frequency,
+        "turn_frequency": s.turn_frequency, "turn_radius": s.turn_radius, "gain": s.gain,
+        "yaw_rate_gain": s.yaw_rate_gain, "max_bias_deg": math.degrees(s.max_bias),
+        "turn_sign": s.turn_sign,
+    }  # fmt: skip
+
+
+def mission_document(
+    run: MissionRun, wall_time: float, vehicle_name: str, table: LegTable | None = None
+) -> dict[str, Any]:
+    """The ``summary.json`` document of a mission (interface contract, then extras)."""
+    table = table or leg_table(run)
+    final = run.result.final_state
+    return {
+        "schema": MISSION_SCHEMA,
+        "name": run.name,
+        "vehicle": vehicle_name,
+        "completed": table.completed,
+        "reached": table.completed,
+        "reason": run.reason,
+        "sim_time": run.result.final_time,
+        "wall_time": wall_time,
+        "legs": [asdict(leg) for leg in table.legs],
+        "average_efficiency": table.average_efficiency,
+        "average_accuracy": table.average_accuracy,
+        "final_accuracy": table.legs[-1].accuracy_after_coast if table.completed else None,
+        "distance_travelled": float(run.path_length[-1]),
+        "start": list(run.start),
+        "waypoints": [list(w) for w in run.waypoints],
+        "max_time": run.max_time,
+        "coast_time": run.coast_time,
+        "guidance": guidance_block(run),
+        "paper": paper_legs(run.start, run.waypoints),
+        "final_state": {name: float(final[i]) for i, name in enumerate(VEHICLE_STATE_NAMES)},
+        "actuator": run.actuator.as_dict(),
+        "tracking": run.tracking.as_dict(),
+        "fin_flow": run.fin_flow.as_dict(),
+        "units": MISSION_UNITS,
+    }
+
+
+def write_mission(out_dir: Path, run: MissionRun, document: dict[str, Any]) -> list[Path]:
+    """Write ``trajectory.csv`` and then ``summary.json`` (atomically each)."""
+    header, rows = mission_columns(run)
+    return write_series_and_summary(
+        out_dir / "trajectory.csv", header, rows, out_dir / "summary.json", document
+    )
+
+
+def _point(values: list[float]) -> str:
+    return "(" + ", ".join(f"{v:g}" for v in values) + ")"
+
+
+def _with_paper(value: float | None, paper: float | None, digits: int) -> str:
+    text = "–" if value is None else f"{value:.{digits}f}"
+    return text if paper is None else f"{text} ({paper:.{digits}f})"
+
+
+def leg_rich_table(document: dict[str, Any]) -> Table:
+    """The leg table shaped like Table 5, the paper's values in brackets for paper missions."""
+    paper = document.get("paper")
+    suffix = " (paper)" if paper else ""
+    status = "all waypoints reached" if document["completed"] else "NOT completed"
+    table = Table(
+        title=f"{document['name']}: {status} in {document['sim_time']:.1f} s "
+        f"(wall {document['wall_time']:.1f} s)"
+    )
+    for column in ("leg", "from → to [m]", f"I_D m{suffix}", f"R_D m{suffix}",
+                   f"E_rel %{suffix}", f"E_d m{suffix}", "arrival s"):  # fmt: skip
+        table.add_column(column, justify="left" if column.startswith("from") else "right",
+                         overflow="fold")  # fmt: skip
+    for i, leg in enumerate(document["legs"]):
+        row = paper[i] if paper else {}
+        table.add_row(
+            str(leg["index"]), f"{_point(leg['start'])} → {_point(leg['target'])}",
+            _with_paper(leg["ideal_distance"], row.get("ideal_distance"), 4),
+            _with_paper(leg["real_distance"], row.get("real_distance"), 4),
+            _with_paper(leg["efficiency"], row.get("efficiency"), 2),
+            _with_paper(leg["accuracy"], row.get("accuracy"), 4),
+            "–" if leg["arrival_time"] is None else f"{leg['arrival_time']:.1f}",
+        )  # fmt: skip
+    mean_paper = None
+    if paper:
+        mean_paper = float(np.mean([r["efficiency"] for r in paper]))
+    accuracy_paper = float(np.mean([r["accuracy"] for r in paper])) if paper else None
+    table.add_row(
+        "mean", "", "", "", _with_paper(document["average_efficiency"], mean_paper, 2),
+        _with_paper(document["average_accuracy"], accuracy_paper, 4), "", end_section=True,
+    )  # fmt: skip
+    return table
+
+
+def mission_notes(document: dict[str, Any]) -> list[str]:
+    """One-line notes under the leg table: the coast, the tracking error, the reason."""
+    notes = []
+    if document.get("final_accuracy") is not None:
+        notes.append(
+            f"E_d after the {document['coast_time']:g} s coast with the fin off: "
+            f"{document['final_accuracy']:.4f} m"
+        )
+    tracking = document.get("tracking", {})
+    if "beta_peak_deg" in tracking:
+        notes.append(
+            f"fin tracking error: peak {tracking['beta_peak_deg']:.2f}°, RMS "
+            f"{tracking['beta_rms_deg']:.2f}°"
+        )
+    if not document["completed"]:
+        notes.append(f"not completed: {document['reason']}")
+    return notes
