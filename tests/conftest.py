@@ -11,3 +11,15 @@ from bauv_cli.config import Vehicle, load_vehicle
 def vehicle() -> Vehicle:
     """The paper's vehicle (built-in)."""
     return load_vehicle()
+
+
+@pytest.fixture(scope="session")
+def lighthill_vehicle(vehicle) -> Vehicle:
+    """The paper's vehicle with a pure Lighthill fin from the pivot (F8 off, root 0).
+
+    The closed-form cycle means (F10) are those of LAEBT alone for a plate that starts at the
+    pivot; the shipped fin adds the plate's crossflow drag and starts at the hull's end, so the
+    closed-form checks run on this vehicle (docs/model.md, "Known limits").
+    """
+    fin = vehicle.fin.model_copy(update={"crossflow_drag_coefficient": 0.0, "root": 0.0})
+    return Vehicle.model_validate({**vehicle.model_dump(), "fin": fin.model_dump()})

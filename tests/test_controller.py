@@ -111,7 +111,9 @@ def test_lag_under_unknown_water_load_matches_linear_theory(vehicle):
     i_m = (mech.moving_inertia[1] + mech.moving_mass * mech.moving_com_distance**2
            + mech.limb_mass * np.sum(b_x**2))  # fmt: skip
     i_a, damping = 2.0 * i_m, 0.01
-    model = build_propulsion_model(vehicle, linear_fin_load(i_a, damping), controller=PD)
+    model = build_propulsion_model(
+        vehicle, linear_fin_load(i_a, damping), controller=PD, feedforward_fin_load=False
+    )
     amp, f = 2.0 * DEG, 2.0
     gen = FlappingGenerator.start(FlappingParameters(SIDEWAYS, amplitude=amp, frequency=f))
     t_eval = np.linspace(2.0, 3.0, 2001)  # two periods after the transient (tau ~ 0.03 s)
@@ -318,13 +320,14 @@ def test_tracking_report_by_hand():
 @pytest.mark.parametrize("mode", [SIDEWAYS, DORSOVENTRAL])
 @pytest.mark.parametrize(("case", "f"), [(1, 2.0), (2, 3.5), (3, 3.5)])
 @pytest.mark.parametrize("speed", [0.0, 0.55])
-def test_cycle_mean_wrench_with_the_real_fin_load(vehicle, mode, case, f, speed):
+def test_cycle_mean_wrench_with_the_real_fin_load(lighthill_vehicle, mode, case, f, speed):
     """Ideal flapping: the tail's inertial reaction averages out, so the cycle-mean wrench is
     the fin load's closed-form mean (fin_load.mean_towed_force) acting at the pivot."""
     import functools
 
     from bauv_cli.propulsion.fin_load import caudal_fin_load, fin_load_model, mean_towed_force
 
+    vehicle = lighthill_vehicle
     fin = fin_load_model(vehicle)
     model = build_propulsion_model(
         vehicle, functools.partial(caudal_fin_load, fin), controller=IDEAL

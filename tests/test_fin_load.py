@@ -82,16 +82,17 @@ def cycle_mean(fun, period: float, periods: int = 3, samples: int = 3000) -> np.
 
 
 def test_model_from_vehicle(vehicle):
-    fm = fin_load_model(vehicle_with(vehicle, fin={"beta_c": 1.0, "length": 0.16}))
+    plain = {"span": None, "root": 0.0, "crossflow_drag_coefficient": 0.0}
+    fm = fin_load_model(vehicle_with(vehicle, fin={**plain, "beta_c": 1.0, "length": 0.16}))
     # m_v = (pi/4) rho s^2 beta_c with s = 2 hf = 0.278 m, rho = 1030, beta_c = 1:
     # 0.785398 * 1030 * 0.077284 = 62.5197 kg/m
     assert fm.virtual_mass == pytest.approx(62.5197, rel=1e-5)
     assert fm.length == pytest.approx(0.160)
     assert fm.pivot == pytest.approx((-0.322, 0.0, 0.0))
     assert fm.root == 0.0 and fm.drag_per_length == 0.0
-    wide = fin_load_model(vehicle_with(vehicle, fin={"span": 0.2, "beta_c": 0.5}))
+    wide = fin_load_model(vehicle_with(vehicle, fin={**plain, "span": 0.2, "beta_c": 0.5}))
     assert wide.virtual_mass == pytest.approx(0.25 * math.pi * 1030 * 0.04 * 0.5)
-    drag = fin_load_model(vehicle, crossflow_drag_coefficient=1.2)
+    drag = fin_load_model(vehicle_with(vehicle, fin=plain), crossflow_drag_coefficient=1.2)
     assert drag.drag_per_length == pytest.approx(0.5 * 1030 * 1.2 * 0.278)
 
 
@@ -671,7 +672,7 @@ def test_affine_split_of_flapping_about_the_span(vehicle):
 
 
 def test_vehicle_file_sets_root_and_drag(vehicle):
-    v = vehicle_with(vehicle, fin={"root": 0.081, "crossflow_drag_coefficient": 1.2})
+    v = vehicle_with(vehicle, fin={"span": None, "root": 0.081, "crossflow_drag_coefficient": 1.2})
     fm = fin_load_model(v)
     assert fm.root == 0.081
     assert fm.drag_per_length == pytest.approx(0.5 * 1030 * 1.2 * 0.278)
@@ -679,12 +680,13 @@ def test_vehicle_file_sets_root_and_drag(vehicle):
 
 
 @pytest.mark.parametrize("mode", ["sideways", "dorsoventral"])
-def test_towed_fin_drags_beyond_its_thrust_reversal_speed(vehicle, mode):
+def test_towed_fin_drags_beyond_its_thrust_reversal_speed(lighthill_vehicle, mode):
     """Lighthill: towed fast enough, a flapping fin drags. For beta = A sin(omega t), b = 0,
     the towed mean thrust is (m_v L^2/2) A omega^2 J1(A) - (m_v U^2/8) (J0(A) - J0(3A)) (see
     test_towed_flapping_cycle_mean_matches_closed_form), zero at
     U* = L omega sqrt(4 A J1(A) / (J0(A) - J0(3A))), whatever m_v. The shipped fin (L = 0.14 m)
     at 2 Hz, +-30 deg: U* = 1.887 m/s."""
+    vehicle = lighthill_vehicle
     fm = fin_load_model(vehicle)
     length, amplitude, omega = vehicle.fin.length, math.radians(30.0), 4.0 * math.pi
     reversal = length * omega * math.sqrt(

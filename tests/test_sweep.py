@@ -35,8 +35,8 @@ def dorsoventral_pd(vehicle):
 
 
 @pytest.fixture(scope="module")
-def sideways_ideal(vehicle):
-    return run_sweep(vehicle, "sideways", 0.0, controller="ideal")
+def sideways_ideal(lighthill_vehicle):
+    return run_sweep(lighthill_vehicle, "sideways", 0.0, controller="ideal")
 
 
 def _means(result, case, name):
@@ -102,8 +102,8 @@ def test_dorsoventral_heave_force_follows_the_bias(dorsoventral_pd):
     assert all(abs(s.mean["N"]) < 0.01 * pitch for s in dorsoventral_pd.segments)
 
 
-def test_ideal_sweep_matches_the_closed_form_cycle_means(vehicle, sideways_ideal):
-    model = fin_load_model(vehicle)
+def test_ideal_sweep_matches_the_closed_form_cycle_means(lighthill_vehicle, sideways_ideal):
+    model = fin_load_model(lighthill_vehicle)
     amplitudes = {FULL: (30.0, 0.0), STARBOARD: (15.0, 15.0), PORT: (15.0, -15.0)}
     for seg in sideways_ideal.segments:
         a, b = (math.radians(v) for v in amplitudes[seg.case])
@@ -114,9 +114,9 @@ def test_ideal_sweep_matches_the_closed_form_cycle_means(vehicle, sideways_ideal
         assert seg.mean["N"] == pytest.approx(-0.322 * seg.mean["F_Y"], rel=1e-3, abs=1e-7)
 
 
-def test_towing_lowers_the_thrust_as_the_closed_form_says(vehicle):
-    towed = run_sweep(vehicle, "sideways", 0.55, controller="ideal")
-    model = fin_load_model(vehicle)
+def test_towing_lowers_the_thrust_as_the_closed_form_says(lighthill_vehicle):
+    towed = run_sweep(lighthill_vehicle, "sideways", 0.55, controller="ideal")
+    model = fin_load_model(lighthill_vehicle)
     seg = next(s for s in towed.segments if s.case == FULL and s.frequency == 2.0)
     thrust, _ = mean_towed_force(model, math.radians(30.0), 0.0, 2.0, speed=0.55)
     assert seg.mean["F_X"] == pytest.approx(thrust, rel=1e-3)

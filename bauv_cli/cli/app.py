@@ -30,10 +30,10 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from bauv_cli.config.errors import InputError, SimulationError
 from bauv_cli.config.loading import (
     builtin_vehicle_path,
+    load_mission,
     load_scenario,
     load_vehicle,
     missing_scenario_error,
-    load_mission,
     read_yaml_mapping,
     resolve_any_file,
     resolve_scenario_file,
@@ -47,10 +47,19 @@ from bauv_cli.io.sweep import sweep_document, sweep_table, write_sweep
 from bauv_cli.io.tables import actuator_table, coefficients_table, geometry_table
 from bauv_cli.io.trajectory import final_state_table, openloop_document, write_openloop
 from bauv_cli.propulsion.fin_load import FinFlowReport
-from bauv_cli.simulation.calibration import calibrate_fin
+from bauv_cli.simulation.calibration import (
+    TARGET_CRUISE_SPEED,
+    calibrate_span,
+    fin_landscape,
+    with_fin,
+)
 from bauv_cli.simulation.checks import check_runnable, vehicle_advisories
 from bauv_cli.simulation.openloop import run_open_loop
+from bauv_cli.simulation.stability import sway_yaw_stability
 from bauv_cli.simulation.sweep import run_sweep, sweep_plan
+
+#: Speeds at which ``bauv calibrate`` reports the sway-yaw stability criterion [m/s].
+STABILITY_SPEEDS = (0.3, 0.5, 0.75, 1.0)
 
 app = typer.Typer(
     name="bauv",
@@ -260,24 +269,22 @@ def calibrate(
     speed: Annotated[
         float,
         typer.Option(
-            "--speed", help="Cruise speed to calibrate for, in m/s (0.01 to 5).",
+            "--speed", help="Straight cruise to calibrate for, in m/s (0.01 to 5).",
             callback=_number_in(0.01, 5.0),
         ),
-    ] = 0.55,
-    controller: Annotated[
-        Controller,
-        typer.Option("--controller", help="Limb controller the runs use (pd refines by towing)."),
-    ] = Controller.pd,
+    ] = TARGET_CRUISE_SPEED,
     out: Annotated[
         Path, typer.Option("--out", help="Output directory.", file_okay=False)
     ] = Path("outputs/calibration"),
 ) -> None:
-    """Calibrate the caudal fin's virtual-mass coefficient beta_c against the cruise speed.
+    """Calibrate the caudal fin free-swimming: the landscape over span x length and the span.
 
-    Full-range flapping at 2 Hz must balance the hull drag at --speed (default 0.55 m/s, what
-    the paper's Table 4 implies). Writes calibration.json and calibration.md into --out;
-    docs/calibration.md is this report for the built-in vehicle. Copy fin.beta_c into your
-    vehicle file.
+    Maps what the free vehicle does (cruise speed, straight or circling, wobble, tracking
+    error, turning radius under biased flapping, limb demand) over fin spans and lengths, and
+    solves for the effective span whose straight cruise under full-range 2 Hz flapping is
+    --speed (default 0.75 m/s, docs/model.md "Calibration"). Writes calibration.json and
+    calibration.md into --out; docs/calibration.md is this report for the built-in vehicle.
+    Copy fin.span into your vehicle file. Takes a few minutes.
 
     Example: bauv calibrate --out docs
     """
@@ -286,21 +293,25 @@ def calibrate(
         check_output_dir(out)
         model = load_vehicle(vehicle)
         with _about(vehicle):
-            check_runnable(model, controller=controller.value)
-        with error_console.status("calibrating (towing the fin)..."), _about(vehicle):
-            result = calibrate_fin(model, target_speed=speed, controller=controller.value)
+            check_runnable(model)
+        with _progress(1.0, "landscape") as advance, _about(vehicle):
+            landscape = fin_landscape(model, progress=lambda k, n: advance(k / n))
+        with error_console.status("solving for the span..."), _about(vehicle):
+            result = calibrate_span(model, landscape, target_speed=speed)
+            calibrated = with_fin(model, span=result.span)
+            stability = [sway_yaw_stability(calibrated, u) for u in STABILITY_SPEEDS]
         command = "bauv calibrate" + (f" --vehicle {vehicle}" if vehicle else "")
-        command += f" --speed {speed:g}" if speed != 0.55 else ""
-        command += f" --controller {controller.value}" if controller != Controller.pd else ""
-        document = calibration_document(model.name, result)
-        paths = write_calibration(out, document, calibration_markdown(model.name, result, command))
+        command += f" --speed {speed:g}" if speed != TARGET_CRUISE_SPEED else ""
+        document = calibration_document(model.name, landscape, result, stability)
+        markdown = calibration_markdown(model.name, landscape, result, stability, command)
+        paths = write_calibration(out, document, markdown)
         console.print(
-            f"beta_c = {result.beta_c:.6f} (m_v = {result.virtual_mass:.5f} kg/m, "
-            f"{controller.value} limbs) balances {result.closed_form.drag_at_target:.4f} N of "
-            f"drag at {speed:g} m/s; the closed form (ideal limbs) gives "
-            f"{result.closed_form.beta_c:.6f}"
+            f"span = {result.span:.4f} m cruises at {result.metrics.cruise_speed:.4f} m/s "
+            f"({'straight' if result.metrics.straight else 'circling'}), turning radius "
+            f"{result.metrics.turn_radius:.2f} m under half-span 3.5 Hz flapping",
+            markup=False, highlight=False,
         )
-        console.print("wrote " + ", ".join(str(p) for p in paths))
+        console.print("wrote " + ", ".join(str(p) for p in paths), markup=False, highlight=False)
 
     _guarded(ctx, action)
 

@@ -80,7 +80,7 @@ def mission(
         ),
     ] = None,
 ) -> None:
-    """The paper's Set 3: fly a waypoint mission and print its leg table (Tables 4-5).
+    r"""The paper's Set 3: fly a waypoint mission and print its leg table (Tables 4-5).
 
     Writes summary.json (bauv.mission/1: per leg I_D, R_D, E_rel, E_d and arrival time, the
     means, limb demand and tracking error) and trajectory.csv (with waypoint, psi_d,
@@ -99,8 +99,9 @@ def mission(
         plan, model, vehicle_path = mission_and_vehicle(mission_file, vehicle)
         if law is not None:
             if law not in ("paper", "proportional"):
-                raise InputError(None, "--law", f"{law!r} is not a guidance law (paper, proportional)")
-            plan = plan.model_copy(update={"guidance": plan.guidance.model_copy(update={"law": law})})
+                raise InputError(None, "--law", f"{law!r} is not a guidance law: paper, proportional")
+            guidance = plan.guidance.model_copy(update={"law": law})
+            plan = plan.model_copy(update={"guidance": guidance})
         start = time.perf_counter()
         total = plan.simulation.max_time + plan.simulation.coast_time
         with _progress(total, plan.name) as advance, _about(vehicle_path):

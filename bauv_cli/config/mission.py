@@ -101,7 +101,8 @@ class MissionSimulation(FileModel):
         300.0, gt=0.0, le=1e5, description="Longest time to reach every waypoint [s]."
     )
     coast_time: Real = Field(
-        5.0, ge=0.0, le=1e4, description="Time the vehicle coasts with the fin off after the last waypoint [s]."
+        5.0, ge=0.0, le=1e4,
+        description="Time the vehicle coasts with the fin off after the last waypoint [s].",
     )  # fmt: skip
     dt: Real = Field(DEFAULT_DT, gt=0.0, le=0.1, description="Fixed RK4 step [s].")
     output_rate: Real = Field(

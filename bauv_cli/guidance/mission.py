@@ -243,13 +243,14 @@ class _Mission:
 
     def check(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
         x_d, y_d, _ = self.waypoints[state.leg].tolist()
+        next_check = t + self.settings.arrival_check_period
         if math.hypot(x_d - x[0], y_d - x[1]) <= self.settings.radius:
             outcome = self.arrive(t, x, state)
-            info = {**outcome.info, "sampled": True}
-            return replace(outcome, info=info)
-        return EventOutcome(
-            params=replace(state, next_check=t + self.settings.arrival_check_period)
-        )
+            params = outcome.params
+            if params.leg < self.n_waypoints:
+                params = replace(params, next_check=next_check)
+            return replace(outcome, params=params, info={**outcome.info, "sampled": True})
+        return EventOutcome(params=replace(state, next_check=next_check))
 
     def events(self) -> list[StateEvent]:
         n = self.n_waypoints

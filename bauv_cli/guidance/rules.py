@@ -136,7 +136,7 @@ def wrap_angle(angle: float) -> float:
 
 
 def heading_error(psi_d: float, psi: float) -> float:
-    """e = psi_d - psi (Eq. 52), wrapped to (-pi, pi] [rad] (psi itself is not wrapped)."""
+    """Heading error e = psi_d - psi (Eq. 52), wrapped to (-pi, pi] [rad] (psi itself is not wrapped)."""
     return wrap_angle(psi_d - psi)
 
 
@@ -146,11 +146,12 @@ def distance_to(x: float, y: float, x_d: float, y_d: float) -> float:
 
 
 def inside_turning_circle(distance: float, error: float, turn_radius: float) -> bool:
-    """Whether a target at ``distance`` [m] and bearing ``error`` [rad] lies inside the circle
-    of radius ``turn_radius`` [m] that a turn toward it would fly (d < 2 R sin|e|).
+    """Whether a target lies inside the circle that a turn toward it would fly.
 
-    The circle's centre lies R abeam on the turning side; the target is at distance
-    sqrt(d^2 + R^2 - 2 d R sin|e|) from it, which is below R exactly when d < 2 R sin|e|.
+    A target at ``distance`` d [m] and bearing ``error`` e [rad] is inside the turning circle of
+    radius ``turn_radius`` R [m] when d < 2 R sin|e|: the circle's centre lies R abeam on the
+    turning side, and the target is sqrt(d^2 + R^2 - 2 d R sin|e|) from it. Beyond |e| = 90 deg
+    (a target behind) sin|e| is taken as 1: such a target closer than 2 R is first opened too.
     """
     return distance < 2.0 * turn_radius * math.sin(min(abs(error), 0.5 * math.pi))
 

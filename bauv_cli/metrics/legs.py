@@ -17,6 +17,7 @@ Per leg i (from the departure point to waypoint i):
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -128,7 +129,7 @@ def paper_legs(
         return None
     points = [tuple(start), *(tuple(w) for w in waypoints)]
     rows = []
-    for (a, b), row in zip(zip(points, points[1:], strict=False), PAPER_TABLE5, strict=False):
+    for (a, b), row in zip(itertools.pairwise(points), PAPER_TABLE5, strict=False):
         if not (np.allclose(a, row[0]) and np.allclose(b, row[1])):
             return None
         rows.append(

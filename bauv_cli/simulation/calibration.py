@@ -1,18 +1,30 @@
-"""Calibration of the fin's virtual mass with the limb controller in the loop (issue 4, item 7).
+"""Free-swimming calibration of the caudal fin (issue 7): the landscape and the shipped point.
 
-:func:`bauv_cli.propulsion.calibration.calibrate_fin_virtual_mass` balances the hull drag at the
-cruise speed with the closed-form thrust of an exactly sinusoidal fin (the ``ideal`` limb
-controller). Runs use the ``pd`` limb controller by default, whose fin overshoots the
-reference by a few degrees under the water load it does not model and so pushes harder (about
-16 % more mean thrust than an exact sinusoid, captive at 2 Hz). :func:`calibrate_fin` therefore
-refines the closed-form value for the controller the runs use: it tows the captive fin at U*
-with that controller and solves <F_X>(beta_c) = -X_u|u| U*^2 for beta_c by Brent's method, the
-mean taken over whole flapping periods after the start-up transient.
+The paper gives no fin load, only its outcome: Table 4's 19.24 m in about 36 s. A fin
+calibrated towed, without recoil, passes every closed form and yet leaves the free vehicle
+spinning: the fin's lateral reaction, which scales with its virtual mass m_v and the speed, is
+what keeps a hull with a destabilising Munk moment on course. So the fin is calibrated here the
+way the vehicle is used: free, sideways, with recoil, with the default limb controller (whose
+feedforward carries the fin's load, so the fin follows its command).
+
+* :func:`free_swim_metrics` measures one fin: full-range 2 Hz sideways flapping from rest for
+  :data:`STRAIGHT_TIME` (cruise speed over the last half, whether it swims straight or circles
+  and the circle's radius, heading wobble per stroke, tracking error, limb demand), then from
+  that state half-span starboard flapping at 3.5 Hz for :data:`TURN_TIME` (steady yaw rate,
+  turning radius and speed over the last half).
+* :func:`fin_landscape` maps it over spans x fin lengths (the table of docs/calibration.md).
+* :func:`calibrate_span` solves, at the vehicle's fin length, for the effective span s with
+  beta_c = 1 (the slender-body value: the plate's virtual mass is (pi/4) rho s^2 per length)
+  whose straight cruise is the target speed (Brent's method between two straight-swimming
+  spans of the landscape).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import itertools
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
 
 import numpy as np
 from scipy.optimize import brentq
@@ -20,104 +32,198 @@ from scipy.optimize import brentq
 from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.schema import CaudalFin, Vehicle
 from bauv_cli.config.settings import DEFAULT_DT, SimulationSettings
-from bauv_cli.propulsion.calibration import (
-    PAPER_CRUISE_SPEED,
-    FinCalibration,
-    calibrate_fin_virtual_mass,
-)
-from bauv_cli.propulsion.controller import IDEAL, PD, build_propulsion_model
-from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
-from bauv_cli.propulsion.flapping import FlappingGenerator, flapping_case
-from bauv_cli.simulation.swim import SWIM_OUTPUT_NAMES, captive_time_series
+from bauv_cli.propulsion.flapping import flapping_case
+from bauv_cli.simulation.swim import build_swim_model, run_swim
 
-#: Towed run of the calibration: start-up transient, then the averaging window [s].
-SETTLE_TIME = 1.0
-AVERAGE_TIME = 2.0
-#: Relative tolerance of the solved beta_c.
-BETA_C_RTOL = 1e-6
+#: Straight swim from rest, and the biased turn after it [s]; metrics over the last half.
+STRAIGHT_TIME = 30.0
+TURN_TIME = 20.0
+#: Mean yaw rate below which a swim counts as straight [rad/s] (a circle of > 100 m at 1 m/s).
+STRAIGHT_YAW_RATE = 0.01
+#: Default cruise target of the calibration [m/s] (docs/calibration.md, "Target").
+TARGET_CRUISE_SPEED = 0.75
+#: Spans and fin lengths of the default landscape [m].
+LANDSCAPE_SPANS = (0.04, 0.05, 0.06, 0.07, 0.08, 0.10, 0.14)
+LANDSCAPE_LENGTHS = (0.12, 0.14, 0.16)
+#: Relative tolerance of the solved span.
+SPAN_RTOL = 1e-4
 
 
 @dataclass(frozen=True)
-class ControllerCalibration:
-    """Closed-form (ideal) calibration and its refinement for a limb controller."""
+class SwimMetrics:
+    """What one fin does on the free vehicle (SI; angles in degrees where named ``_deg``).
 
-    controller: str
-    closed_form: FinCalibration
-    beta_c: float
-    virtual_mass: float
-    towed_thrust: float
+    Attributes
+    ----------
+    span, length
+        The fin's effective span s and length L_f [m].
+    cruise_speed
+        Mean horizontal speed over the last half of the straight swim [m/s].
+    straight
+        Whether the mean yaw rate stayed below :data:`STRAIGHT_YAW_RATE`.
+    circle_radius
+        cruise_speed / |mean yaw rate| [m] (inf when the yaw rate is zero).
+    sideslip_deg
+        Mean sideslip angle atan2(v, u) over the same window [deg] (crabbing).
+    wobble_deg
+        Heading swing within a stroke (peak to peak after removing the trend, mean) [deg].
+    tracking_error_deg
+        Peak |beta - beta_desired| over both phases [deg].
+    turn_yaw_rate, turn_radius, turn_speed
+        Steady yaw rate [rad/s], radius [m] and speed [m/s] under half-span 3.5 Hz flapping.
+    peak_limb_force, peak_limb_speed
+        Over both phases [N, m/s].
+    """
 
-    def as_dict(self) -> dict[str, object]:
-        """Plain mapping for result files."""
+    span: float
+    length: float
+    cruise_speed: float
+    straight: bool
+    circle_radius: float
+    sideslip_deg: float
+    wobble_deg: float
+    tracking_error_deg: float
+    turn_yaw_rate: float
+    turn_radius: float
+    turn_speed: float
+    peak_limb_force: float
+    peak_limb_speed: float
+
+    def as_dict(self) -> dict[str, float | bool]:
+        """Plain mapping (inf radii as None) for result files."""
         return {
-            "controller": self.controller,
-            "beta_c": self.beta_c,
-            "virtual_mass": self.virtual_mass,
-            "towed_thrust": self.towed_thrust,
-            "closed_form": self.closed_form.as_dict(),
+            k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+            for k, v in asdict(self).items()
         }
 
 
-def towed_mean_thrust(
-    vehicle: Vehicle, speed: float, frequency: float = 2.0, controller: str = PD, dt: float = DEFAULT_DT
-) -> float:
-    """Mean F_X [N] of full-range flapping towed straight at ``speed``, over whole periods."""
-    propulsion = build_propulsion_model(
-        vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=controller
+def with_fin(vehicle: Vehicle, **fields: float) -> Vehicle:
+    """The vehicle with some fin fields replaced (validated)."""
+    fin = CaudalFin.model_validate({**vehicle.fin.model_dump(), **fields})
+    return vehicle.model_copy(update={"fin": fin})
+
+
+def _window_stats(time: np.ndarray, states: np.ndarray, t_from: float) -> tuple[float, float, float]:
+    keep = time >= t_from
+    t, x, y = time[keep], states[keep, 0], states[keep, 1]
+    speed = float(np.mean(np.hypot(np.gradient(x, t), np.gradient(y, t))))
+    psi = np.unwrap(states[keep, 5])
+    yaw_rate = float((psi[-1] - psi[0]) / (t[-1] - t[0]))
+    sideslip = float(np.degrees(np.mean(np.arctan2(states[keep, 7], states[keep, 6]))))
+    return speed, yaw_rate, sideslip
+
+
+def stroke_wobble(time: np.ndarray, psi: np.ndarray, t_from: float, frequency: float) -> float:
+    """Mean peak-to-peak heading swing within a stroke after removing the trend [deg]."""
+    keep = time >= t_from
+    t, heading = time[keep], np.unwrap(psi[keep])
+    period, swings = 1.0 / frequency, []
+    for k in range(int((t[-1] - t[0]) / period)):
+        inside = (t >= t[0] + k * period) & (t < t[0] + (k + 1) * period)
+        if np.count_nonzero(inside) < 3:
+            continue
+        trend = np.polyval(np.polyfit(t[inside], heading[inside], 1), t[inside])
+        swings.append(float(np.ptp(heading[inside] - trend)))
+    return math.degrees(float(np.mean(swings))) if swings else 0.0
+
+
+def free_swim_metrics(vehicle: Vehicle, dt: float = DEFAULT_DT) -> SwimMetrics:
+    """Straight swim from rest, then a biased turn, of the vehicle's fin (see module doc)."""
+    model = build_swim_model(vehicle)
+    rate = 50.0
+    straight = run_swim(
+        model, (0.0,) * 6, (0.0,) * 6, [(0.0, flapping_case("sideways", "full", 2.0))],
+        SimulationSettings(dt=dt, output_rate=rate, duration=STRAIGHT_TIME),
+    )  # fmt: skip
+    end = straight.final_state
+    turn = run_swim(
+        model, end[:6], end[6:12], [(0.0, flapping_case("sideways", "starboard", 3.5))],
+        SimulationSettings(dt=dt, output_rate=rate, duration=TURN_TIME),
+    )  # fmt: skip
+    speed, yaw_rate, sideslip = _window_stats(straight.time, straight.states, STRAIGHT_TIME / 2)
+    turn_speed, turn_rate, _ = _window_stats(turn.time, turn.states, TURN_TIME / 2)
+
+    def peak(name: str) -> float:
+        columns = [f"{name}{i}" for i in (1, 2, 3)]
+        return max(float(np.max(np.abs(r.output(c)))) for r in (straight, turn) for c in columns)
+
+    error = max(
+        float(np.max(np.abs(r.output("beta") - r.output("beta_desired")))) for r in (straight, turn)
     )
-    generator = FlappingGenerator.start(flapping_case("sideways", "full", frequency))
-    settings = SimulationSettings(dt=dt, output_rate=1.0 / dt, duration=SETTLE_TIME + AVERAGE_TIME)
-    rows = captive_time_series(propulsion, generator, (speed, 0.0, 0.0, 0.0, 0.0, 0.0), settings)
-    window = rows[:, 0] >= SETTLE_TIME - 1e-9
-    return float(np.mean(rows[window, 1 + SWIM_OUTPUT_NAMES.index("F_X")]))
+    return SwimMetrics(
+        span=vehicle.fin_span, length=vehicle.fin.length, cruise_speed=speed,
+        straight=abs(yaw_rate) < STRAIGHT_YAW_RATE,
+        circle_radius=speed / abs(yaw_rate) if yaw_rate else math.inf, sideslip_deg=sideslip,
+        wobble_deg=stroke_wobble(straight.time, straight.state("psi"), STRAIGHT_TIME / 2, 2.0),
+        tracking_error_deg=math.degrees(error), turn_yaw_rate=turn_rate,
+        turn_radius=turn_speed / abs(turn_rate) if turn_rate else math.inf,
+        turn_speed=turn_speed, peak_limb_force=peak("F_"), peak_limb_speed=peak("d_dot_"),
+    )  # fmt: skip
 
 
-def calibrate_fin(
-    vehicle: Vehicle, target_speed: float = PAPER_CRUISE_SPEED, controller: str = PD
-) -> ControllerCalibration:
-    """beta_c such that full-range 2 Hz flapping balances the drag at ``target_speed``.
+def fin_landscape(
+    vehicle: Vehicle,
+    spans: Sequence[float] = LANDSCAPE_SPANS,
+    lengths: Sequence[float] = LANDSCAPE_LENGTHS,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[SwimMetrics, ...]:
+    """:func:`free_swim_metrics` over spans x fin lengths (beta_c and the rest of the fin kept)."""
+    rows, total = [], len(spans) * len(lengths)
+    for length in lengths:
+        for span in spans:
+            try:
+                rows.append(free_swim_metrics(with_fin(vehicle, span=span, length=length)))
+            except SimulationError:
+                rows.append(_failed(span, length))
+            if progress is not None:
+                progress(len(rows), total)
+    return tuple(rows)
 
-    Parameters
-    ----------
-    vehicle
-        The vehicle (its current beta_c is not used).
-    target_speed
-        Cruise speed U* [m/s].
-    controller
-        ``"pd"`` (refined by towed simulation) or ``"ideal"`` (the closed form).
+
+def _failed(span: float, length: float) -> SwimMetrics:
+    nan = math.nan
+    return SwimMetrics(span, length, nan, False, nan, nan, nan, nan, nan, nan, nan, nan, nan)
+
+
+@dataclass(frozen=True)
+class SpanCalibration:
+    """The calibrated span and the fin it gives."""
+
+    target_speed: float
+    span: float
+    metrics: SwimMetrics
+
+
+def calibrate_span(
+    vehicle: Vehicle, landscape: Sequence[SwimMetrics], target_speed: float = TARGET_CRUISE_SPEED
+) -> SpanCalibration:
+    """The span at the vehicle's fin length whose straight cruise is ``target_speed``.
+
+    The bracket is two neighbouring spans of the landscape at that length, both swimming
+    straight, whose cruise speeds enclose the target.
+
+    Raises
+    ------
+    SimulationError
+        When no such pair exists (the target lies outside the straight-swimming range).
     """
-    try:
-        closed = calibrate_fin_virtual_mass(vehicle, target_speed=target_speed)
-    except ValueError as exc:
-        raise SimulationError(f"calibration impossible: {exc}") from None
-    if controller == IDEAL:
-        return ControllerCalibration(
-            IDEAL, closed, closed.beta_c, closed.virtual_mass, closed.drag_at_target
+    length = vehicle.fin.length
+    row = sorted(
+        (m for m in landscape if math.isclose(m.length, length) and m.straight),
+        key=lambda m: m.span,
+    )
+    for low, high in itertools.pairwise(row):
+        if (low.cruise_speed - target_speed) * (high.cruise_speed - target_speed) <= 0.0:
+            break
+    else:
+        speeds = ", ".join(f"s = {m.span:g} m: {m.cruise_speed:.3f} m/s" for m in row)
+        raise SimulationError(
+            f"calibration: no two straight-swimming spans at L_f = {length:g} m enclose the "
+            f"cruise {target_speed:g} m/s ({speeds or 'none swims straight'})"
         )
 
-    def with_beta_c(beta_c: float) -> Vehicle:
-        return vehicle.model_copy(update={"fin": replace_fin(vehicle, beta_c)})
+    def residual(span: float) -> float:
+        return free_swim_metrics(with_fin(vehicle, span=span)).cruise_speed - target_speed
 
-    def residual(beta_c: float) -> float:
-        thrust = towed_mean_thrust(with_beta_c(beta_c), target_speed, controller=controller)
-        return thrust - closed.drag_at_target
-
-    low, high = 0.5 * closed.beta_c, 1.5 * closed.beta_c
-    try:
-        beta_c = float(brentq(residual, low, high, rtol=BETA_C_RTOL))
-    except ValueError:
-        raise SimulationError(
-            f"calibration: with the {controller} limb controller no beta_c within a factor 1.5 of "
-            f"the closed form {closed.beta_c:.6g} balances the drag at {target_speed} m/s; "
-            "calibrate with --controller ideal"
-        ) from None
-    virtual_mass = closed.virtual_mass * beta_c / closed.beta_c
-    thrust = closed.drag_at_target + residual(beta_c)
-    return ControllerCalibration(controller, closed, beta_c, virtual_mass, thrust)
-
-
-def replace_fin(vehicle: Vehicle, beta_c: float) -> CaudalFin:
-    """The vehicle's fin section with another beta_c (validated)."""
-    return CaudalFin.model_validate({**vehicle.fin.model_dump(), "beta_c": beta_c})
-
-
+    span = float(brentq(residual, low.span, high.span, rtol=SPAN_RTOL))
+    return SpanCalibration(target_speed, span, free_swim_metrics(with_fin(vehicle, span=span)))

@@ -1,0 +1,101 @@
+"""Bad mission files: exit 2, one line naming the file, the field and the problem, no files."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from bauv_cli.config.loading import builtin_missions
+
+TABLE5 = yaml.safe_load(builtin_missions()["paper-table5"].read_text())
+
+
+def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
+    env = {**os.environ, "COLUMNS": "200"}
+    return subprocess.run(
+        [sys.executable, "-m", "bauv_cli", *args],
+        cwd=cwd, capture_output=True, text=True, env=env, timeout=300,
+    )  # fmt: skip
+
+
+def _mission(**changes) -> dict:
+    data = yaml.safe_load(builtin_missions()["paper-table5"].read_text())
+    for key, value in changes.items():
+        section, _, field = key.partition("__")
+        if field:
+            data.setdefault(section, {})[field] = value
+        else:
+            data[section] = value
+    return data
+
+
+NAN = float("nan")
+CASES = {
+    "repeated_waypoint": (_mission(waypoints=[[-5, 15, 0], [-5, 15, 0]]), "", "repeated"),
+    "waypoint_inside_start_radius": (_mission(waypoints=[[1.1, 0.0, 0.0]]), "", "waypoints.0"),
+    "empty_waypoints": (_mission(waypoints=[]), "waypoints", "at least 1"),
+    "non_numeric_waypoint": (_mission(waypoints=[["a", 1, 0]]), "waypoints.0.0", "number"),
+    "short_waypoint": (_mission(waypoints=[[1, 2]]), "waypoints.0.2", "missing"),
+    "nan_waypoint": (_mission(waypoints=[[NAN, 1, 0]]), "waypoints.0.0", "finite"),
+    "inf_waypoint": (_mission(waypoints=[[float("inf"), 1, 0]]), "waypoints.0.0", "finite"),
+    "nan_radius": (_mission(guidance__radius=NAN), "guidance.radius", "finite"),
+    "zero_radius": (_mission(guidance__radius=0.0), "guidance.radius", "greater than 0"),
+    "negative_radius": (_mission(guidance__radius=-0.2), "guidance.radius", "greater than 0"),
+    "zero_update_period": (
+        _mission(guidance__update_period=0.0), "guidance.update_period", "greater than 0"
+    ),
+    "negative_update_period": (
+        _mission(guidance__update_period=-2.0), "guidance.update_period", "greater than 0"
+    ),
+    "waypoint_above_surface": (_mission(waypoints=[[-5, 15, -1.0]]), "", "above the surface"),
+    "unknown_key": (_mission(guidance__dead_band=5), "guidance.dead_band", "unknown"),
+    "unknown_top_key": (_mission(speed=1.0), "speed", "unknown"),
+    "unknown_law": (_mission(guidance__law="pid"), "guidance.law", ""),
+    "nan_max_time": (_mission(simulation__max_time=NAN), "simulation.max_time", "finite"),
+    "string_number": (_mission(guidance__deadband_deg="10"), "guidance.deadband_deg", "number"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_bad_mission_file_is_refused(tmp_path, case):
+    data, field, words = CASES[case]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    out = tmp_path / "out"
+    for args in (["mission", str(bad), "--out", str(out)], ["validate", str(bad)]):
+        result = _run(args, tmp_path)
+        assert result.returncode == 2, (args, result.stdout, result.stderr)
+        assert result.stderr.count("\n") == 1 and result.stderr.endswith("\n"), result.stderr
+        line = result.stderr.rstrip("\n")
+        assert line.startswith(f"{bad}: "), line
+        if field:
+            assert f": {field}: " in line, line
+        assert words in line, line
+        assert "Traceback" not in result.stderr
+        assert not out.exists()
+        assert not (tmp_path / "outputs").exists()
+
+
+def test_missing_mission_names_the_built_in_ones(tmp_path):
+    result = _run(["mission", "nowhere"], tmp_path)
+    assert result.returncode == 2
+    assert "built-in missions: paper-table4, paper-table5, square" in result.stderr
+
+
+def test_shipped_missions_validate(tmp_path):
+    for name in ("paper-table4", "paper-table5", "square"):
+        result = _run(["validate", name], tmp_path)
+        assert result.returncode == 0, result.stderr
+        assert "valid mission file" in result.stdout
+
+
+def test_an_unknown_law_on_the_command_line_is_refused(tmp_path):
+    result = _run(["mission", "paper-table4", "--law", "pid", "--out", "o"], tmp_path)
+    assert result.returncode == 2
+    assert "--law" in result.stderr and "Traceback" not in result.stderr
+    assert not (tmp_path / "o").exists()
