@@ -95,7 +95,7 @@ def main() -> None:
     results = {(name, law): fly(vehicle, name, law=law) for name in MISSIONS for law in LAWS}
     t4_run, t4 = results[("paper-table4", "paper")]
     t5_run, t5 = results[("paper-table5", "paper")]
-    sampled_run, sampled = fly(vehicle, "paper-table5", arrival_check_period=0.25)
+    _, sampled = fly(vehicle, "paper-table5", arrival_check_period=0.25)
     (leg4,) = t4.legs
     text = f"""# Results: the paper's Set 2 and Set 3 beside bauv's
 

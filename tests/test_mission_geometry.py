@@ -92,7 +92,7 @@ def test_moved_missions_fly_the_same_legs(vehicle, table5_legs, transform):
 
 #: The shipped guidance's thresholds (config/mission.py); each is moved by -50 % and +50 %.
 DEFAULTS = {"deadband_deg": 10.0, "update_period": 0.5, "lead_time": 1.0, "turn_radius": 1.0,
-            "radius": 0.2}  # fmt: skip
+            "radius": 0.2, "sharp_turn_deg": 30.0, "approach_distance": 3.0}  # fmt: skip
 NEIGHBOURS = [(name, factor * value) for name, value in DEFAULTS.items() for factor in (0.5, 1.5)]
 
 

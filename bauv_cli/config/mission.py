@@ -67,6 +67,16 @@ class Guidance(FileModel):
         description="paper law: the rules act on the heading error predicted this far ahead "
         "from the yaw rate averaged over the last period [s] (0: the error alone).",
     )
+    sharp_turn_deg: Real = Field(
+        30.0, ge=0.0, le=180.0,
+        description="paper law: a predicted error beyond it turns at turn_frequency; between "
+        "the dead-band and it, half span at cruise_frequency, a gentler turn [deg].",
+    )
+    approach_distance: Real = Field(
+        3.0, ge=0.0, le=1000.0,
+        description="paper law: within this distance of the waypoint the dead-band shrinks to "
+        "the angle that keeps the predicted miss within half the radius [m] (0: never).",
+    )
     cruise_frequency: Real = Field(
         2.0, ge=MIN_FREQUENCY, le=MAX_FREQUENCY,
         description="Full-range flapping frequency on course [Hz] (the paper: 2 Hz).",

@@ -52,7 +52,7 @@ hydrodynamics:       # Section 2.5, Eqs. 35-48
 
 fin:                 # caudal fin: not given by the paper; calibrated free-swimming (docs/calibration.md)
   length: 0.140      # m, pivot {O_M} to trailing edge: 0.081 m to the hull end + 0.059 m chord (estimate)
-  span: 0.060        # m, effective span of the fin's virtual mass: `bauv calibrate`
+  span: 0.0593       # m, effective span of the fin's virtual mass: `bauv calibrate` (docs/calibration.md)
   beta_c: 1.0        # virtual-mass coefficient of m_v = (pi/4) rho s^2 beta_c: slender-body value
   root: 0.081        # m, the plate (and its virtual mass) starts at the hull's aft end
   crossflow_drag_coefficient: 2.0   # resistive drag of the plate moving normal to itself (Hoerner)

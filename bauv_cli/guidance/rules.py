@@ -62,6 +62,11 @@ class GuidanceSettings:
         Turning radius the paper law assumes for its open-the-distance rule [m] (0: off).
     lead_time
         Paper law: horizon of the predicted heading error e - r_mean T_lead [s].
+    sharp_turn
+        Paper law: predicted error beyond which the half span runs at the turn frequency
+        (below it, at the cruise frequency) [rad].
+    approach_distance
+        Paper law: distance within which the dead-band shrinks (:func:`approach_deadband`) [m].
     gain
         Proportional law: bias per heading error [-].
     yaw_rate_gain
@@ -82,6 +87,8 @@ class GuidanceSettings:
     turn_frequency: float
     turn_radius: float
     lead_time: float
+    sharp_turn: float
+    approach_distance: float
     gain: float
     yaw_rate_gain: float
     max_bias: float
@@ -100,6 +107,8 @@ class GuidanceSettings:
             turn_frequency=guidance.turn_frequency,
             turn_radius=guidance.turn_radius,
             lead_time=guidance.lead_time,
+            sharp_turn=math.radians(guidance.sharp_turn_deg),
+            approach_distance=guidance.approach_distance,
             gain=guidance.gain,
             yaw_rate_gain=guidance.yaw_rate_gain,
             max_bias=math.radians(guidance.max_bias_deg),
@@ -161,6 +170,20 @@ def full_range(settings: GuidanceSettings) -> FlappingParameters:
     return flapping_case(SIDEWAYS, 1, settings.cruise_frequency)
 
 
+def approach_deadband(settings: GuidanceSettings, distance: float) -> float:
+    """The dead-band of the paper law at ``distance`` [m] from the waypoint [rad].
+
+    Far from the waypoint it is ``deadband``. Within ``approach_distance`` it is the angle at
+    which flying straight would miss the waypoint by half its radius, asin(r / (2 d)), when
+    that is smaller: a 10 deg error 2 m out misses by 0.35 m, more than the 0.2 m radius,
+    and there is no later update left to correct it before the vehicle passes and has to turn
+    round.
+    """
+    if distance >= settings.approach_distance or distance <= 0.0:
+        return settings.deadband
+    return min(settings.deadband, math.asin(min(1.0, 0.5 * settings.radius / distance)))
+
+
 def paper_rule(
     settings: GuidanceSettings, error: float, distance: float, mean_yaw_rate: float = 0.0
 ) -> FlappingParameters:
@@ -183,12 +206,15 @@ def paper_rule(
         d psi / dt averaged over the last update period [rad/s].
     """
     predicted = wrap_angle(error - settings.lead_time * mean_yaw_rate)
-    if abs(predicted) <= settings.deadband:
+    if abs(predicted) <= approach_deadband(settings, distance):
         return full_range(settings)
     if settings.turn_radius > 0.0 and inside_turning_circle(distance, error, settings.turn_radius):
         return full_range(settings)
     case = POSITIVE_BIAS_CASE if predicted * settings.turn_sign > 0.0 else NEGATIVE_BIAS_CASE
-    return flapping_case(SIDEWAYS, case, settings.turn_frequency)
+    sharp = abs(predicted) > settings.sharp_turn
+    return flapping_case(
+        SIDEWAYS, case, settings.turn_frequency if sharp else settings.cruise_frequency
+    )
 
 
 def biased_flapping(bias: float, frequency: float) -> FlappingParameters:

@@ -41,7 +41,9 @@ def guidance_block(run: MissionRun) -> dict[str, Any]:
     return {
         "law": s.law, "radius": s.radius, "update_period": s.update_period,
         "arrival_check_period": s.arrival_check_period, "deadband_deg": math.degrees(s.deadband),
-        "lead_time": s.lead_time, "cruise_frequency": s.cruise_frequency,
+        "lead_time": s.lead_time, "approach_distance": s.approach_distance,
+        "sharp_turn_deg": math.degrees(s.sharp_turn),
+        "cruise_frequency": s.cruise_frequency,
         "turn_frequency": s.turn_frequency, "turn_radius": s.turn_radius, "gain": s.gain,
         "yaw_rate_gain": s.yaw_rate_gain, "max_bias_deg": math.degrees(s.max_bias),
         "turn_sign": s.turn_sign,
