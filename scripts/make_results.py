@@ -71,6 +71,27 @@ def laws_table(results) -> str:
     return "\n".join(lines)
 
 
+def period_table(vehicle) -> str:
+    """The paper law at longer update periods, and with the paper's literal rules (e alone)."""
+    variants = (
+        ("0.5 s (shipped)", {}), ("1 s", {"update_period": 1.0}), ("2 s", {"update_period": 2.0}),
+        ("2 s, e alone, no approach rule", {"update_period": 2.0, "lead_time": 0.0,
+                                             "approach_distance": 0.0, "sharp_turn_deg": 0.0}),
+    )  # fmt: skip
+    lines = [
+        "| update period | mission | reached | E_rel per leg % | arrivals s |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for label, changes in variants:
+        for name in MISSIONS:
+            run, table = fly(vehicle, name, **changes)
+            per_leg = ", ".join(fmt(leg.efficiency, 1) for leg in table.legs)
+            arrivals = ", ".join(fmt(leg.arrival_time, 1) for leg in table.legs)
+            status = "yes" if run.reached else f"no ({len(run.arrivals)} of {len(run.waypoints)})"
+            lines.append(f"| {label} | {name} | {status} | {per_leg} | {arrivals} |")
+    return "\n".join(lines)
+
+
 def open_loop_rows(vehicle) -> str:
     lines = [
         "| scenario | final x, y m | final ψ ° | distance m | mean speed m/s | ψ drift ° |",
@@ -140,6 +161,14 @@ for a turning radius of about a metre. R_D differs by
 `paper` is the if-then rule set of Figure 10 (dead-band, half-span bias at 3.5 Hz, open the
 distance to a target inside the turning circle); `proportional` biases the fin in proportion
 to the heading error with yaw-rate damping, at the cruise frequency (model.md, "Guidance").
+
+## Why the update period is 0.5 s
+
+{period_table(vehicle)}
+
+The paper updates every 2 s. The rules act on the heading error predicted one lead time ahead,
+tighten the dead-band on the approach and turn gently for small errors (model.md,
+"Guidance"); the last rows switch all three off (the paper's literal rules at 2 s).
 
 ## Set 2 (Figures 14 and 16), open loop
 

@@ -25,25 +25,23 @@ def pd_model(vehicle):
     return build_swim_model(vehicle, controller="pd")
 
 
-def test_calibrated_vehicle_cruises_near_the_papers_speed(vehicle):
-    """Calibration check, not a validation: dorsoventral full range at 2 Hz from rest, 30 s.
+def test_sideways_free_swim_is_straight_at_a_paper_like_cruise(pd_model):
+    """The missions issue's acceptance: full range 2 Hz sideways, free, 0.53-1.0 m/s, no circle.
 
-    beta_c was fitted (bauv calibrate) so that this flapping balances the hull drag at
-    0.55 m/s with the fin towed captive; this free swim checks that the fitted value carries
-    over to the coupled vehicle (recoil, free surface, start from rest, ideal limbs) and that
-    the straight swim stays straight. It cannot show the model right: the band is the target.
+    From the paper's start (1, 0, 0), psi = -90 deg, 60 s with the default pd limbs. The span
+    was calibrated on a 30 s swim from psi = 0 (docs/calibration.md); this is another start and
+    twice the time, and the band is the issue's, not the calibration target.
     """
-    model = build_swim_model(vehicle, controller="ideal")
     result = run_swim(
-        model, [1.0, 0.0, 0.0, 0.0, 0.0, -math.pi / 2], [0.0] * 6,
-        [(0.0, flapping_case("dorsoventral", "full", 2.0))], SimulationSettings(duration=30.0),
+        pd_model, [1.0, 0.0, 0.0, 0.0, 0.0, -math.pi / 2], [0.0] * 6,
+        [(0.0, flapping_case("sideways", "full", 2.0))], SimulationSettings(duration=60.0),
     )  # fmt: skip
-    u = result.state("u")
-    late = result.time > 25.0
-    # the paper's 19.24 m in ~36 s implies a cruise of 0.5-0.6 m/s (docs/calibration.md)
-    assert 0.5 < float(np.mean(u[late])) < 0.6
-    assert float(np.max(np.abs(result.state("psi") + math.pi / 2))) < 1e-3  # straight
-    assert float(np.max(np.abs(result.state("x") - 1.0))) < 1e-3
+    late = result.time > 30.0
+    speed = np.hypot(np.gradient(result.state("x"), result.time), np.gradient(result.state("y"), result.time))
+    assert 0.53 <= float(np.mean(speed[late])) <= 1.0
+    psi = result.state("psi")
+    assert float(np.max(np.abs(psi[late] + math.pi / 2))) < math.radians(5.0)  # straight on
+    assert float(np.max(np.abs(result.state("x") - 1.0))) < 0.5  # along -y, as started
 
 
 def test_port_and_starboard_bias_mirror_the_trajectory(pd_model):
