@@ -34,6 +34,7 @@ from bauv_cli.guidance.rules import (
     desired_heading,
     distance_to,
     heading_error,
+    mirror_consistent,
     turn_sign,
     wrap_angle,
 )
@@ -198,7 +199,7 @@ class _Mission:
 
     def apply(self, t: float, x: np.ndarray, state: MissionState) -> MissionState:
         """A decision at ``t``: request the chosen law unless it is already the last one."""
-        command = self.decision(t, x, state)
+        command = mirror_consistent(self.decision(t, x, state), state.command)
         generator = state.generator
         if command != state.command:
             generator = generator.request(command, t)

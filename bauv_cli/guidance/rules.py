@@ -21,7 +21,7 @@ The side is derived from the propulsion model (:func:`turn_sign`), not assumed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from bauv_cli.config.mission import Guidance
 from bauv_cli.propulsion.fin_load import FinLoadModel, mean_captive_side_force
@@ -251,6 +251,24 @@ def proportional_rule(
     if abs(bias) < SMALLEST_BIAS:
         return full_range(settings)
     return biased_flapping(bias, settings.cruise_frequency)
+
+
+def mirror_consistent(command: FlappingParameters, previous: FlappingParameters) -> FlappingParameters:
+    """Full range that first swings away from the side of the previous bias.
+
+    Table 3's case 1 always starts toward starboard (phi = 0); after a turn the first stroke
+    then goes toward the turn's side in one mission and against it in the same mission
+    mirrored, and the two fly different legs. Started with phi = pi (toward port) after a
+    starboard bias and phi = 0 after a port bias, and keeping the running phase when it is
+    already full range, the choice is the same in a mission and its mirror image.
+    """
+    if command.case != 1 or command.bias != 0.0:
+        return command
+    if previous.amplitude > 0.0 and previous.bias == 0.0 and previous.frequency == command.frequency:
+        return replace(command, phase=previous.phase)
+    if previous.bias > 0.0:
+        return replace(command, phase=math.pi)
+    return command
 
 
 def decide(

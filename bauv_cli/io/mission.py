@@ -93,7 +93,7 @@ def write_mission(out_dir: Path, run: MissionRun, document: dict[str, Any]) -> l
 
 
 def _point(values: list[float]) -> str:
-    return "(" + ", ".join(f"{v:g}" for v in values) + ")"
+    return "(" + ",".join(f"{v:g}" for v in values) + ")"
 
 
 def _with_paper(value: float | None, paper: float | None, digits: int) -> str:
@@ -110,14 +110,14 @@ def leg_rich_table(document: dict[str, Any]) -> Table:
         title=f"{document['name']}: {status} in {document['sim_time']:.1f} s "
         f"(wall {document['wall_time']:.1f} s)"
     )
-    for column in ("leg", "from → to [m]", f"I_D m{suffix}", f"R_D m{suffix}",
+    for column in ("leg", "from→to m", f"I_D m{suffix}", f"R_D m{suffix}",
                    f"E_rel %{suffix}", f"E_d m{suffix}", "arrival s"):  # fmt: skip
         table.add_column(column, justify="left" if column.startswith("from") else "right",
                          overflow="fold")  # fmt: skip
     for i, leg in enumerate(document["legs"]):
         row = paper[i] if paper else {}
         table.add_row(
-            str(leg["index"]), f"{_point(leg['start'])} → {_point(leg['target'])}",
+            str(leg["index"]), f"{_point(leg['start'])}→{_point(leg['target'])}",
             _with_paper(leg["ideal_distance"], row.get("ideal_distance"), 4),
             _with_paper(leg["real_distance"], row.get("real_distance"), 4),
             _with_paper(leg["efficiency"], row.get("efficiency"), 2),
