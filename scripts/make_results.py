@@ -138,8 +138,8 @@ for a turning radius of about a metre. R_D differs by
 
 {paper_table(t5_run, t5)}
 
-- **Legs 1 and 3** (turns of 158° and 143° at the departure) match the paper within a few
-  points: their loss is the turn, and the calibrated turning radius sets it.
+- **Legs 1 and 3** (turns of 158° and 143° at the departure) come within about 1 and 6
+  points of the paper: their loss is the turn, and the calibrated turning radius sets it.
 - **Legs 2 and 4** (turns of about 40°) are flown almost straight here (E_rel near 100 %,
   above the paper's 82–85 %). The paper's vehicle wandered on them: its if-then rules updated
   every 2 s with bang-bang bias; ours predict the heading error one lead time ahead (model.md,
@@ -166,9 +166,13 @@ to the heading error with yaw-rate damping, at the cruise frequency (model.md, "
 
 {period_table(vehicle)}
 
-The paper updates every 2 s. The rules act on the heading error predicted one lead time ahead,
-tighten the dead-band on the approach and turn gently for small errors (model.md,
-"Guidance"); the last rows switch all three off (the paper's literal rules at 2 s).
+The paper updates every 2 s. Of the periods measured, 0.5 s is the longest whose runs meet
+the bands of the missions issue (Table 4: E_rel 75–95 %, arrival 18–54 s; Table 5: every leg
+at 70 % or more, mean 80–95 %): at 1 s and 2 s every waypoint is still reached, but legs loop
+once round their waypoint before arriving (E_rel 45–65 %). The rules act on the heading error
+predicted one lead time ahead, tighten the dead-band on the approach and turn gently for small
+errors (model.md, "Guidance"); the last rows switch all three off: the paper's literal rules
+at 2 s orbit the waypoints and never reach them within max_time.
 
 ## Set 2 (Figures 14 and 16), open loop
 
@@ -180,9 +184,10 @@ straight course stable at the cruise (model.md, "Directional stability"), and a 
 enough to let the hull's Munk moment win cannot steer it to the waypoints of Set 3 (the towed
 calibration of the previous release did exactly that: 0.35 m/s, then spinning in place). Set 3
 is the quantitative target, so the circles of Figure 14 are not reproduced; with the fin's
-virtual mass reduced below the stability boundary of the calibration landscape (spans below
-about 0.05 m) the sideways swim circles like Figure 14. The dorsoventral swim loses its
-heading: with the fin plate horizontal, nothing opposes the hull's Munk moment in yaw.
+virtual mass reduced below the stability boundary of the calibration landscape the sideways
+swim circles (s = 0.04 m: a 42 m circle at 0.52 m/s; L_f = 0.12 m, s = 0.05 m: 1.9 m,
+calibration.md). The dorsoventral swim loses its heading and turns: with the fin plate
+horizontal, nothing opposes the hull's Munk moment in yaw.
 """
     OUT.write_text(text, encoding="utf-8")
     print(f"wrote {OUT}")
