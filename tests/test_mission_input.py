@@ -99,3 +99,15 @@ def test_an_unknown_law_on_the_command_line_is_refused(tmp_path):
     assert result.returncode == 2
     assert "--law" in result.stderr and "Traceback" not in result.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_user_text_in_a_mission_is_printed_literally(tmp_path):
+    data = _mission(name="[/bold]x\x1b[31m", waypoints=[[3.0, 0.0, 0.0]])
+    data["initial_state"] = {"position": [0.0, 0.0, 0.0]}
+    data["simulation"] = {"max_time": 30.0, "coast_time": 0.0}
+    path = tmp_path / "m.yaml"
+    path.write_text(yaml.safe_dump(data))
+    result = _run(["mission", str(path), "--out", str(tmp_path / "o")], tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "[/bold]x\\x1b[31m" in result.stdout
+    assert "\x1b" not in result.stdout

@@ -13,6 +13,7 @@ from rich.table import Table
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
 from bauv_cli.guidance.mission import MISSION_OUTPUT_NAMES, PATH_STATE, MissionRun
 from bauv_cli.io.files import write_series_and_summary
+from bauv_cli.io.text import literal
 from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS
 from bauv_cli.metrics.legs import LegTable, leg_table, paper_legs
 
@@ -107,7 +108,7 @@ def leg_rich_table(document: dict[str, Any]) -> Table:
     suffix = " (paper)" if paper else ""
     status = "all waypoints reached" if document["completed"] else "NOT completed"
     table = Table(
-        title=f"{document['name']}: {status} in {document['sim_time']:.1f} s "
+        title=f"{literal(document['name'])}: {status} in {document['sim_time']:.1f} s "
         f"(wall {document['wall_time']:.1f} s)"
     )
     for column in ("leg", "from→to m", f"I_D m{suffix}", f"R_D m{suffix}",
