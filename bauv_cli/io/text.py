@@ -9,8 +9,8 @@ def literal(text: object) -> str:
     """``text`` safe for a rich renderable that interprets markup (titles, cells).
 
     Markup such as ``[/bold]`` is escaped so that it prints as typed, and control characters
-    (ANSI escapes, newlines, NUL) are shown as Python escapes (``\\x1b``) instead of acting
-    on the terminal.
+    (ANSI escapes, newlines, NUL) are shown as Python escapes (an ESC as the four characters
+    backslash, x, 1, b) instead of acting on the terminal.
     """
     shown = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
     return escape(shown)
