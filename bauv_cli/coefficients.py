@@ -81,10 +81,14 @@ def crossflow_added_mass(vehicle: Vehicle) -> dict[str, float]:
     second = integrate_sections(lambda s: _body_x(vehicle, s) ** 2 * a_m(s), breaks)
     y_vdot, m_wdot, n_rdot = -zeroth, first, -second
     return {
-        "Y_vdot": y_vdot, "Z_wdot": y_vdot,
-        "M_wdot": m_wdot, "Z_qdot": m_wdot,
-        "N_vdot": -m_wdot, "Y_rdot": -m_wdot,
-        "N_rdot": n_rdot, "M_qdot": n_rdot,
+        "Y_vdot": y_vdot,
+        "Z_wdot": y_vdot,
+        "M_wdot": m_wdot,
+        "Z_qdot": m_wdot,
+        "N_vdot": -m_wdot,
+        "Y_rdot": -m_wdot,
+        "N_rdot": n_rdot,
+        "M_qdot": n_rdot,
     }
 
 
@@ -115,10 +119,14 @@ def fin_lift(vehicle: Vehicle) -> dict[str, float]:
     base = -0.5 * rho * fin_lift_slope(vehicle) * hyd.delta_fin
     x = hyd.x_fin
     return {
-        "Y_uvf": base, "Z_uwf": base,
-        "Y_urf": base * x, "Z_uqf": -base * x,
-        "M_uwf": -base * x, "N_uvf": base * x,
-        "M_uqf": base * x * x, "N_urf": base * x * x,
+        "Y_uvf": base,
+        "Z_uwf": base,
+        "Y_urf": base * x,
+        "Z_uqf": -base * x,
+        "M_uwf": -base * x,
+        "N_uvf": base * x,
+        "M_uqf": base * x * x,
+        "N_urf": base * x * x,
     }
 
 
@@ -128,10 +136,14 @@ def cross_terms(
     """Added-mass cross terms and lift of Table A3 (Eq. 41)."""
     a = added
     return {
-        "X_vr": -a["Y_vdot"], "X_wq": a["Z_wdot"], "X_qq": a["Z_qdot"], "X_rr": -a["Y_rdot"],
+        "X_vr": -a["Y_vdot"],
+        "X_wq": a["Z_wdot"],
+        "X_qq": a["Z_qdot"],
+        "X_rr": -a["Y_rdot"],
         "Y_ur": a["X_udot"] + fins["Y_urf"],
         "Y_uv": body["Y_uvl"] + fins["Y_uvf"],
-        "Y_wp": -a["Z_wdot"], "Y_pq": -a["Z_qdot"],
+        "Y_wp": -a["Z_wdot"],
+        "Y_pq": -a["Z_qdot"],
         "Z_uq": -a["X_udot"] + fins["Z_uqf"],
         "Z_vp": a["Y_vdot"],
         "Z_uw": body["Z_uwl"] + fins["Z_uwf"],
@@ -164,14 +176,14 @@ def drag(vehicle: Vehicle) -> dict[str, float]:
     planform = integrate_sections(lambda s: 2.0 * r(s), breaks)
     cubic = integrate_sections(lambda s: 2.0 * abs(_body_x(vehicle, s)) ** 3 * r(s), breaks)
     y_vv = -0.5 * rho * hyd.c_dc * planform - 0.5 * rho * hyd.c_df * 2.0 * hyd.delta_fin
-    m_qq = -0.5 * rho * hyd.c_dc * cubic - 0.5 * rho * hyd.c_df * (
-        2.0 * abs(hyd.x_fin) ** 3 * hyd.delta_fin
-    )
+    m_qq = -0.5 * rho * hyd.c_dc * cubic - 0.5 * rho * hyd.c_df * (2.0 * abs(hyd.x_fin) ** 3 * hyd.delta_fin)
     return {
         "X_uu": -0.5 * rho * hyd.C_d * hyd.A_f,
-        "Y_vv": y_vv, "Z_ww": y_vv,
+        "Y_vv": y_vv,
+        "Z_ww": y_vv,
         "K_pp": hyd.K_pp,
-        "M_qq": m_qq, "N_rr": m_qq,
+        "M_qq": m_qq,
+        "N_rr": m_qq,
     }
 
 

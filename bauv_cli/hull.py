@@ -22,9 +22,7 @@ from bauv_cli.config.schema import Hull, Vehicle
 QUAD_RTOL = 1e-10
 
 
-def integrate_sections(
-    integrand: Callable[[float], float], breaks: list[float] | tuple[float, ...]
-) -> float:
+def integrate_sections(integrand: Callable[[float], float], breaks: list[float] | tuple[float, ...]) -> float:
     """Integrate ``integrand(s)`` over consecutive intervals of ``breaks`` [m from the nose].
 
     Each interval is integrated on its own, so discontinuities of the integrand (section

@@ -58,5 +58,6 @@ def main() -> None:
             f"({end[0]:.2f}, {end[1]:.2f}, {end[2]:.3f}) m"
         )
 
+
 if __name__ == "__main__":
     main()

@@ -81,7 +81,11 @@ def test_towed_closed_form_calibration_balances_the_drag(lighthill_vehicle):
         e_axis = np.array([-math.cos(beta), math.sin(beta), 0.0])
         n_plate = np.array([math.sin(beta), math.cos(beta), 0.0])
         force, _ = caudal_fin_load(
-            model, e_axis, n_plate, np.array([0, 0, -beta_dot]), np.array([0, 0, -beta_ddot]),
+            model,
+            e_axis,
+            n_plate,
+            np.array([0, 0, -beta_dot]),
+            np.array([0, 0, -beta_ddot]),
             np.array([speed, 0, 0, 0, 0, 0]),
         )
         thrust += force[0] / n
@@ -98,9 +102,7 @@ def test_bad_closed_form_request_is_refused(vehicle):
 
 def test_criterion_by_hand():
     # C = Y_v (N_r - m x_g U) - N_v (Y_r - m U)
-    assert criterion(4.0, 0.0, 0.5, (-3.0, 0.1, -3.0, 0.5)) == pytest.approx(
-        -3.0 * 0.5 + 3.0 * (0.1 - 2.0)
-    )
+    assert criterion(4.0, 0.0, 0.5, (-3.0, 0.1, -3.0, 0.5)) == pytest.approx(-3.0 * 0.5 + 3.0 * (0.1 - 2.0))
 
 
 def test_the_hull_alone_is_directionally_unstable_and_the_fin_stabilises_it(vehicle):

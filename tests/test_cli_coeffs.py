@@ -16,8 +16,12 @@ GOLDEN_PATH = os.path.join(os.path.dirname(__file__), "golden", "paper_appendix_
 
 def _bauv(args, cwd):
     return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args], cwd=cwd, capture_output=True, text=True,
-        env={**os.environ, "COLUMNS": "200"}, timeout=120,
+        [sys.executable, "-m", "bauv_cli", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "200"},
+        timeout=120,
     )
 
 

@@ -31,7 +31,11 @@ def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
     env = {**os.environ, "COLUMNS": "200"}
     return subprocess.run(
         [sys.executable, "-m", "bauv_cli", *args],
-        cwd=cwd, capture_output=True, text=True, env=env, timeout=120,
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
     )
 
 
@@ -42,12 +46,11 @@ CASES = {
     "non_number": (yaml.safe_dump(_with(("mass", "W"), "heavy")), "mass.W", "number"),
     "inconsistent_sections": (yaml.safe_dump(_with(("hull", "l"), 0.70)), "hull.l", "differs"),
     "density_typo": (yaml.safe_dump(_with(("environment", "rho"), 1.03e-3)), "environment.rho", ""),
-    "hf_inside_hull": (
-        yaml.safe_dump(_with(("hydrodynamics", "hf"), 0.03)), "hydrodynamics.hf", "exceed"
-    ),
+    "hf_inside_hull": (yaml.safe_dump(_with(("hydrodynamics", "hf"), 0.03)), "hydrodynamics.hf", "exceed"),
     "unknown_override": (
         yaml.safe_dump(_with(("hydrodynamics", "overrides"), {"N_rrr": 1.0})),
-        "hydrodynamics.overrides", "unknown coefficient",
+        "hydrodynamics.overrides",
+        "unknown coefficient",
     ),
     "malformed_yaml": ("hull: {a: 0.059\nmass: [\n", "", "malformed YAML"),
     "empty_file": ("", "", "empty"),
@@ -56,22 +59,22 @@ CASES = {
     "string_number": (yaml.safe_dump(_with(("hull", "n"), "2")), "hull.n", "valid number"),
     "number_flag": (
         yaml.safe_dump(_with(("hydrodynamics", "surface_radiation_damping"), 1)),
-        "hydrodynamics.surface_radiation_damping", "valid boolean",
+        "hydrodynamics.surface_radiation_damping",
+        "valid boolean",
     ),
     "duplicate_key": (
         builtin_vehicle_path().read_text().replace("\nhull:", "\nhull:\n  d: 0.2  #", 1),
-        "hull.d", "duplicate key",
+        "hull.d",
+        "duplicate key",
     ),
     "pectoral_fin_off_the_hull": (
-        yaml.safe_dump(_with(("hydrodynamics", "x_fin"), 19.0)), "hydrodynamics.x_fin", "outside"
+        yaml.safe_dump(_with(("hydrodynamics", "x_fin"), 19.0)),
+        "hydrodynamics.x_fin",
+        "outside",
     ),
     "recursive_alias": ("name: &x [*x]\n", "", ""),
-    "moved_key": (
-        yaml.safe_dump(_with(("fin", "mass"), 0.1)), "fin.mass", "now mechanism.moving_mass"
-    ),
-    "buoyancy_beyond_displacement": (
-        yaml.safe_dump(_with(("mass", "B"), 1000.0)), "mass.B", "can displace"
-    ),
+    "moved_key": (yaml.safe_dump(_with(("fin", "mass"), 0.1)), "fin.mass", "now mechanism.moving_mass"),
+    "buoyancy_beyond_displacement": (yaml.safe_dump(_with(("mass", "B"), 1000.0)), "mass.B", "can displace"),
 }
 
 
@@ -168,8 +171,11 @@ def test_a_vehicle_whose_mass_matrix_is_not_positive_definite_is_bad_input(tmp_p
 
 @pytest.mark.parametrize(
     "text, words",
-    [("{", "not JSON"), ('{"schema": "x"}', "schema: not a bauv result file"),
-     ('{"schema": "bauv.coeffs/1"}', "incomplete or altered result file")],
+    [
+        ("{", "not JSON"),
+        ('{"schema": "x"}', "schema: not a bauv result file"),
+        ('{"schema": "bauv.coeffs/1"}', "incomplete or altered result file"),
+    ],
 )
 def test_report_refuses_broken_result_files(tmp_path, text, words):
     (tmp_path / "coeffs.json").write_text(text)
@@ -211,8 +217,7 @@ def test_a_closed_pipe_keeps_the_results_and_exits_quietly(tmp_path):
     "path, value, field, words",
     [
         (("mechanism", "B_angles_deg"), [90.0, 90.0, 90.0], "mechanism", "singular"),
-        (("hydrodynamics", "overrides"), {"X_udot": 100.0}, "hydrodynamics.overrides",
-         "positive definite"),
+        (("hydrodynamics", "overrides"), {"X_udot": 100.0}, "hydrodynamics.overrides", "positive definite"),
     ],
 )
 def test_validate_refuses_a_vehicle_that_no_run_could_fly(tmp_path, path, value, field, words):
@@ -238,7 +243,11 @@ def test_result_files_get_the_usual_permissions(tmp_path):
     env = {**os.environ, "COLUMNS": "200"}
     result = subprocess.run(
         ["sh", "-c", f"umask 022 && {sys.executable} -m bauv_cli coeffs --out o"],
-        cwd=tmp_path, capture_output=True, text=True, env=env, timeout=120,
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
     )
     assert result.returncode == 0, result.stderr
     for name in ("coeffs.json", "coeffs.csv"):

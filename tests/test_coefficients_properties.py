@@ -14,9 +14,31 @@ from tests.helpers import vehicle_with
 
 ALL = set(COEFFICIENT_NAMES)
 FIN_ADDED_MASS = {
-    "Y_vdot", "Z_wdot", "M_wdot", "Z_qdot", "N_vdot", "Y_rdot", "N_rdot", "M_qdot", "K_pdot",
-    "X_vr", "X_wq", "X_qq", "X_rr", "Y_wp", "Y_pq", "Z_vp", "Z_rp", "M_uq", "M_vp", "M_uw",
-    "M_rp", "N_ur", "N_uv", "N_wp", "N_pq",
+    "Y_vdot",
+    "Z_wdot",
+    "M_wdot",
+    "Z_qdot",
+    "N_vdot",
+    "Y_rdot",
+    "N_rdot",
+    "M_qdot",
+    "K_pdot",
+    "X_vr",
+    "X_wq",
+    "X_qq",
+    "X_rr",
+    "Y_wp",
+    "Y_pq",
+    "Z_vp",
+    "Z_rp",
+    "M_uq",
+    "M_vp",
+    "M_uw",
+    "M_rp",
+    "N_ur",
+    "N_uv",
+    "N_wp",
+    "N_pq",
 }
 CROSSFLOW_DRAG = {"Y_vv", "Z_ww", "M_qq", "N_rr"}
 BODY_LIFT = {"Y_uv", "Z_uw", "M_uw", "N_uv"}

@@ -329,9 +329,7 @@ def test_cycle_mean_wrench_with_the_real_fin_load(lighthill_vehicle, mode, case,
 
     vehicle = lighthill_vehicle
     fin = fin_load_model(vehicle)
-    model = build_propulsion_model(
-        vehicle, functools.partial(caudal_fin_load, fin), controller=IDEAL
-    )
+    model = build_propulsion_model(vehicle, functools.partial(caudal_fin_load, fin), controller=IDEAL)
     params = flapping_case(mode, case, f)
     gen = FlappingGenerator.start(params)
     nu = np.array([speed, 0.0, 0.0, 0.0, 0.0, 0.0])

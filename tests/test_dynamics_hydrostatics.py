@@ -59,9 +59,7 @@ def test_slice_quadrature_reproduces_the_hull_volume(vehicle) -> None:
     slices = hull_slices(vehicle)
     geometry = hull_geometry(vehicle.hull)
     assert slices.volume == pytest.approx(geometry.volume, rel=1e-5)
-    assert slices.centroid_x == pytest.approx(
-        vehicle.mass.cb[0] - geometry.volume_centroid, abs=1e-6
-    )
+    assert slices.centroid_x == pytest.approx(vehicle.mass.cb[0] - geometry.volume_centroid, abs=1e-6)
 
 
 def test_fully_submerged_hull_carries_b_at_the_cb_and_the_fast_path_is_continuous(vehicle) -> None:

@@ -72,9 +72,7 @@ def test_rigid_body_coriolis_of_eq_33_is_newton_euler() -> None:
         linear = mass * (np.cross(w, v) + np.cross(w, np.cross(w, r_g)))
         angular = np.cross(w, inertia * w) + mass * np.cross(r_g, np.cross(w, v))
         expected = -np.concatenate([linear, angular])
-        np.testing.assert_allclose(
-            rigid_body_coriolis_force(mass, r_g, inertia, nu), expected, atol=1e-12
-        )
+        np.testing.assert_allclose(rigid_body_coriolis_force(mass, r_g, inertia, nu), expected, atol=1e-12)
         m_rb = rigid_body_mass_matrix(mass, r_g, inertia)
         np.testing.assert_allclose(-coriolis_matrix_from_mass(m_rb, nu) @ nu, expected, atol=1e-12)
 

@@ -93,9 +93,7 @@ def test_kinetic_energy_is_conserved_without_damping_lift_or_restoring(vehicle) 
     plain = neutral(vehicle, c_beta=0.0, overrides=dict.fromkeys(DRAG_NAMES, 0.0))
     model = build_plant(plain)
     nu0 = np.array([0.5, 0.2, -0.1, 1.5, 0.3, 0.8])
-    result = simulate(
-        _nu_only_rhs(model), nu0, SimulationSettings(dt=0.01, duration=60.0, output_rate=10)
-    )
+    result = simulate(_nu_only_rhs(model), nu0, SimulationSettings(dt=0.01, duration=60.0, output_rate=10))
     energy = np.array([kinetic_energy(model, nu) for nu in result.states])
     assert np.max(np.abs(energy / energy[0] - 1.0)) < 1e-6
     # it does tumble: the pitch and yaw rates swing through large ranges
@@ -191,9 +189,7 @@ def test_halving_the_step_moves_the_60_s_end_position_by_less_than_1_mm(vehicle)
     tau = np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.02])
     ends = []
     for dt in (DEFAULT_DT, DEFAULT_DT / 2):
-        result = simulate(
-            open_loop_rhs(model, tau), np.zeros(12), SimulationSettings(dt=dt, duration=60.0)
-        )
+        result = simulate(open_loop_rhs(model, tau), np.zeros(12), SimulationSettings(dt=dt, duration=60.0))
         ends.append(result.final_state[:3])
     assert np.linalg.norm(ends[0][:2]) > 0.5  # it travelled
     assert np.linalg.norm(ends[0] - ends[1]) < 1e-3

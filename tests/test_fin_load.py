@@ -151,8 +151,7 @@ def test_mean_captive_thrust_hand_value():
     # series sum_k (-1)^k (A/2)^(2k+1) / (k! (k+1)!) (independent of scipy): 0.25292957
     a = math.pi / 6.0
     j1_series = sum(
-        (-1) ** k * (a / 2.0) ** (2 * k + 1) / (math.factorial(k) * math.factorial(k + 1))
-        for k in range(12)
+        (-1) ** k * (a / 2.0) ** (2 * k + 1) / (math.factorial(k) * math.factorial(k + 1)) for k in range(12)
     )
     assert j1_series == pytest.approx(0.25292957, abs=1e-8)
     fm = model(m_v=1.0, length=1.0)
@@ -226,9 +225,7 @@ def test_captive_instantaneous_closed_form(mode, root):
         np.testing.assert_allclose(
             parts.trailing_edge_force, -0.5 * m_v * length**2 * rate**2 * e, atol=1e-12
         )
-        np.testing.assert_allclose(
-            force, -m_v * i1 * acc * n - 0.5 * m_v * root**2 * rate**2 * e, atol=1e-12
-        )
+        np.testing.assert_allclose(force, -m_v * i1 * acc * n - 0.5 * m_v * root**2 * rate**2 * e, atol=1e-12)
         np.testing.assert_allclose(moment, -m_v * i2 * acc * s, atol=1e-12)
         np.testing.assert_allclose(parts.trailing_edge_moment, 0.0, atol=1e-15)
 
@@ -286,12 +283,8 @@ def test_towed_flapping_cycle_mean_matches_closed_form(
     mean = cycle_mean(load, 2.0 * math.pi / omega)
     flap = 0.5 * m_v * length**2 * amplitude * omega**2 * j1(amplitude)
     ja, j3a = j0(amplitude), j0(3.0 * amplitude)
-    thrust = flap * math.cos(bias) - m_v * speed**2 / 8 * (
-        ja * math.cos(bias) - j3a * math.cos(3 * bias)
-    )
-    side = -flap * math.sin(bias) - m_v * speed**2 / 8 * (
-        5 * ja * math.sin(bias) + j3a * math.sin(3 * bias)
-    )
+    thrust = flap * math.cos(bias) - m_v * speed**2 / 8 * (ja * math.cos(bias) - j3a * math.cos(3 * bias))
+    side = -flap * math.sin(bias) - m_v * speed**2 / 8 * (5 * ja * math.sin(bias) + j3a * math.sin(3 * bias))
     side_axis = Y if mode == "sideways" else Z
     scale = abs(flap) + m_v * speed**2
     assert mean[:3] @ X == pytest.approx(thrust, rel=1e-9)
@@ -689,8 +682,8 @@ def test_towed_fin_drags_beyond_its_thrust_reversal_speed(lighthill_vehicle, mod
     vehicle = lighthill_vehicle
     fm = fin_load_model(vehicle)
     length, amplitude, omega = vehicle.fin.length, math.radians(30.0), 4.0 * math.pi
-    reversal = length * omega * math.sqrt(
-        4.0 * amplitude * j1(amplitude) / (j0(amplitude) - j0(3.0 * amplitude))
+    reversal = (
+        length * omega * math.sqrt(4.0 * amplitude * j1(amplitude) / (j0(amplitude) - j0(3.0 * amplitude)))
     )
     assert reversal == pytest.approx(1.887, abs=1e-3)
     beta_of = flapping(amplitude, 0.0, omega)

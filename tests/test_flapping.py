@@ -76,12 +76,8 @@ def test_analytic_derivatives_match_finite_differences(case):
     for t in np.linspace(0.3, 2.0, 37):
         b_m, b_0, b_p = (law.evaluate(t + k * h) for k in (-1, 0, 1))
         assert b_0.beta_dot == pytest.approx((b_p.beta - b_m.beta) / (2 * h), rel=1e-7, abs=1e-7)
-        assert b_0.beta_ddot == pytest.approx(
-            (b_p.beta_dot - b_m.beta_dot) / (2 * h), rel=1e-6, abs=1e-5
-        )
-        assert b_0.beta_ddot == pytest.approx(
-            (b_p.beta - 2 * b_0.beta + b_m.beta) / h**2, rel=1e-3, abs=1e-2
-        )
+        assert b_0.beta_ddot == pytest.approx((b_p.beta_dot - b_m.beta_dot) / (2 * h), rel=1e-6, abs=1e-5)
+        assert b_0.beta_ddot == pytest.approx((b_p.beta - 2 * b_0.beta + b_m.beta) / h**2, rel=1e-3, abs=1e-2)
 
 
 @pytest.mark.parametrize("f", [0.49, 5.01, 0.0, -1.0, math.nan])
@@ -94,8 +90,7 @@ def test_out_of_range_amplitude_and_offset_start_raise():
     with pytest.raises(ValueError, match="exceeds"):
         FlappingParameters(SIDEWAYS, amplitude=31 * DEG, frequency=1.0)
     with pytest.raises(ValueError, match="exceeds"):
-        FlappingParameters(SIDEWAYS, amplitude=20 * DEG, frequency=1.0, phase=-math.pi / 2,
-                           bias=20 * DEG)
+        FlappingParameters(SIDEWAYS, amplitude=20 * DEG, frequency=1.0, phase=-math.pi / 2, bias=20 * DEG)
     with pytest.raises(ValueError, match="neutral"):
         FlappingParameters(SIDEWAYS, amplitude=10 * DEG, frequency=1.0, phase=0.3)
     with pytest.raises(ValueError, match="unknown"):

@@ -33,9 +33,7 @@ def _analytic_volume(h) -> float:
 def test_volume_matches_closed_forms(vehicle):
     # 1e-8: the peduncle integrand has a square-root endpoint singularity at x_p = c_o, where
     # adaptive quadrature converges to ~1e-9 relative
-    assert hull_geometry(vehicle.hull).volume == pytest.approx(
-        _analytic_volume(vehicle.hull), rel=1e-8
-    )
+    assert hull_geometry(vehicle.hull).volume == pytest.approx(_analytic_volume(vehicle.hull), rel=1e-8)
     # paper-notes: about 5.80e-3 m^3, 58.6 N of buoyancy in seawater
     assert hull_geometry(vehicle.hull).volume == pytest.approx(5.80e-3, rel=2e-3)
 

@@ -224,5 +224,6 @@ def test_twist_locked_axes(geom):
         assert np.allclose(axes[0], pose.rotation[:, 0], atol=1e-14)  # u_x = x_M
         assert np.allclose(axes[:2].T, e[:, :2], atol=1e-14)
         assert np.allclose(axes[2], np.cross(axes[0], axes[1]), atol=1e-14)
-        assert np.allclose(twist_locked_axes(geom, b, g)[2],
-                           mechanism_pose(geom, 0.0, b, g).rotation[:, 2], atol=1e-14)
+        assert np.allclose(
+            twist_locked_axes(geom, b, g)[2], mechanism_pose(geom, 0.0, b, g).rotation[:, 2], atol=1e-14
+        )

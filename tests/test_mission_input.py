@@ -46,11 +46,11 @@ CASES = {
     "nan_radius": (_mission(guidance__radius=NAN), "guidance.radius", "finite"),
     "zero_radius": (_mission(guidance__radius=0.0), "guidance.radius", "greater than 0"),
     "negative_radius": (_mission(guidance__radius=-0.2), "guidance.radius", "greater than 0"),
-    "zero_update_period": (
-        _mission(guidance__update_period=0.0), "guidance.update_period", "greater than 0"
-    ),
+    "zero_update_period": (_mission(guidance__update_period=0.0), "guidance.update_period", "greater than 0"),
     "negative_update_period": (
-        _mission(guidance__update_period=-2.0), "guidance.update_period", "greater than 0"
+        _mission(guidance__update_period=-2.0),
+        "guidance.update_period",
+        "greater than 0",
     ),
     "waypoint_above_surface": (_mission(waypoints=[[-5, 15, -1.0]]), "", "above the surface"),
     "unknown_key": (_mission(guidance__dead_band=5), "guidance.dead_band", "unknown"),

@@ -33,8 +33,12 @@ simulation: {{duration: 2.0}}
 
 def _bauv(args, cwd):
     return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args], cwd=cwd, capture_output=True, text=True,
-        env={**os.environ, "COLUMNS": "200"}, timeout=300,
+        [sys.executable, "-m", "bauv_cli", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "200"},
+        timeout=300,
     )
 
 
@@ -110,8 +114,7 @@ def test_the_schedule_turns_the_fin_off(vehicle, short_scenario):
 BAD = {
     "alias": ("case: starboard", "case: bottom", "schedule.0.case"),
     "frequency": ("frequency: 3.5}", "frequency: 9.0}", "schedule.0.frequency"),
-    "unknown": ("simulation: {duration: 2.0}", "simulation: {duration: 2.0, speed: 1}",
-                "simulation.speed"),
+    "unknown": ("simulation: {duration: 2.0}", "simulation: {duration: 2.0, speed: 1}", "simulation.speed"),
     "first_time": ("{t: 0.0, mode: sideways", "{t: 0.5, mode: sideways", "schedule.0.t"),
     "pitch": ("[0.0, 0.0, -90.0]", "[0.0, 90.0, -90.0]", "initial_state.attitude_deg"),
     "boolean_frequency": ("frequency: 3.5}", "frequency: true}", "schedule.0.frequency"),
@@ -122,8 +125,11 @@ BAD = {
     "far_away": ("[1.0, 0.0, 0.0]", "[1e6, 0.0, 0.0]", "initial_state.position"),
     "union_member_of_a_mapping": ("case: starboard", "case: {a: 1}", "schedule.0.case"),
     "signed_leading_dot": ("frequency: 3.5}", "frequency: -.5}", "schedule.0.frequency"),
-    "duplicate_key": ("simulation: {duration: 2.0}", "simulation: {duration: 2.0, duration: 3}",
-                      "simulation.duration"),
+    "duplicate_key": (
+        "simulation: {duration: 2.0}",
+        "simulation: {duration: 2.0, duration: 3}",
+        "simulation.duration",
+    ),
 }
 
 

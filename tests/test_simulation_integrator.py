@@ -28,9 +28,7 @@ def oscillator(t, x, params):
 def test_rk4_is_fourth_order_on_a_harmonic_oscillator() -> None:
     errors = []
     for dt in (0.1, 0.05):
-        result = simulate(
-            oscillator, [1.0, 0.0], SimulationSettings(dt=dt, duration=10.0, output_rate=1)
-        )
+        result = simulate(oscillator, [1.0, 0.0], SimulationSettings(dt=dt, duration=10.0, output_rate=1))
         errors.append(abs(result.final_state[0] - math.cos(10.0)))
     assert errors[0] / errors[1] == pytest.approx(16.0, rel=0.1)
     assert errors[1] < 1e-5
@@ -50,9 +48,7 @@ def test_state_of_any_size_and_sampling_independent_of_the_step() -> None:
 
 
 def test_a_duration_that_is_not_whole_steps_ends_exactly() -> None:
-    result = simulate(
-        oscillator, [1.0, 0.0], SimulationSettings(dt=0.01, duration=1.005, output_rate=10)
-    )
+    result = simulate(oscillator, [1.0, 0.0], SimulationSettings(dt=0.01, duration=1.005, output_rate=10))
     assert result.final_time == pytest.approx(1.005, abs=1e-12)
     assert result.final_state[0] == pytest.approx(math.cos(1.005), abs=1e-9)
     assert result.steps == 101
@@ -89,9 +85,7 @@ def test_state_event_is_located_by_interpolation_and_can_stop_the_run() -> None:
         return np.array([1.0, 0.0])
 
     arrival = StateEvent("arrival", lambda t, x, p: 0.5037 - x[0], direction=-1, terminal=True)
-    result = simulate(
-        ramp, [0.0, 0.0], SimulationSettings(dt=0.01, duration=2.0), state_events=[arrival]
-    )
+    result = simulate(ramp, [0.0, 0.0], SimulationSettings(dt=0.01, duration=2.0), state_events=[arrival])
     (record,) = result.events
     assert record.located_time == pytest.approx(0.5037, abs=1e-9)
     assert record.state[0] == pytest.approx(0.5037, abs=1e-9)
@@ -109,12 +103,8 @@ def test_state_event_action_changes_params_and_the_event_is_re_armed() -> None:
     def next_target(t, x, params):
         return EventOutcome(params=params + 1, terminal=params + 1 == 3)
 
-    event = StateEvent(
-        "waypoint", lambda t, x, p: 0.3 * (p + 1) - x[0], action=next_target, direction=-1
-    )
-    result = simulate(
-        ramp, [0.0], SimulationSettings(dt=0.01, duration=5.0), params=0, state_events=[event]
-    )
+    event = StateEvent("waypoint", lambda t, x, p: 0.3 * (p + 1) - x[0], action=next_target, direction=-1)
+    result = simulate(ramp, [0.0], SimulationSettings(dt=0.01, duration=5.0), params=0, state_events=[event])
     assert [round(r.located_time, 9) for r in result.events] == [0.3, 0.6, 0.9]
     assert result.params == 3 and result.stop_reason == "event waypoint"
 
@@ -127,9 +117,7 @@ def test_event_reset_of_the_state() -> None:
         return np.array([x[1], -9.81])
 
     floor = StateEvent("floor", lambda t, x, p: x[0], action=bounce, direction=-1)
-    result = simulate(
-        fall, [1.0, 0.0], SimulationSettings(dt=0.001, duration=1.0), state_events=[floor]
-    )
+    result = simulate(fall, [1.0, 0.0], SimulationSettings(dt=0.001, duration=1.0), state_events=[floor])
     assert len(result.events) == 1
     assert result.events[0].located_time == pytest.approx(math.sqrt(2.0 / 9.81), abs=1e-4)
     assert result.final_state[1] > 0.0 or result.final_state[0] > 0.0

@@ -158,7 +158,10 @@ def test_actuator_block_says_the_limbs_are_too_slow(sideways_pd):
 def test_sweep_command_writes_the_contract_files(tmp_path):
     result = subprocess.run(
         [sys.executable, "-m", "bauv_cli", "sweep", "--controller", "ideal"],
-        cwd=tmp_path, capture_output=True, text=True, timeout=300,
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
         env={**os.environ, "COLUMNS": "200"},
     )
     assert result.returncode == 0, result.stderr
@@ -167,8 +170,15 @@ def test_sweep_command_writes_the_contract_files(tmp_path):
     assert doc["schema"] == "bauv.sweep/1" and doc["mode"] == "sideways" and doc["speed"] == 0.0
     assert len(doc["segments"]) == 4 + 7 + 7
     first = doc["segments"][0]
-    assert set(first) >= {"case", "frequency", "t_start", "t_end", "mean", "peak_limb_speed",
-                          "peak_limb_force"}
+    assert set(first) >= {
+        "case",
+        "frequency",
+        "t_start",
+        "t_end",
+        "mean",
+        "peak_limb_speed",
+        "peak_limb_force",
+    }
     assert set(first["mean"]) == {"F_X", "F_Y", "F_Z", "K", "M", "N"}
     assert doc["actuator"]["feasible"] is False
     assert doc["tracking"]["beta_peak"] == 0.0  # ideal limbs
@@ -180,7 +190,10 @@ def test_sweep_command_writes_the_contract_files(tmp_path):
 def test_sweep_command_refuses_a_bad_mode(tmp_path):
     result = subprocess.run(
         [sys.executable, "-m", "bauv_cli", "sweep", "--mode", "sideway"],
-        cwd=tmp_path, capture_output=True, text=True, timeout=60,
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     assert result.returncode == 2
     assert not (tmp_path / "outputs").exists()
@@ -192,9 +205,7 @@ def test_sweep_matches_its_reviewed_regression_golden(which, mode, request):
     (then reviewed in the diff), so any change of the physics or numerics fails here first."""
     golden = json.loads(GOLDEN_PATH.read_text())["sweeps"][mode]
     actual = sweep_summary(request.getfixturevalue(which))
-    assert [(r["case"], r["frequency"]) for r in actual] == [
-        (r["case"], r["frequency"]) for r in golden
-    ]
+    assert [(r["case"], r["frequency"]) for r in actual] == [(r["case"], r["frequency"]) for r in golden]
     names = [k for k in golden[0] if k not in ("case", "frequency")]
     got = np.array([[row[k] for k in names] for row in actual])
     want = np.array([[row[k] for k in names] for row in golden])

@@ -68,9 +68,7 @@ def test_moving_assembly_by_hand(geom):
 
 
 def _random_case(geom, rng, gamma):
-    ang = np.array(
-        [rng.uniform(-0.2, 0.2), rng.uniform(-0.55, 0.55), gamma + rng.uniform(-0.3, 0.3)]
-    )
+    ang = np.array([rng.uniform(-0.2, 0.2), rng.uniform(-0.55, 0.55), gamma + rng.uniform(-0.3, 0.3)])
     pose = mechanism_pose(geom, *ang)
     omega = rng.normal(scale=5.0, size=3)
     omega_dot = rng.normal(scale=100.0, size=3)
@@ -87,9 +85,7 @@ def test_wrench_equals_fin_load_minus_inertial_reaction(geom, body, joint, seed)
     gamma = math.pi / 2 if joint == SPHERICAL or seed % 2 else 0.0
     ang, pose, omega, omega_dot, f_fin, m_fin = _random_case(geom, rng, gamma)
     axes = twist_locked_axes(geom, ang[1], ang[2])
-    loads = inverse_dynamics(
-        body, pose, geom.pivot, omega, omega_dot, f_fin, m_fin, joint=joint, axes=axes
-    )
+    loads = inverse_dynamics(body, pose, geom.pivot, omega, omega_dot, f_fin, m_fin, joint=joint, axes=axes)
     expected = expected_wrench(*FIN, pose, geom.pivot, omega, omega_dot, f_fin, m_fin)
     scale = 1.0 + np.abs(expected).max()
     assert np.allclose(loads.wrench, expected, rtol=0.0, atol=1e-9 * scale)
@@ -138,9 +134,7 @@ def test_hand_load_at_sideways_rest(geom):
     # the twist that the limbs cannot resist sideways goes to the twist lock (5.7 % of it)
     assert loads.joint_couple[0] == pytest.approx(-0.16 * np.cross(r2, n2)[0] / lever, rel=1e-9)
     # the restrictive limb takes the force: F_R = -F_fin - sum F_i n_i
-    assert np.allclose(
-        loads.restrictive_force, -f_fin - loads.limb_forces @ pose.directions, atol=1e-14
-    )
+    assert np.allclose(loads.restrictive_force, -f_fin - loads.limb_forces @ pose.directions, atol=1e-14)
 
 
 def test_spherical_joint_is_singular_sideways(geom):
@@ -150,7 +144,9 @@ def test_spherical_joint_is_singular_sideways(geom):
     with pytest.raises(ValueError, match="axes"):
         inverse_dynamics(
             moving_body_from_parameters(0.1, 0.05, (1e-4, 1e-4, 1e-4), 0.0),
-            pose, geom.pivot, *(np.zeros(3),) * 4,
+            pose,
+            geom.pivot,
+            *(np.zeros(3),) * 4,
         )
 
 
@@ -165,12 +161,26 @@ def test_mirrored_pose_mirrors_limb_forces_and_wrench(geom, body, joint):
         # polar vectors mirror as S v, angular (pseudo) vectors as -S v
         w_m, wd_m, f_m, m_m = -S @ omega, -S @ omega_dot, S @ f_fin, -S @ m_fin
         loads = inverse_dynamics(
-            body, pose, geom.pivot, omega, omega_dot, f_fin, m_fin,
-            joint=joint, axes=twist_locked_axes(geom, ang[1], ang[2]),
+            body,
+            pose,
+            geom.pivot,
+            omega,
+            omega_dot,
+            f_fin,
+            m_fin,
+            joint=joint,
+            axes=twist_locked_axes(geom, ang[1], ang[2]),
         )
         loads_m = inverse_dynamics(
-            body, pose_m, geom.pivot, w_m, wd_m, f_m, m_m,
-            joint=joint, axes=twist_locked_axes(geom, mir[1], mir[2]),
+            body,
+            pose_m,
+            geom.pivot,
+            w_m,
+            wd_m,
+            f_m,
+            m_m,
+            joint=joint,
+            axes=twist_locked_axes(geom, mir[1], mir[2]),
         )
         scale = 1.0 + np.abs(loads.limb_forces).max()
         assert np.allclose(loads_m.limb_forces, loads.limb_forces[SWAP], atol=1e-9 * scale)
@@ -190,13 +200,9 @@ def test_plain_float_loads_match_the_numpy_helpers(geom, body):
     for _ in range(5):
         _, pose, omega, omega_dot, f_fin, m_fin = _random_case(geom, rng, 0.0)
         forces = rng.normal(scale=20.0, size=3)
-        loads = loads_from_limb_forces(
-            body, pose, geom.pivot, omega, omega_dot, f_fin, m_fin, forces
-        )
+        loads = loads_from_limb_forces(body, pose, geom.pivot, omega, omega_dot, f_fin, m_fin, forces)
         f_r = restrictive_force(body, pose, omega, omega_dot, f_fin, forces)
         couple = joint_couple(body, pose, omega, omega_dot, m_fin, forces)
         assert np.allclose(loads.restrictive_force, f_r, rtol=1e-12, atol=1e-12)
         assert np.allclose(loads.joint_couple, couple, rtol=1e-12, atol=1e-12)
-        assert np.allclose(
-            loads.wrench, vehicle_wrench(pose, geom.pivot, forces, f_r, couple), atol=1e-12
-        )
+        assert np.allclose(loads.wrench, vehicle_wrench(pose, geom.pivot, forces, f_r, couple), atol=1e-12)

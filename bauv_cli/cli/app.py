@@ -85,6 +85,7 @@ app = typer.Typer(
     rich_markup_mode=None,
 )
 
+
 class _Console(Console):
     """Rich's console, but a reader that leaves (``bauv report DIR | head``) is not a failure.
 
@@ -195,9 +196,9 @@ def _main(
 def coeffs(
     ctx: typer.Context,
     vehicle: VehicleOption = None,
-    out: Annotated[
-        Path, typer.Option("--out", help="Output directory.", file_okay=False)
-    ] = Path("outputs/coeffs"),
+    out: Annotated[Path, typer.Option("--out", help="Output directory.", file_okay=False)] = Path(
+        "outputs/coeffs"
+    ),
 ) -> None:
     """Hull geometry and all hydrodynamic coefficients of Appendix B, beside the paper's values.
 
@@ -269,13 +270,14 @@ def calibrate(
     speed: Annotated[
         float,
         typer.Option(
-            "--speed", help="Straight cruise to calibrate for, in m/s (0.01 to 5).",
+            "--speed",
+            help="Straight cruise to calibrate for, in m/s (0.01 to 5).",
             callback=_number_in(0.01, 5.0),
         ),
     ] = TARGET_CRUISE_SPEED,
-    out: Annotated[
-        Path, typer.Option("--out", help="Output directory.", file_okay=False)
-    ] = Path("outputs/calibration"),
+    out: Annotated[Path, typer.Option("--out", help="Output directory.", file_okay=False)] = Path(
+        "outputs/calibration"
+    ),
 ) -> None:
     """Calibrate the caudal fin free-swimming: the landscape over span x length and the span.
 
@@ -309,7 +311,8 @@ def calibrate(
             f"span = {result.span:.4f} m cruises at {result.metrics.cruise_speed:.4f} m/s "
             f"({'straight' if result.metrics.straight else 'circling'}), turning radius "
             f"{result.metrics.turn_radius:.2f} m under half-span 3.5 Hz flapping",
-            markup=False, highlight=False,
+            markup=False,
+            highlight=False,
         )
         console.print("wrote " + ", ".join(str(p) for p in paths), markup=False, highlight=False)
 
@@ -324,7 +327,8 @@ def sweep(
     speed: Annotated[
         float,
         typer.Option(
-            "--speed", help="Towing speed U in m/s (0 to 5); 0 holds the vehicle captive.",
+            "--speed",
+            help="Towing speed U in m/s (0 to 5); 0 holds the vehicle captive.",
             callback=_number_in(0.0, 5.0),
         ),
     ] = 0.0,
@@ -353,9 +357,7 @@ def sweep(
             check_runnable(model, controller=controller.value)
         total = sweep_plan()[-1][3]
         with _progress(total, f"sweep ({mode.value})") as advance, _about(vehicle):
-            result = run_sweep(
-                model, mode.value, speed, controller=controller.value, progress=advance
-            )
+            result = run_sweep(model, mode.value, speed, controller=controller.value, progress=advance)
         document = sweep_document(result, model.name)
         paths = write_sweep(target, result, document)
         console.print(sweep_table(document))
@@ -394,9 +396,7 @@ def openloop(
     vehicle: VehicleOption = None,
     out: Annotated[
         Path | None,
-        typer.Option(
-            "--out", help="Output directory (default: outputs/openloop/STEM).", file_okay=False
-        ),
+        typer.Option("--out", help="Output directory (default: outputs/openloop/STEM).", file_okay=False),
     ] = None,
 ) -> None:
     """The paper's Set 2: fly a flapping schedule with no guidance (Figures 14-17).
@@ -437,9 +437,7 @@ def _file_kind(data: dict[str, Any]) -> str:
 @app.command()
 def validate(
     ctx: typer.Context,
-    file: Annotated[
-        Path, typer.Argument(help="Vehicle, scenario or mission file (YAML).", metavar="FILE")
-    ],
+    file: Annotated[Path, typer.Argument(help="Vehicle, scenario or mission file (YAML).", metavar="FILE")],
 ) -> None:
     """Check a vehicle, scenario or mission file and say what is wrong.
 
@@ -480,12 +478,12 @@ def validate(
             console.print(
                 f"{file}: valid mission file ({plan.name}, {count} waypoint"
                 f"{'s' if count != 1 else ''}, {plan.guidance.law} guidance, vehicle {model.name})",
-                markup=False, highlight=False, soft_wrap=True,
+                markup=False,
+                highlight=False,
+                soft_wrap=True,
             )
             return
-        raise InputError(
-            file, "", "not a vehicle file (no 'hull' section), scenario or mission file"
-        )
+        raise InputError(file, "", "not a vehicle file (no 'hull' section), scenario or mission file")
 
     _guarded(ctx, action)
 
@@ -493,9 +491,7 @@ def validate(
 @app.command()
 def report(
     ctx: typer.Context,
-    directory: Annotated[
-        Path, typer.Argument(help="A result directory written by bauv.", metavar="DIR")
-    ],
+    directory: Annotated[Path, typer.Argument(help="A result directory written by bauv.", metavar="DIR")],
 ) -> None:
     """Print the tables of a result directory again (no files written).
 

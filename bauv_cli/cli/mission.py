@@ -60,8 +60,7 @@ def mission(
     mission_file: Annotated[
         Path,
         typer.Argument(
-            help="Mission file (YAML), or the name of a built-in one (paper-table4, "
-            "paper-table5, square).",
+            help="Mission file (YAML), or the name of a built-in one (paper-table4, paper-table5, square).",
             metavar="MISSION.yaml",
         ),
     ],
@@ -69,15 +68,14 @@ def mission(
     law: Annotated[
         str | None,
         typer.Option(
-            "--law", help="Guidance law instead of the file's: paper or proportional.",
+            "--law",
+            help="Guidance law instead of the file's: paper or proportional.",
             metavar="LAW",
         ),
     ] = None,
     out: Annotated[
         Path | None,
-        typer.Option(
-            "--out", help="Output directory (default: outputs/mission/STEM).", file_okay=False
-        ),
+        typer.Option("--out", help="Output directory (default: outputs/mission/STEM).", file_okay=False),
     ] = None,
 ) -> None:
     r"""The paper's Set 3: fly a waypoint mission and print its leg table (Tables 4-5).

@@ -20,6 +20,4 @@ Flag = StrictBool
 class FileModel(BaseModel):
     """A section of an input file: unknown keys are errors, values are finite and frozen."""
 
-    model_config = ConfigDict(
-        extra="forbid", frozen=True, validate_default=True, allow_inf_nan=False
-    )
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, allow_inf_nan=False)

@@ -183,9 +183,7 @@ def _refuse_duplicate_keys(
             _refuse_duplicate_keys(path, value_node, field, seen_nodes)
     elif isinstance(node, yaml.SequenceNode):
         for index, item in enumerate(node.value):
-            _refuse_duplicate_keys(
-                path, item, f"{where}.{index}" if where else str(index), seen_nodes
-            )
+            _refuse_duplicate_keys(path, item, f"{where}.{index}" if where else str(index), seen_nodes)
 
 
 def _dotted(loc: tuple[int | str, ...]) -> str:
@@ -227,9 +225,7 @@ def _field_path(loc: tuple[int | str, ...], data: Any) -> tuple[int | str, ...]:
     return tuple(path)
 
 
-def input_error_from_validation(
-    path: str | Path | None, exc: ValidationError, data: Any
-) -> InputError:
+def input_error_from_validation(path: str | Path | None, exc: ValidationError, data: Any) -> InputError:
     """Turn the first error of a pydantic ``ValidationError`` into an :class:`InputError`.
 
     ``data`` is what was validated: union tags and validator names are removed from the
@@ -241,9 +237,7 @@ def input_error_from_validation(
     errors = exc.errors(include_url=False)
     locations = {_field_path(e["loc"], data) for e in errors}
     # a location that is a proper prefix of another only repeats that one's failure
-    count = sum(
-        not any(len(o) > len(loc) and o[: len(loc)] == loc for o in locations) for loc in locations
-    )
+    count = sum(not any(len(o) > len(loc) and o[: len(loc)] == loc for o in locations) for loc in locations)
     first = errors[0]
     loc = _field_path(first["loc"], data)
     message = str(first["msg"])
@@ -258,9 +252,7 @@ def input_error_from_validation(
             message = rest
     elif kind == "extra_forbidden":
         moved = MOVED_KEYS.get(tuple(str(part) for part in loc[-2:]))
-        message = (
-            f"unknown key: it is now {moved}" if moved else "unknown key (not part of the schema)"
-        )
+        message = f"unknown key: it is now {moved}" if moved else "unknown key (not part of the schema)"
     elif kind == "missing":
         message = "required field is missing"
     if count > 1:

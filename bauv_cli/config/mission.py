@@ -54,26 +54,36 @@ class Guidance(FileModel):
         description="Time between two flapping decisions [s] (the paper: 2 s).",
     )  # fmt: skip
     arrival_check_period: Real = Field(
-        0.0, ge=0.0, le=10.0,
+        0.0,
+        ge=0.0,
+        le=10.0,
         description="0: arrival detected at every integration step (interpolated crossing); "
         "> 0: E_d <= r checked only every this many seconds (sampled check).",
     )
     deadband_deg: Real = Field(
-        10.0, gt=0.0, le=90.0,
+        10.0,
+        gt=0.0,
+        le=90.0,
         description="Heading-error band inside which the fin flaps full range, straight [deg].",
     )
     lead_time: Real = Field(
-        1.0, ge=0.0, le=60.0,
+        1.0,
+        ge=0.0,
+        le=60.0,
         description="paper law: the rules act on the heading error predicted this far ahead "
         "from the yaw rate averaged over the last period [s] (0: the error alone).",
     )
     sharp_turn_deg: Real = Field(
-        30.0, ge=0.0, le=180.0,
+        30.0,
+        ge=0.0,
+        le=180.0,
         description="paper law: a predicted error beyond it turns at turn_frequency; between "
         "the dead-band and it, half span at cruise_frequency, a gentler turn [deg].",
     )
     approach_distance: Real = Field(
-        3.0, ge=0.0, le=1000.0,
+        3.0,
+        ge=0.0,
+        le=1000.0,
         description="paper law: within this distance of the waypoint the dead-band shrinks to "
         "the angle that keeps the predicted miss within half the radius [m] (0: never).",
     )
@@ -86,7 +96,9 @@ class Guidance(FileModel):
         description="Half-span biased flapping frequency in turns [Hz] (the paper: 3.5 Hz).",
     )  # fmt: skip
     turn_radius: Real = Field(
-        1.0, ge=0.0, le=100.0,
+        1.0,
+        ge=0.0,
+        le=100.0,
         description="Turning radius the rules assume [m]: a target inside the turning circle "
         "is first opened by swimming straight (0: never).",
     )
@@ -99,7 +111,9 @@ class Guidance(FileModel):
         description="proportional law: bias per yaw rate averaged over the last period [deg per deg/s].",
     )  # fmt: skip
     max_bias_deg: Real = Field(
-        15.0, gt=0.0, le=15.0,
+        15.0,
+        gt=0.0,
+        le=15.0,
         description="proportional law: largest bias |b| [deg]; the amplitude is 30 deg - |b|.",
     )
 
@@ -107,9 +121,7 @@ class Guidance(FileModel):
 class MissionSimulation(FileModel):
     """Run settings of a mission."""
 
-    max_time: Real = Field(
-        300.0, gt=0.0, le=1e5, description="Longest time to reach every waypoint [s]."
-    )
+    max_time: Real = Field(300.0, gt=0.0, le=1e5, description="Longest time to reach every waypoint [s].")
     coast_time: Real = Field(
         5.0, ge=0.0, le=1e4,
         description="Time the vehicle coasts with the fin off after the last waypoint [s].",
@@ -153,19 +165,14 @@ class Mission(FileModel):
         radius = self.guidance.radius
         start = self.initial_state.position
         if max(abs(v) for v in start) > MAX_COORDINATE:
-            raise ValueError(
-                f"initial_state.position: every coordinate must lie within {MAX_COORDINATE:g} m"
-            )
+            raise ValueError(f"initial_state.position: every coordinate must lie within {MAX_COORDINATE:g} m")
         previous = start
         for index, point in enumerate(self.waypoints):
             if max(abs(v) for v in point) > MAX_COORDINATE:
-                raise ValueError(
-                    f"waypoints.{index}: every coordinate must lie within {MAX_COORDINATE:g} m"
-                )
+                raise ValueError(f"waypoints.{index}: every coordinate must lie within {MAX_COORDINATE:g} m")
             if point[2] < 0.0:
                 raise ValueError(
-                    f"waypoints.{index}: z = {point[2]:g} m lies above the surface (z is down, "
-                    "z >= 0)"
+                    f"waypoints.{index}: z = {point[2]:g} m lies above the surface (z is down, z >= 0)"
                 )
             gap = math.dist(point[:2], previous[:2])
             if index == 0 and gap <= radius:

@@ -7,17 +7,40 @@ from __future__ import annotations
 
 #: Table A2, added mass.
 ADDED_MASS_NAMES: tuple[str, ...] = (
-    "X_udot", "Y_vdot", "Y_rdot", "Z_wdot", "Z_qdot",
-    "K_pdot", "M_wdot", "M_qdot", "N_vdot", "N_rdot",
+    "X_udot",
+    "Y_vdot",
+    "Y_rdot",
+    "Z_wdot",
+    "Z_qdot",
+    "K_pdot",
+    "M_wdot",
+    "M_qdot",
+    "N_vdot",
+    "N_rdot",
 )
 
 #: Table A3, added-mass cross terms and lift.
 CROSS_TERM_NAMES: tuple[str, ...] = (
-    "X_vr", "X_wq", "X_qq", "X_rr",
-    "Y_ur", "Y_uv", "Y_wp", "Y_pq",
-    "Z_uq", "Z_vp", "Z_uw", "Z_rp",
-    "M_uq", "M_vp", "M_uw", "M_rp",
-    "N_ur", "N_uv", "N_wp", "N_pq",
+    "X_vr",
+    "X_wq",
+    "X_qq",
+    "X_rr",
+    "Y_ur",
+    "Y_uv",
+    "Y_wp",
+    "Y_pq",
+    "Z_uq",
+    "Z_vp",
+    "Z_uw",
+    "Z_rp",
+    "M_uq",
+    "M_vp",
+    "M_uw",
+    "M_rp",
+    "N_ur",
+    "N_uv",
+    "N_wp",
+    "N_pq",
 )
 
 #: Table A4, quadratic drag.
@@ -28,30 +51,58 @@ COEFFICIENT_NAMES: tuple[str, ...] = ADDED_MASS_NAMES + CROSS_TERM_NAMES + DRAG_
 
 #: SI unit of each coefficient, as printed in Tables A2-A4.
 COEFFICIENT_UNITS: dict[str, str] = {
-    "X_udot": "kg", "Y_vdot": "kg", "Y_rdot": "kg·m/rad", "Z_wdot": "kg",
-    "Z_qdot": "kg·m/rad", "K_pdot": "kg·m²/rad", "M_wdot": "kg·m", "M_qdot": "kg·m²/rad",
-    "N_vdot": "kg·m", "N_rdot": "kg·m²/rad",
-    "X_vr": "kg/rad", "X_wq": "kg/rad", "X_qq": "kg·m/rad", "X_rr": "kg·m/rad",
-    "Y_ur": "kg/rad", "Y_uv": "kg/m", "Y_wp": "kg/rad", "Y_pq": "kg·m/rad",
-    "Z_uq": "kg/rad", "Z_vp": "kg/rad", "Z_uw": "kg/m", "Z_rp": "kg·m/rad",
-    "M_uq": "kg·m/rad", "M_vp": "kg·m/rad", "M_uw": "kg", "M_rp": "kg·m²/rad²",
-    "N_ur": "kg·m/rad", "N_uv": "kg", "N_wp": "kg·m/rad", "N_pq": "kg·m²/rad²",
-    "X_uu": "kg/m", "Y_vv": "kg/m", "Z_ww": "kg/m", "K_pp": "kg·m²/rad²",
-    "M_qq": "kg·m²/rad²", "N_rr": "kg·m²/rad²",
+    "X_udot": "kg",
+    "Y_vdot": "kg",
+    "Y_rdot": "kg·m/rad",
+    "Z_wdot": "kg",
+    "Z_qdot": "kg·m/rad",
+    "K_pdot": "kg·m²/rad",
+    "M_wdot": "kg·m",
+    "M_qdot": "kg·m²/rad",
+    "N_vdot": "kg·m",
+    "N_rdot": "kg·m²/rad",
+    "X_vr": "kg/rad",
+    "X_wq": "kg/rad",
+    "X_qq": "kg·m/rad",
+    "X_rr": "kg·m/rad",
+    "Y_ur": "kg/rad",
+    "Y_uv": "kg/m",
+    "Y_wp": "kg/rad",
+    "Y_pq": "kg·m/rad",
+    "Z_uq": "kg/rad",
+    "Z_vp": "kg/rad",
+    "Z_uw": "kg/m",
+    "Z_rp": "kg·m/rad",
+    "M_uq": "kg·m/rad",
+    "M_vp": "kg·m/rad",
+    "M_uw": "kg",
+    "M_rp": "kg·m²/rad²",
+    "N_ur": "kg·m/rad",
+    "N_uv": "kg",
+    "N_wp": "kg·m/rad",
+    "N_pq": "kg·m²/rad²",
+    "X_uu": "kg/m",
+    "Y_vv": "kg/m",
+    "Z_ww": "kg/m",
+    "K_pp": "kg·m²/rad²",
+    "M_qq": "kg·m²/rad²",
+    "N_rr": "kg·m²/rad²",
 }
 
 #: The paper's symbol for each name (for tables).
 COEFFICIENT_SYMBOLS: dict[str, str] = {
-    name: (
-        name.replace("_", "_{", 1) + "}"
-        if not name.endswith("dot")
-        else name[0] + "_{" + name[2] + "̇}"
-    )
+    name: (name.replace("_", "_{", 1) + "}" if not name.endswith("dot") else name[0] + "_{" + name[2] + "̇}")
     for name in COEFFICIENT_NAMES
 }
 COEFFICIENT_SYMBOLS.update(
-    {"X_uu": "X_{u|u|}", "Y_vv": "Y_{v|v|}", "Z_ww": "Z_{w|w|}", "K_pp": "K_{p|p|}",
-     "M_qq": "M_{q|q|}", "N_rr": "N_{r|r|}"}
+    {
+        "X_uu": "X_{u|u|}",
+        "Y_vv": "Y_{v|v|}",
+        "Z_ww": "Z_{w|w|}",
+        "K_pp": "K_{p|p|}",
+        "M_qq": "M_{q|q|}",
+        "N_rr": "N_{r|r|}",
+    }
 )
 
 

@@ -35,9 +35,7 @@ class InitialState(FileModel):
     """Pose and velocity at t = 0."""
 
     position: Vector3 = Field(description="x, y, z of the CB in the earth frame, z down [m].")
-    attitude_deg: Vector3 = Field(
-        (0.0, 0.0, 0.0), description="Roll, pitch, yaw phi, theta, psi [deg]."
-    )
+    attitude_deg: Vector3 = Field((0.0, 0.0, 0.0), description="Roll, pitch, yaw phi, theta, psi [deg].")
     velocity: tuple[Real, Real, Real, Real, Real, Real] = Field(
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
         description="u, v, w [m/s] and p, q, r [rad/s] in the body frame.",
@@ -70,8 +68,7 @@ class ScheduleEntry(FileModel):
     mode: Literal["sideways", "dorsoventral", "off"] = Field(description="Swimming mode.")
     case: StrictInt | str | None = Field(
         None,
-        description="Table 3 case 1, 2, 3 or full/starboard/port (sideways), full/bottom/top "
-        "(dorsoventral).",
+        description="Table 3 case 1, 2, 3 or full/starboard/port (sideways), full/bottom/top (dorsoventral).",
     )
     frequency: Real | None = Field(
         None, ge=MIN_FREQUENCY, le=MAX_FREQUENCY, description="Flapping frequency f [Hz]."
@@ -96,8 +93,7 @@ class ScheduleEntry(FileModel):
         aliases = CASE_ALIASES[self.mode]
         if isinstance(self.case, str) and self.case not in aliases:
             raise ValueError(
-                f"case: {self.case!r} is not a case of {self.mode} mode; use 1, 2, 3 or "
-                + ", ".join(aliases)
+                f"case: {self.case!r} is not a case of {self.mode} mode; use 1, 2, 3 or " + ", ".join(aliases)
             )
         if isinstance(self.case, int) and self.case not in (1, 2, 3):
             raise ValueError("case: Table 3 has the cases 1, 2 and 3")

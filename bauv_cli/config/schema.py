@@ -42,7 +42,9 @@ class Environment(FileModel):
     """The water the vehicle swims in."""
 
     rho: Real = Field(
-        1030.0, ge=500.0, le=2000.0,
+        1030.0,
+        ge=500.0,
+        le=2000.0,
         description="Water density [kg/m^3]. The paper prints 1.03e-3, a typo for 1030.",
     )
     g: Real = Field(9.81, gt=1.0, le=30.0, description="Gravitational acceleration [m/s^2].")
@@ -162,12 +164,8 @@ class MassProperties(FileModel):
 
     W: Real = Field(gt=0.0, le=1e6, description="Weight W [N] (Table 1: 39.24).")
     B: Real = Field(gt=0.0, le=1e6, description="Buoyancy B [N] when fully submerged (44.54).")
-    cg: Vector3 = Field(
-        description="Centre of gravity (x aft of the nose tip, y starboard, z down) [m]."
-    )
-    cb: Vector3 = Field(
-        description="Centre of buoyancy (x aft of the nose tip, y starboard, z down) [m]."
-    )
+    cg: Vector3 = Field(description="Centre of gravity (x aft of the nose tip, y starboard, z down) [m].")
+    cb: Vector3 = Field(description="Centre of buoyancy (x aft of the nose tip, y starboard, z down) [m].")
     inertia: Vector3 | None = Field(
         None,
         description=(
@@ -190,7 +188,8 @@ class Hydrodynamics(FileModel):
     A_f: Real = Field(gt=0.0, le=100.0, description="Frontal area A_f [m^2] (Eq. 46).")
     c_beta: Real = Field(ge=0.0, le=10.0, description="Hoerner body-lift coefficient [-] (Eq. 42).")
     x_pr: Real = Field(
-        ge=-20.0, le=20.0,
+        ge=-20.0,
+        le=20.0,
         description="Centre of pressure of the body lift, body frame (x forward of CB) [m].",
     )
     delta_fin: Real = Field(
@@ -200,7 +199,9 @@ class Hydrodynamics(FileModel):
         ge=-20.0, le=20.0, description="Pectoral fin axial position, body frame [m] (Eq. 43)."
     )
     S_fin: Real | None = Field(
-        None, gt=0.0, le=20.0,
+        None,
+        gt=0.0,
+        le=20.0,
         description=(
             "Pectoral fin span [m] (Eq. 45). Omitted: the fin lift terms of Eq. 43 are zero, "
             "as in the paper's Table A3."
@@ -217,7 +218,8 @@ class Hydrodynamics(FileModel):
         ),
     )
     K_pp: Real = Field(
-        le=0.0, ge=-1e6,
+        le=0.0,
+        ge=-1e6,
         description="Roll drag K_p|p| [kg m^2/rad^2]; the paper gives no formula (Prestero's REMUS).",
     )
     overrides: dict[str, Real] = Field(
@@ -238,8 +240,7 @@ class Hydrodynamics(FileModel):
         unknown = sorted(set(value) - set(COEFFICIENT_NAMES))
         if unknown:
             raise ValueError(
-                f"unknown coefficient name(s) {', '.join(unknown)}; known: "
-                + " ".join(COEFFICIENT_NAMES)
+                f"unknown coefficient name(s) {', '.join(unknown)}; known: " + " ".join(COEFFICIENT_NAMES)
             )
         bad = [k for k, v in value.items() if not math.isfinite(v)]
         if bad:
@@ -256,26 +257,34 @@ class CaudalFin(FileModel):
     """
 
     length: Real = Field(
-        gt=0.0, le=5.0,
+        gt=0.0,
+        le=5.0,
         description="Distance from the pivot {O_M} to the fin's trailing edge L_f [m] (calibrated).",
     )
     span: Real | None = Field(
-        None, gt=0.0, le=10.0,
+        None,
+        gt=0.0,
+        le=10.0,
         description="Fin span s at the trailing edge [m]. Omitted: 2 hf (hydrodynamics.hf).",
     )
     beta_c: Real = Field(
-        gt=0.0, le=5.0,
+        gt=0.0,
+        le=5.0,
         description="Virtual-mass coefficient beta_c of m_v = (pi/4) rho s^2 beta_c [-] (calibrated).",
     )
     root: Real = Field(
-        0.0, ge=0.0, le=5.0,
+        0.0,
+        ge=0.0,
+        le=5.0,
         description=(
             "Arc length from the pivot where the fin plate (and its virtual mass) starts [m]; "
             "0: the whole length (docs/model.md, F1)."
         ),
     )
     crossflow_drag_coefficient: Real = Field(
-        0.0, ge=0.0, le=10.0,
+        0.0,
+        ge=0.0,
+        le=10.0,
         description="C_D of the optional resistive crossflow drag on the fin plate [-] (F8).",
     )
 
@@ -286,12 +295,11 @@ class Mechanism(FileModel):
     R_A: Real = Field(gt=0.0, le=5.0, description="Fixed-platform joint radius R_A [m] (0.05).")
     R_B: Real = Field(gt=0.0, le=5.0, description="Moving-platform joint radius R_B [m] (0.025).")
     mu: Real = Field(
-        ge=0.0, le=20.0,
+        ge=0.0,
+        le=20.0,
         description="Distance from the centre of buoyancy aft to the fixed platform {O_F} [m].",
     )
-    ell: Real = Field(
-        gt=0.0, le=5.0, description="Restrictive limb height ell, {O_F} to {O_M} [m] (0.192)."
-    )
+    ell: Real = Field(gt=0.0, le=5.0, description="Restrictive limb height ell, {O_F} to {O_M} [m] (0.192).")
     A_angles_deg: Vector3 = Field(
         (90.0, 210.0, 330.0), description="Angular positions of joints A_i on {O_F} [deg] (Eq. 14)."
     )
@@ -306,11 +314,13 @@ class Mechanism(FileModel):
         "(its LAEBT model at the measured vehicle velocity); false: mechanism only.",
     )
     moving_mass: Real = Field(
-        ge=0.0, le=100.0,
+        ge=0.0,
+        le=100.0,
         description="Mass m_t of the moving part, moving platform plus caudal fin [kg] (estimate).",
     )
     moving_com_distance: Real = Field(
-        ge=0.0, le=5.0,
+        ge=0.0,
+        le=5.0,
         description="Distance from the pivot {O_M} to the moving part's centre of mass, along the "
         "fin [m] (estimate).",
     )
@@ -321,7 +331,8 @@ class Mechanism(FileModel):
         ),
     )
     limb_mass: Real = Field(
-        ge=0.0, le=100.0,
+        ge=0.0,
+        le=100.0,
         description="Moving mass of one actuator rod, driven along its limb [kg] (estimate).",
     )
 
@@ -378,9 +389,7 @@ class Vehicle(FileModel):
         hull, hyd, mass = self.hull, self.hydrodynamics, self.mass
         for field_name, point in (("cg", mass.cg), ("cb", mass.cb)):
             if not 0.0 <= point[0] <= hull.l:
-                raise ValueError(
-                    f"mass.{field_name}: x = {point[0]} m lies outside the hull [0, {hull.l}] m"
-                )
+                raise ValueError(f"mass.{field_name}: x = {point[0]} m lies outside the hull [0, {hull.l}] m")
             if math.hypot(point[1], point[2]) >= 0.5 * hull.d:
                 raise ValueError(f"mass.{field_name}: the point lies outside the hull radius")
         for index, (start, end) in enumerate(self.fin_section_bounds()):
@@ -410,8 +419,7 @@ class Vehicle(FileModel):
         displacement = self.environment.rho * self.environment.g * volume
         if mass.B - displacement > DISPLACEMENT_TOLERANCE * displacement:
             raise ValueError(
-                f"mass.B: B = {mass.B} N exceeds what the hull can displace, rho g V = "
-                f"{displacement:.4g} N"
+                f"mass.B: B = {mass.B} N exceeds what the hull can displace, rho g V = {displacement:.4g} N"
             )
         pivot = -(self.mechanism.mu + self.mechanism.ell)
         if not x_body_min - 1.0 < pivot < mass.cb[0]:

@@ -29,24 +29,34 @@ class SimulationSettings(FileModel):
     """Settings of one run of the fixed-step integrator."""
 
     dt: Real = Field(
-        DEFAULT_DT, gt=0.0, le=0.1,
+        DEFAULT_DT,
+        gt=0.0,
+        le=0.1,
         description="Fixed RK4 step [s]; 0.004 resolves the 50 rad/s limb controller.",
     )
     output_rate: Real = Field(
-        50.0, ge=1.0, le=10000.0,
+        50.0,
+        ge=1.0,
+        le=10000.0,
         description="Output sampling rate [Hz]; 1/output_rate must be a whole number of steps.",
     )
     duration: Real = Field(60.0, gt=0.0, le=1.0e5, description="Simulated time [s].")
     max_distance: Real = Field(
-        1.0e4, gt=0.0, le=1.0e7,
+        1.0e4,
+        gt=0.0,
+        le=1.0e7,
         description="Sane bound of |x|, |y|, |z| [m]; beyond it the run stops with an error.",
     )
     max_speed: Real = Field(
-        20.0, gt=0.0, le=1.0e4,
+        20.0,
+        gt=0.0,
+        le=1.0e4,
         description="Sane bound of |u|, |v|, |w| [m/s] (about 40 times the cruise speed).",
     )
     max_rate: Real = Field(
-        50.0, gt=0.0, le=1.0e4,
+        50.0,
+        gt=0.0,
+        le=1.0e4,
         description="Sane bound of |p|, |q|, |r| [rad/s].",
     )
 
@@ -56,8 +66,7 @@ class SimulationSettings(FileModel):
         whole = round(steps)
         if whole < 1:
             raise ValueError(
-                f"output_rate: {self.output_rate} Hz is faster than one sample per step "
-                f"(dt = {self.dt} s)"
+                f"output_rate: {self.output_rate} Hz is faster than one sample per step (dt = {self.dt} s)"
             )
         if not math.isclose(steps, whole, rel_tol=STEP_MULTIPLE_TOLERANCE):
             raise ValueError(

@@ -33,9 +33,7 @@ def skew(a: Sequence[float] | np.ndarray) -> np.ndarray:
     return np.array([[0.0, -a3, a2], [a3, 0.0, -a1], [-a2, a1, 0.0]])
 
 
-def rigid_body_mass_matrix(
-    mass: float, r_g: Sequence[float], inertia: Sequence[float]
-) -> np.ndarray:
+def rigid_body_mass_matrix(mass: float, r_g: Sequence[float], inertia: Sequence[float]) -> np.ndarray:
     """M_RB of Eq. 33 / Eq. 39 about the body origin (the CB) [kg, kg m, kg m^2] (6 x 6).
 
     ``[[m I, -m S(r_g)], [m S(r_g), diag(I_xx, I_yy, I_zz)]]`` (Fossen 2011, Eq. 3.44).
@@ -142,17 +140,32 @@ def hydrodynamic_force(coefficients: Mapping[str, float], nu: Sequence[float]) -
     u, v, w, p, q, r = (float(value) for value in nu)
     return np.array(
         [
-            c["X_uu"] * u * abs(u) + c["X_vr"] * v * r + c["X_wq"] * w * q
-            + c["X_qq"] * q * q + c["X_rr"] * r * r,
-            c["Y_vv"] * v * abs(v) + c["Y_ur"] * u * r + c["Y_uv"] * u * v
-            + c["Y_wp"] * w * p + c["Y_pq"] * p * q,
-            c["Z_ww"] * w * abs(w) + c["Z_uq"] * u * q + c["Z_uw"] * u * w
-            + c["Z_vp"] * v * p + c["Z_rp"] * r * p,
+            c["X_uu"] * u * abs(u)
+            + c["X_vr"] * v * r
+            + c["X_wq"] * w * q
+            + c["X_qq"] * q * q
+            + c["X_rr"] * r * r,
+            c["Y_vv"] * v * abs(v)
+            + c["Y_ur"] * u * r
+            + c["Y_uv"] * u * v
+            + c["Y_wp"] * w * p
+            + c["Y_pq"] * p * q,
+            c["Z_ww"] * w * abs(w)
+            + c["Z_uq"] * u * q
+            + c["Z_uw"] * u * w
+            + c["Z_vp"] * v * p
+            + c["Z_rp"] * r * p,
             c["K_pp"] * p * abs(p),
-            c["M_qq"] * q * abs(q) + c["M_uq"] * u * q + c["M_uw"] * u * w
-            + c["M_vp"] * v * p + c["M_rp"] * r * p,
-            c["N_rr"] * r * abs(r) + c["N_ur"] * u * r + c["N_uv"] * u * v
-            + c["N_wp"] * w * p + c["N_pq"] * p * q,
+            c["M_qq"] * q * abs(q)
+            + c["M_uq"] * u * q
+            + c["M_uw"] * u * w
+            + c["M_vp"] * v * p
+            + c["M_rp"] * r * p,
+            c["N_rr"] * r * abs(r)
+            + c["N_ur"] * u * r
+            + c["N_uv"] * u * v
+            + c["N_wp"] * w * p
+            + c["N_pq"] * p * q,
         ]
     )
 
@@ -186,11 +199,7 @@ def restoring_force(
     Equal to minus Eq. 49 except for the x/y terms of the K and N rows, where Eq. 49 has
     sign slips (they vanish for the paper's vehicle, x_g = y_g = x_b = y_b = 0).
     """
-    e = np.array(
-        [-np.sin(theta), np.cos(theta) * np.sin(phi), np.cos(theta) * np.cos(phi)]
-    )
+    e = np.array([-np.sin(theta), np.cos(theta) * np.sin(phi), np.cos(theta) * np.cos(phi)])
     force = (weight - buoyancy) * e
-    moment = weight * np.cross(np.asarray(r_g, float), e) - buoyancy * np.cross(
-        np.asarray(r_b, float), e
-    )
+    moment = weight * np.cross(np.asarray(r_g, float), e) - buoyancy * np.cross(np.asarray(r_b, float), e)
     return np.concatenate([force, moment])

@@ -38,17 +38,48 @@ from bauv_cli.hull import mass_properties
 
 #: Order of the hydrodynamic coefficients in :attr:`PlantModel.hydro` (Tables A3, A4).
 HYDRO_ORDER: tuple[str, ...] = (
-    "X_uu", "X_vr", "X_wq", "X_qq", "X_rr",
-    "Y_vv", "Y_ur", "Y_uv", "Y_wp", "Y_pq",
-    "Z_ww", "Z_uq", "Z_uw", "Z_vp", "Z_rp",
+    "X_uu",
+    "X_vr",
+    "X_wq",
+    "X_qq",
+    "X_rr",
+    "Y_vv",
+    "Y_ur",
+    "Y_uv",
+    "Y_wp",
+    "Y_pq",
+    "Z_ww",
+    "Z_uq",
+    "Z_uw",
+    "Z_vp",
+    "Z_rp",
     "K_pp",
-    "M_qq", "M_uq", "M_uw", "M_vp", "M_rp",
-    "N_rr", "N_ur", "N_uv", "N_wp", "N_pq",
+    "M_qq",
+    "M_uq",
+    "M_uw",
+    "M_vp",
+    "M_rp",
+    "N_rr",
+    "N_ur",
+    "N_uv",
+    "N_wp",
+    "N_pq",
 )
 
 #: Names of the 12 vehicle states, in state-vector order (earth pose, then body velocities).
 VEHICLE_STATE_NAMES: tuple[str, ...] = (
-    "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+    "x",
+    "y",
+    "z",
+    "phi",
+    "theta",
+    "psi",
+    "u",
+    "v",
+    "w",
+    "p",
+    "q",
+    "r",
 )
 
 
@@ -109,9 +140,7 @@ class PlantModel:
         return (self.rigid[4], self.rigid[5], self.rigid[6])
 
 
-def radiation_frequency(
-    slices: HullSlices, weight: float, buoyancy: float, heave_mass: float
-) -> float:
+def radiation_frequency(slices: HullSlices, weight: float, buoyancy: float, heave_mass: float) -> float:
     """Heave natural frequency of the floating hull, omega_r = sqrt(k / (m - Z_wdot)) [rad/s].
 
     k = (B / V_hull) A_wp is the hydrostatic heave stiffness at the level floating draft
@@ -154,9 +183,7 @@ def build_plant(
     coefficients = dict(compute_coefficients(vehicle).values)
     props = mass_properties(vehicle)
     m = props.mass
-    mass_matrix = rigid_body_mass_matrix(m, props.r_g, props.inertia) + added_mass_matrix(
-        coefficients
-    )
+    mass_matrix = rigid_body_mass_matrix(m, props.r_g, props.inertia) + added_mass_matrix(coefficients)
     symmetric = 0.5 * (mass_matrix + mass_matrix.T)
     smallest = float(np.min(np.linalg.eigvalsh(symmetric)))
     if smallest <= 0.0:
@@ -230,12 +257,32 @@ def vehicle_forces(
 
     # tau_hydro(nu): Tables A3 (Eq. 41) and A4 in Prestero's right-hand-side form
     (
-        x_uu, x_vr, x_wq, x_qq, x_rr,
-        y_vv, y_ur, y_uv, y_wp, y_pq,
-        z_ww, z_uq, z_uw, z_vp, z_rp,
+        x_uu,
+        x_vr,
+        x_wq,
+        x_qq,
+        x_rr,
+        y_vv,
+        y_ur,
+        y_uv,
+        y_wp,
+        y_pq,
+        z_ww,
+        z_uq,
+        z_uw,
+        z_vp,
+        z_rp,
         k_pp,
-        m_qq, m_uq, m_uw, m_vp, m_rp,
-        n_rr, n_ur, n_uv, n_wp, n_pq,
+        m_qq,
+        m_uq,
+        m_uw,
+        m_vp,
+        m_rp,
+        n_rr,
+        n_ur,
+        n_uv,
+        n_wp,
+        n_pq,
     ) = model.hydro
     f0 += x_uu * u * abs(u) + x_vr * v * r + x_wq * w * q + x_qq * q * q + x_rr * r * r
     f1 += y_vv * v * abs(v) + y_ur * u * r + y_uv * u * v + y_wp * w * p + y_pq * p * q

@@ -212,9 +212,7 @@ def paper_rule(
         return full_range(settings)
     case = POSITIVE_BIAS_CASE if predicted * settings.turn_sign > 0.0 else NEGATIVE_BIAS_CASE
     sharp = abs(predicted) > settings.sharp_turn
-    return flapping_case(
-        SIDEWAYS, case, settings.turn_frequency if sharp else settings.cruise_frequency
-    )
+    return flapping_case(SIDEWAYS, case, settings.turn_frequency if sharp else settings.cruise_frequency)
 
 
 def biased_flapping(bias: float, frequency: float) -> FlappingParameters:
@@ -227,14 +225,10 @@ def biased_flapping(bias: float, frequency: float) -> FlappingParameters:
     bias = max(-0.5 * limit, min(0.5 * limit, bias))
     amplitude = limit - abs(bias)
     phase = -math.asin(max(-1.0, min(1.0, bias / amplitude)))
-    return FlappingParameters(
-        mode=SIDEWAYS, amplitude=amplitude, frequency=frequency, phase=phase, bias=bias
-    )
+    return FlappingParameters(mode=SIDEWAYS, amplitude=amplitude, frequency=frequency, phase=phase, bias=bias)
 
 
-def proportional_rule(
-    settings: GuidanceSettings, error: float, mean_yaw_rate: float
-) -> FlappingParameters:
+def proportional_rule(settings: GuidanceSettings, error: float, mean_yaw_rate: float) -> FlappingParameters:
     """Bias proportional to the heading error with yaw-rate damping (beyond the paper).
 
     Parameters

@@ -55,10 +55,20 @@ def geometry_block(vehicle: Vehicle) -> dict[str, Any]:
 
 #: Units of the geometry block, for tables.
 GEOMETRY_UNITS: dict[str, str] = {
-    "length": "m", "max_radius": "m", "volume": "m³", "projected_area": "m²",
-    "wetted_area": "m²", "frontal_area_input": "m²", "volume_centroid_from_nose": "m",
-    "hull_displacement_buoyancy": "N", "weight": "N", "buoyancy": "N", "mass": "kg",
-    "r_g": "m", "inertia": "kg·m²", "inertia_estimated": "",
+    "length": "m",
+    "max_radius": "m",
+    "volume": "m³",
+    "projected_area": "m²",
+    "wetted_area": "m²",
+    "frontal_area_input": "m²",
+    "volume_centroid_from_nose": "m",
+    "hull_displacement_buoyancy": "N",
+    "weight": "N",
+    "buoyancy": "N",
+    "mass": "kg",
+    "r_g": "m",
+    "inertia": "kg·m²",
+    "inertia_estimated": "",
 }
 
 #: Row labels of the geometry block where the key's words are not enough.
@@ -80,8 +90,7 @@ def coeffs_document(vehicle: Vehicle, coefficients: CoefficientSet | None = None
         "units": {name: COEFFICIENT_UNITS[name] for name in COEFFICIENT_NAMES},
         "paper": {name: paper[name] for name in COEFFICIENT_NAMES},
         "relative_difference": {
-            name: relative_difference(coefficients.values[name], paper[name])
-            for name in COEFFICIENT_NAMES
+            name: relative_difference(coefficients.values[name], paper[name]) for name in COEFFICIENT_NAMES
         },
         "overridden": list(coefficients.overridden),
         "geometry": geometry_block(vehicle),

@@ -147,8 +147,7 @@ def mission_notes(document: dict[str, Any]) -> list[str]:
     tracking = document.get("tracking", {})
     if "beta_peak_deg" in tracking:
         notes.append(
-            f"fin tracking error: peak {tracking['beta_peak_deg']:.2f}°, RMS "
-            f"{tracking['beta_rms_deg']:.2f}°"
+            f"fin tracking error: peak {tracking['beta_peak_deg']:.2f}°, RMS {tracking['beta_rms_deg']:.2f}°"
         )
     if not document["completed"]:
         notes.append(f"not completed: {document['reason']}")

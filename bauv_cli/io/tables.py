@@ -24,8 +24,12 @@ def coefficients_table(document: dict[str, Any]) -> Table:
     """Name, symbol, computed value, unit, paper value and relative difference."""
     table = Table(title=f"Hydrodynamic coefficients of {document.get('vehicle', 'vehicle')}")
     for column, justify in (
-        ("name", "left"), ("symbol", "left"), ("value", "right"), ("unit", "left"),
-        ("paper", "right"), ("rel. diff.", "right"),
+        ("name", "left"),
+        ("symbol", "left"),
+        ("value", "right"),
+        ("unit", "left"),
+        ("paper", "right"),
+        ("rel. diff.", "right"),
     ):
         table.add_column(column, justify=justify)
     overridden = set(document.get("overridden", []))

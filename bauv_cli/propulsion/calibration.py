@@ -101,13 +101,12 @@ def calibrate_fin_virtual_mass(
     drag = -x_uu * target_speed**2
     omega = 2.0 * math.pi * frequency
     length = vehicle.fin.length
-    per_mass = 0.5 * length**2 * amplitude * omega**2 * float(j1(amplitude)) - (
-        target_speed**2 / 8.0
-    ) * (float(j0(amplitude)) - float(j0(3.0 * amplitude)))
+    per_mass = 0.5 * length**2 * amplitude * omega**2 * float(j1(amplitude)) - (target_speed**2 / 8.0) * (
+        float(j0(amplitude)) - float(j0(3.0 * amplitude))
+    )
     if per_mass <= 0.0:
         raise ValueError(
-            f"a fin of length {length} m flapping at {frequency} Hz makes no thrust at "
-            f"{target_speed} m/s"
+            f"a fin of length {length} m flapping at {frequency} Hz makes no thrust at {target_speed} m/s"
         )
     virtual_mass = drag / per_mass
     span = vehicle.fin_span

@@ -489,9 +489,7 @@ def propulsion_step(
     )
 
 
-def fin_axial_flow(
-    model: PropulsionModel, output: PropulsionOutput, nu: Sequence[float]
-) -> float:
+def fin_axial_flow(model: PropulsionModel, output: PropulsionOutput, nu: Sequence[float]) -> float:
     """Speed of the water along the fin, from the pivot toward the trailing edge [m/s] (F2).
 
     -u = -V_O . e with V_O = v + omega_b x r_P the pivot's velocity and e the fin axis of the
@@ -613,9 +611,7 @@ def _step_floats(
     # -- true fin load, affine in the fin's angular acceleration (added mass), one call -------
     # load(omega_dot) = load(a_v) + K (omega_dot - a_v), K = (K_f, K_m) analytic (fin_load.py)
     fin_axis = (rot[0][2], rot[1][2], rot[2][2])  # e_axis = z_M; n_plate = x_M = u_x
-    f_a, m_a, k_f, k_m = model.fin_load.affine(
-        fin_axis, (uxx, uxy, uxz), omega, bias, nu, nu_dot
-    )
+    f_a, m_a, k_f, k_m = model.fin_load.affine(fin_axis, (uxx, uxy, uxz), omega, bias, nu, nu_dot)
     (kf00, kf01, kf02), (kf10, kf11, kf12), (kf20, kf21, kf22) = k_f
     (km00, km01, km02), (km10, km11, km12), (km20, km21, km22) = k_m
     # the maps along the free axes: K_f u_x, K_f u_y, K_m u_x, K_m u_y

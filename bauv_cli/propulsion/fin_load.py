@@ -124,9 +124,7 @@ def fin_load_model(
     if root is None:
         root = vehicle.fin.root
     if not (math.isfinite(crossflow_drag_coefficient) and crossflow_drag_coefficient >= 0.0):
-        raise ValueError(
-            f"crossflow_drag_coefficient = {crossflow_drag_coefficient!r} must be >= 0"
-        )
+        raise ValueError(f"crossflow_drag_coefficient = {crossflow_drag_coefficient!r} must be >= 0")
     rho = vehicle.environment.rho
     span = vehicle.fin_span
     return FinLoadModel(
@@ -209,9 +207,7 @@ def _terms(
     nn = nx * nx + ny * ny + nz * nz
     en = ex * nx + ey * ny + ez * nz
     if not (
-        abs(ee - 1.0) <= AXIS_TOLERANCE
-        and abs(nn - 1.0) <= AXIS_TOLERANCE
-        and abs(en) <= AXIS_TOLERANCE
+        abs(ee - 1.0) <= AXIS_TOLERANCE and abs(nn - 1.0) <= AXIS_TOLERANCE and abs(en) <= AXIS_TOLERANCE
     ):
         raise ValueError(
             "caudal_fin_load: e_axis and n_plate must be orthonormal "
@@ -527,9 +523,7 @@ class CaudalFinLoad:
         return caudal_fin_load_affine(model, e_axis, n_plate, omega_fin, omega_fin_dot, nu, nu_dot)
 
 
-def fin_added_mass_matrix(
-    model: FinLoadModel, e_axis: np.ndarray, n_plate: np.ndarray
-) -> np.ndarray:
+def fin_added_mass_matrix(model: FinLoadModel, e_axis: np.ndarray, n_plate: np.ndarray) -> np.ndarray:
     """Return the fin's added-mass matrix M_f for the vehicle's acceleration (F9).
 
     The part of the fin load that :func:`caudal_fin_load` leaves out when ``nu_dot`` is None
@@ -566,9 +560,7 @@ def _check_flapping(amplitude: float, bias: float, frequency: float, speed: floa
         if not math.isfinite(value):
             raise ValueError(f"{name} = {value!r} must be finite")
     if amplitude < 0.0 or frequency < 0.0:
-        raise ValueError(
-            f"amplitude = {amplitude!r} rad and frequency = {frequency!r} Hz must be >= 0"
-        )
+        raise ValueError(f"amplitude = {amplitude!r} rad and frequency = {frequency!r} Hz must be >= 0")
 
 
 def mean_towed_force(
@@ -611,9 +603,7 @@ def mean_towed_force(
     return thrust, side
 
 
-def mean_captive_thrust(
-    model: FinLoadModel, amplitude: float, bias: float, frequency: float
-) -> float:
+def mean_captive_thrust(model: FinLoadModel, amplitude: float, bias: float, frequency: float) -> float:
     """Closed-form cycle-mean thrust of the captive fin at rest [N] (the small-model reference).
 
     (m_v L_f^2 / 2) A omega^2 J1(A) cos b, omega = 2 pi f, for beta(t) = A sin(omega t + phi)
@@ -632,9 +622,7 @@ def mean_captive_thrust(
     return mean_towed_force(model, amplitude, bias, frequency, 0.0)[0]
 
 
-def mean_captive_side_force(
-    model: FinLoadModel, amplitude: float, bias: float, frequency: float
-) -> float:
+def mean_captive_side_force(model: FinLoadModel, amplitude: float, bias: float, frequency: float) -> float:
     """Closed-form cycle-mean side force of the captive fin at rest [N] (F10).
 
     -(m_v L_f^2 / 2) A omega^2 J1(A) sin b along the direction in which the trailing edge

@@ -180,8 +180,7 @@ def flapping_case(mode: str, case: int | str, frequency: float) -> FlappingParam
     if isinstance(case, str) and not case.isdigit():
         if case not in aliases:
             raise ValueError(
-                f"flapping case {case!r} is unknown in {mode} mode; use 1, 2, 3 or "
-                + ", ".join(aliases)
+                f"flapping case {case!r} is unknown in {mode} mode; use 1, 2, 3 or " + ", ".join(aliases)
             )
         number = aliases[case]
     else:

@@ -52,9 +52,7 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     )
 
 
-def solve2_floats(
-    a: float, b: float, c: float, d: float, r0: float, r1: float
-) -> tuple[float, float]:
+def solve2_floats(a: float, b: float, c: float, d: float, r0: float, r1: float) -> tuple[float, float]:
     """Solve [[a, b], [c, d]] x = (r0, r1) by Cramer's rule (plain floats).
 
     Raises
@@ -336,9 +334,7 @@ def pose_lists(geometry: MechanismGeometry, alpha: float, beta: float, gamma: fl
     return PoseLists(rotation, levers, joints, limbs, directions, jacobian, lengths)
 
 
-def mechanism_pose(
-    geometry: MechanismGeometry, alpha: float, beta: float, gamma: float
-) -> MechanismPose:
+def mechanism_pose(geometry: MechanismGeometry, alpha: float, beta: float, gamma: float) -> MechanismPose:
     """Evaluate the mechanism at platform angles (alpha, beta_M, gamma) [rad].
 
     B_i = F_B T M_F T B_i^M (Eq. 23), limb vectors A_i B_i and unit vectors n_AB (Eq. 21),
@@ -407,9 +403,7 @@ def limb_velocity_terms(pose: MechanismPose, omega: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
-def limb_accelerations(
-    pose: MechanismPose, omega: np.ndarray, omega_dot: np.ndarray
-) -> np.ndarray:
+def limb_accelerations(pose: MechanismPose, omega: np.ndarray, omega_dot: np.ndarray) -> np.ndarray:
     """Limb accelerations d_ddot = J omega_dot + c [m/s^2]."""
     return pose.jacobian @ omega_dot + limb_velocity_terms(pose, omega)
 

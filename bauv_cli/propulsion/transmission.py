@@ -232,9 +232,7 @@ def restrictive_force(
     Newton: F_R = M a_com - F_fin - sum_i F_i n_i.
     """
     return (
-        body.mass * com_acceleration(body, pose, omega, omega_dot)
-        - fin_force
-        - limb_forces @ pose.directions
+        body.mass * com_acceleration(body, pose, omega, omega_dot) - fin_force - limb_forces @ pose.directions
     )
 
 

@@ -92,8 +92,7 @@ class SwimMetrics:
     def as_dict(self) -> dict[str, float | bool]:
         """Plain mapping (inf radii as None) for result files."""
         return {
-            k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-            for k, v in asdict(self).items()
+            k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in asdict(self).items()
         }
 
 
@@ -147,9 +146,7 @@ def free_swim_metrics(vehicle: Vehicle, dt: float = DEFAULT_DT) -> SwimMetrics:
         columns = [f"{name}{i}" for i in (1, 2, 3)]
         return max(float(np.max(np.abs(r.output(c)))) for r in (straight, turn) for c in columns)
 
-    error = max(
-        float(np.max(np.abs(r.output("beta") - r.output("beta_desired")))) for r in (straight, turn)
-    )
+    error = max(float(np.max(np.abs(r.output("beta") - r.output("beta_desired")))) for r in (straight, turn))
     return SwimMetrics(
         span=vehicle.fin_span, length=vehicle.fin.length, cruise_speed=speed,
         straight=abs(yaw_rate) < STRAIGHT_YAW_RATE,

@@ -53,7 +53,6 @@ def vehicle_advisories(vehicle: Vehicle) -> list[str]:
         notes.append("the CG is at the CB's depth (z_g = 0): no hydrostatic roll or pitch stiffness")
     if vehicle.mass.W > vehicle.mass.B:
         notes.append(
-            f"W = {vehicle.mass.W:g} N exceeds B = {vehicle.mass.B:g} N: the vehicle sinks when "
-            "the fin stops"
+            f"W = {vehicle.mass.W:g} N exceeds B = {vehicle.mass.B:g} N: the vehicle sinks when the fin stops"
         )
     return notes

@@ -64,9 +64,7 @@ def rk4_step(rhs: Rhs, t: float, x: np.ndarray, h: float, params: Any) -> np.nda
     return x + (h / 6.0) * (k1 + k4 + 2.0 * (k2 + k3))
 
 
-def _bound_violation(
-    t: float, x: np.ndarray, bounds: np.ndarray, names: Sequence[str]
-) -> SimulationError:
+def _bound_violation(t: float, x: np.ndarray, bounds: np.ndarray, names: Sequence[str]) -> SimulationError:
     for index, value in enumerate(x.tolist()):
         name = names[index]
         if not math.isfinite(value):
@@ -214,9 +212,7 @@ def simulate(
                 except SimulationError as exc:
                     raise _with_time(exc, t_now) from None
                 state, p, terminal, info = apply(outcome, state, p)
-                log.append(
-                    EventRecord(event.name, "periodic", t_now, t_now, record_state, terminal, info)
-                )
+                log.append(EventRecord(event.name, "periodic", t_now, t_now, record_state, terminal, info))
                 # next firing: the first multiple of the period after now
                 k = math.floor((t_now - t_start - event.offset) / event.period + TIME_TOLERANCE)
                 next_periodic[index] = t_start + event.offset + (k + 1) * event.period
@@ -259,9 +255,7 @@ def simulate(
                         raise _with_time(exc, t_end) from None
                 x, p, terminal, info = apply(outcome, x, p)
                 terminal = terminal or event.terminal
-                log.append(
-                    EventRecord(event.name, "state", t_end, t_cross, x_cross, terminal, info)
-                )
+                log.append(EventRecord(event.name, "state", t_end, t_cross, x_cross, terminal, info))
                 changed = True
                 if terminal and not terminal_name:
                     terminal_name = event.name

@@ -61,9 +61,7 @@ def _mean_fin_wrench(vehicle: Vehicle, speed: float, v: float, r: float) -> np.n
     return np.mean([propulsion_step(model, t, np.zeros(0), nu, generator).wrench for t in times], 0)
 
 
-def criterion(
-    mass: float, x_g: float, speed: float, derivatives: tuple[float, float, float, float]
-) -> float:
+def criterion(mass: float, x_g: float, speed: float, derivatives: tuple[float, float, float, float]) -> float:
     """C = Y_v (N_r - m x_g U) - N_v (Y_r - m U) of derivatives (Y_v, Y_r, N_v, N_r)."""
     y_v, y_r, n_v, n_r = derivatives
     return y_v * (n_r - mass * x_g * speed) - n_v * (y_r - mass * speed)
@@ -74,8 +72,8 @@ def sway_yaw_stability(vehicle: Vehicle, speed: float) -> SwayYawStability:
     plant = build_plant(vehicle)
     c = plant.coefficients
     hull = (c["Y_uv"] * speed, c["Y_ur"] * speed, c["N_uv"] * speed, c["N_ur"] * speed)
-    dv = (_mean_fin_wrench(vehicle, speed, STEP, 0.0) - _mean_fin_wrench(vehicle, speed, -STEP, 0.0))
-    dr = (_mean_fin_wrench(vehicle, speed, 0.0, STEP) - _mean_fin_wrench(vehicle, speed, 0.0, -STEP))
+    dv = _mean_fin_wrench(vehicle, speed, STEP, 0.0) - _mean_fin_wrench(vehicle, speed, -STEP, 0.0)
+    dr = _mean_fin_wrench(vehicle, speed, 0.0, STEP) - _mean_fin_wrench(vehicle, speed, 0.0, -STEP)
     fin = (dv[1] / (2 * STEP), dr[1] / (2 * STEP), dv[5] / (2 * STEP), dr[5] / (2 * STEP))
     total = tuple(h + f for h, f in zip(hull, fin, strict=True))
     m, x_g = plant.mass, plant.r_g[0]

@@ -113,9 +113,7 @@ def sweep_plan() -> list[tuple[int, float, float, float]]:
 
 def sweep_generator(mode: str, plan: Sequence[tuple[int, float, float, float]]) -> FlappingGenerator:
     """Flapping generator running the staircase, each law starting at its step's start."""
-    return FlappingGenerator(
-        tuple(FlappingLaw(flapping_case(mode, case, f), t0) for case, f, t0, _ in plan)
-    )
+    return FlappingGenerator(tuple(FlappingLaw(flapping_case(mode, case, f), t0) for case, f, t0, _ in plan))
 
 
 def _segment(case: int, frequency: float, t0: float, t1: float, t: np.ndarray,

@@ -136,9 +136,7 @@ def swim_rhs(model: SwimModel) -> Callable[[float, np.ndarray, FlappingGenerator
     return rhs
 
 
-def output_row(
-    propulsion: PropulsionModel, output: PropulsionOutput, nu: Sequence[float]
-) -> list[float]:
+def output_row(propulsion: PropulsionModel, output: PropulsionOutput, nu: Sequence[float]) -> list[float]:
     """The values of :data:`SWIM_OUTPUT_NAMES` from one propulsion evaluation at ``nu``."""
     return [
         output.beta, output.beta_desired, *output.wrench.tolist(), *output.limb_lengths.tolist(),

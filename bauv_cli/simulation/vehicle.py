@@ -14,9 +14,7 @@ from bauv_cli.simulation.integrator import Rhs
 WrenchFunction = Callable[[float, np.ndarray, Any], Sequence[float] | np.ndarray]
 
 
-def open_loop_rhs(
-    model: PlantModel, wrench: WrenchFunction | Sequence[float] | np.ndarray
-) -> Rhs:
+def open_loop_rhs(model: PlantModel, wrench: WrenchFunction | Sequence[float] | np.ndarray) -> Rhs:
     """Build the 12-state right-hand side of the vehicle under ``wrench`` (no propulsion).
 
     Parameters
