@@ -26,8 +26,7 @@ from pydantic import Field, model_validator
 
 from bauv_cli.config.base import FileModel, Real
 from bauv_cli.config.nomenclature import MAX_FREQUENCY, MIN_FREQUENCY
-from bauv_cli.config.scenario import InitialState
-from bauv_cli.config.settings import DEFAULT_DT, SimulationSettings
+from bauv_cli.config.scenario import InitialState, RunSettings
 
 Vector3 = tuple[Real, Real, Real]
 
@@ -118,7 +117,7 @@ class Guidance(FileModel):
     )
 
 
-class MissionSimulation(FileModel):
+class MissionSimulation(RunSettings):
     """Run settings of a mission."""
 
     max_time: Real = Field(300.0, gt=0.0, le=1e5, description="Longest time to reach every waypoint [s].")
@@ -126,24 +125,11 @@ class MissionSimulation(FileModel):
         5.0, ge=0.0, le=1e4,
         description="Time the vehicle coasts with the fin off after the last waypoint [s].",
     )  # fmt: skip
-    dt: Real = Field(DEFAULT_DT, gt=0.0, le=0.1, description="Fixed RK4 step [s].")
-    output_rate: Real = Field(
-        50.0, ge=50.0, le=10000.0, description="Output sampling rate [Hz] (at least 50)."
-    )
-    limb_controller: Literal["pd", "ideal"] = Field(
-        "pd", description="pd: computed-torque limbs (Eqs. 28-31); ideal: exact beta."
-    )
 
-    def settings(self) -> SimulationSettings:
-        """The integrator settings over the longest run (max_time + coast_time)."""
-        return SimulationSettings(
-            dt=self.dt, output_rate=self.output_rate, duration=self.max_time + self.coast_time
-        )
-
-    @model_validator(mode="after")
-    def _valid_settings(self) -> MissionSimulation:
-        self.settings()  # whole number of steps per output interval
-        return self
+    @property
+    def run_duration(self) -> float:
+        """The longest run: max_time + coast_time [s]."""
+        return self.max_time + self.coast_time
 
 
 class Mission(FileModel):

@@ -107,10 +107,9 @@ class ScheduleEntry(FileModel):
         return CASE_ALIASES[self.mode][self.case] if isinstance(self.case, str) else self.case
 
 
-class ScenarioSimulation(FileModel):
-    """Run settings of a scenario."""
+class RunSettings(FileModel):
+    """Step, output rate and limb controller of a run (scenarios and missions)."""
 
-    duration: Real = Field(gt=0.0, le=1e5, description="Simulated time [s].")
     dt: Real = Field(DEFAULT_DT, gt=0.0, le=0.1, description="Fixed RK4 step [s].")
     output_rate: Real = Field(
         50.0, ge=50.0, le=10000.0, description="Output sampling rate [Hz] (at least 50)."
@@ -119,14 +118,30 @@ class ScenarioSimulation(FileModel):
         "pd", description="pd: computed-torque limbs (Eqs. 28-31); ideal: exact beta."
     )
 
+    @property
+    def run_duration(self) -> float:
+        """The longest simulated time of the run [s]."""
+        raise NotImplementedError
+
     def settings(self) -> SimulationSettings:
-        """The integrator settings."""
-        return SimulationSettings(dt=self.dt, output_rate=self.output_rate, duration=self.duration)
+        """The integrator settings over :attr:`run_duration`."""
+        return SimulationSettings(dt=self.dt, output_rate=self.output_rate, duration=self.run_duration)
 
     @model_validator(mode="after")
-    def _valid_settings(self) -> ScenarioSimulation:
+    def _valid_settings(self) -> RunSettings:
         self.settings()  # whole number of steps per output interval
         return self
+
+
+class ScenarioSimulation(RunSettings):
+    """Run settings of a scenario."""
+
+    duration: Real = Field(gt=0.0, le=1e5, description="Simulated time [s].")
+
+    @property
+    def run_duration(self) -> float:
+        """The scenario's duration [s]."""
+        return self.duration
 
 
 class Scenario(FileModel):
