@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -111,3 +112,23 @@ def test_user_text_in_a_mission_is_printed_literally(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "[/bold]x\\x1b[31m" in result.stdout
     assert "\x1b" not in result.stdout
+
+
+def test_a_mission_out_of_time_exits_1_with_its_results_and_report_shows_them(tmp_path):
+    data = _mission(simulation={"max_time": 4.0, "coast_time": 0.0})
+    path = tmp_path / "short.yaml"
+    path.write_text(yaml.safe_dump(data))
+    out = tmp_path / "o"
+    result = _run(["mission", str(path), "--out", str(out)], tmp_path)
+    assert result.returncode == 1, result.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["schema"] == "bauv.mission/1"
+    assert summary["completed"] is False and summary["reached"] is False
+    assert "max_time = 4 s ran out with 0 of 4 waypoints" in summary["reason"]
+    assert summary["legs"][0]["reached"] is False and summary["legs"][0]["efficiency"] is None
+    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert header[:20] == ["t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "beta", "F_X", "F_Y", "F_Z", "K", "M", "N"]
+    assert header[20:24] == ["waypoint", "psi_d", "heading_error", "E_d"]
+    report = _run(["report", str(out)], tmp_path)
+    assert report.returncode == 0, report.stderr
+    assert "NOT completed" in report.stdout and "max_time = 4 s ran out" in report.stdout
