@@ -127,7 +127,11 @@ def test_a_mission_out_of_time_exits_1_with_its_results_and_report_shows_them(tm
     assert "max_time = 4 s ran out with 0 of 4 waypoints" in summary["reason"]
     assert summary["legs"][0]["reached"] is False and summary["legs"][0]["efficiency"] is None
     header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
-    assert header[:20] == ["t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "beta", "F_X", "F_Y", "F_Z", "K", "M", "N"]
+    contract = (
+        "t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+        "beta", "F_X", "F_Y", "F_Z", "K", "M", "N",
+    )  # fmt: skip
+    assert tuple(header[:20]) == contract
     assert header[20:24] == ["waypoint", "psi_d", "heading_error", "E_d"]
     report = _run(["report", str(out)], tmp_path)
     assert report.returncode == 0, report.stderr
