@@ -45,6 +45,7 @@ from bauv_cli.io.coeffs import coeffs_document, write_coeffs
 from bauv_cli.io.files import check_output_dir, read_json
 from bauv_cli.io.sweep import sweep_document, sweep_table, write_sweep
 from bauv_cli.io.tables import actuator_table, coefficients_table, geometry_table
+from bauv_cli.io.text import literal, visible
 from bauv_cli.io.trajectory import final_state_table, openloop_document, write_openloop
 from bauv_cli.propulsion.fin_load import FinFlowReport
 from bauv_cli.simulation.calibration import (
@@ -142,8 +143,13 @@ def _number_in(low: float, high: float) -> Callable[[float], float]:
 
 
 def _fail(message: str) -> NoReturn:
-    error_console.print(message, markup=False)
+    error_console.print(visible(message), markup=False, highlight=False)
     raise typer.Exit(code=2)
+
+
+def _say(text: str) -> None:
+    """Print a line of plain text (paths, names, values from the user) literally."""
+    console.print(visible(text), markup=False, highlight=False, soft_wrap=True)
 
 
 @contextmanager
@@ -178,7 +184,7 @@ def _guarded(ctx: typer.Context, action: Callable[[], Any]) -> Any:
     except SimulationError as exc:
         if debug:
             traceback.print_exc()
-        error_console.print(f"simulation stopped: {exc}", markup=False)
+        error_console.print(f"simulation stopped: {visible(exc)}", markup=False, highlight=False)
         raise typer.Exit(code=1) from None
 
 
@@ -216,8 +222,8 @@ def coeffs(
         console.print(geometry_table(document))
         if document["overridden"]:
             overridden = ", ".join(document["overridden"])
-            console.print(f"[yellow]overridden from the vehicle file:[/] {overridden}")
-        console.print("wrote " + ", ".join(str(p) for p in paths))
+            console.print(f"[yellow]overridden from the vehicle file:[/] {literal(overridden)}")
+        _say("wrote " + ", ".join(str(p) for p in paths))
 
     _guarded(ctx, action)
 
@@ -254,7 +260,7 @@ def _progress(total: float, label: str) -> Iterator[Callable[[float], None]]:
 
 def _print_warning(warning: str | None) -> None:
     if warning:
-        console.print(f"[yellow]warning:[/] {warning}", highlight=False, soft_wrap=True)
+        console.print(f"[yellow]warning:[/] {literal(warning)}", highlight=False, soft_wrap=True)
 
 
 def _print_actuator(block: dict[str, Any]) -> None:
@@ -362,7 +368,7 @@ def sweep(
         paths = write_sweep(target, result, document)
         console.print(sweep_table(document))
         _print_actuator(document["actuator"])
-        console.print("wrote " + ", ".join(str(p) for p in paths))
+        _say("wrote " + ", ".join(str(p) for p in paths))
 
     _guarded(ctx, action)
 
@@ -419,7 +425,7 @@ def openloop(
         console.print(final_state_table(document))
         _print_actuator(document["actuator"])
         _print_warning(run.fin_flow.warning())
-        console.print("wrote " + ", ".join(str(p) for p in paths))
+        _say("wrote " + ", ".join(str(p) for p in paths))
 
     _guarded(ctx, action)
 
@@ -457,15 +463,16 @@ def validate(
             model = load_vehicle(path)
             with _about(path):
                 check_runnable(model, dt=None)  # the step belongs to a scenario
-            console.print(f"{file}: valid vehicle file ({model.name})")
+            _say(f"{file}: valid vehicle file ({model.name})")
             for note in vehicle_advisories(model):
                 _print_warning(note)
             return
         if kind == "scenario":
             scenario, model, _ = _scenario_and_vehicle(path, None)
-            console.print(
-                f"{file}: valid scenario file ({scenario.name}, {len(scenario.schedule)} "
-                f"schedule entries, vehicle {model.name})"
+            entries = len(scenario.schedule)
+            _say(
+                f"{file}: valid scenario file ({scenario.name}, {entries} schedule "
+                f"entr{'y' if entries == 1 else 'ies'}, vehicle {model.name})"
             )
             return
         if kind == "mission":
@@ -475,12 +482,9 @@ def validate(
             with _about(vehicle_path):
                 check_runnable(model, plan.simulation.dt, plan.simulation.limb_controller)
             count = len(plan.waypoints)
-            console.print(
+            _say(
                 f"{file}: valid mission file ({plan.name}, {count} waypoint"
-                f"{'s' if count != 1 else ''}, {plan.guidance.law} guidance, vehicle {model.name})",
-                markup=False,
-                highlight=False,
-                soft_wrap=True,
+                f"{'s' if count != 1 else ''}, {plan.guidance.law} guidance, vehicle {model.name})"
             )
             return
         raise InputError(file, "", "not a vehicle file (no 'hull' section), scenario or mission file")

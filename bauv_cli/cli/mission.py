@@ -15,6 +15,7 @@ from bauv_cli.cli.app import (
     _print_actuator,
     _print_warning,
     _progress,
+    _say,
     app,
     console,
 )
@@ -50,7 +51,7 @@ def print_mission(document: dict[str, Any]) -> None:
     """The leg table, the notes and the actuator block of a mission document."""
     console.print(leg_rich_table(document))
     for note in mission_notes(document):
-        console.print(note, markup=False, highlight=False, soft_wrap=True)
+        _say(note)
     _print_actuator(document["actuator"])
 
 
@@ -108,7 +109,7 @@ def mission(
         paths = write_mission(target, run, document)
         print_mission(document)
         _print_warning(run.fin_flow.warning())
-        console.print("wrote " + ", ".join(str(p) for p in paths), markup=False, highlight=False)
+        _say("wrote " + ", ".join(str(p) for p in paths))
         if not document["completed"]:
             raise typer.Exit(code=1)
 

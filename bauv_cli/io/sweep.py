@@ -10,6 +10,7 @@ from rich import box
 from rich.table import Table
 
 from bauv_cli.io.files import write_series_and_summary
+from bauv_cli.io.text import literal
 from bauv_cli.simulation.sweep import WRENCH_NAMES, SweepResult
 
 SCHEMA = "bauv.sweep/1"
@@ -70,8 +71,8 @@ def _fixed(value: float, digits: int) -> str:
 def sweep_table(document: dict[str, Any]) -> Table:
     """Per step: case, frequency, mean wrench [mN, mN·m], peak limb speed and force."""
     table = Table(
-        title=f"Set 1 sweep, {document['mode']}, towed at {document['speed']:g} m/s, "
-        f"{document['controller']} limbs: mean wrench over each step's settled last 2 s",
+        title=f"Set 1 sweep, {literal(document['mode'])}, towed at {document['speed']:g} m/s, "
+        f"{literal(document['controller'])} limbs: mean wrench over each step's settled last 2 s",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
     )

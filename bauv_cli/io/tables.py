@@ -8,6 +8,7 @@ from rich.table import Table
 
 from bauv_cli.config.nomenclature import COEFFICIENT_NAMES, COEFFICIENT_SYMBOLS
 from bauv_cli.io.coeffs import GEOMETRY_LABELS, GEOMETRY_UNITS
+from bauv_cli.io.text import literal
 
 
 def _fmt(value: Any) -> str:
@@ -22,7 +23,7 @@ def _fmt(value: Any) -> str:
 
 def coefficients_table(document: dict[str, Any]) -> Table:
     """Name, symbol, computed value, unit, paper value and relative difference."""
-    table = Table(title=f"Hydrodynamic coefficients of {document.get('vehicle', 'vehicle')}")
+    table = Table(title=f"Hydrodynamic coefficients of {literal(document.get('vehicle', 'vehicle'))}")
     for column, justify in (
         ("name", "left"),
         ("symbol", "left"),
@@ -64,7 +65,7 @@ def geometry_table(document: dict[str, Any]) -> Table:
 
 def actuator_table(block: dict[str, Any]) -> Table:
     """What the limbs needed against Table A1 (the ``actuator`` block of a result)."""
-    table = Table(title=f"Actuator demand against Table A1 ({block['model']})")
+    table = Table(title=f"Actuator demand against Table A1 ({literal(block['model'])})")
     table.add_column("check")
     table.add_column("needed", justify="right")
     table.add_column("rated", justify="right")

@@ -11,6 +11,7 @@ from rich.table import Table
 
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
 from bauv_cli.io.files import write_series_and_summary
+from bauv_cli.io.text import literal
 from bauv_cli.simulation.openloop import OpenLoopResult
 
 OPENLOOP_SCHEMA = "bauv.openloop/1"
@@ -69,7 +70,7 @@ def write_openloop(out_dir: Path, run: OpenLoopResult, document: dict[str, Any])
 def final_state_table(document: dict[str, Any]) -> Table:
     """Final pose and velocity of a run (angles in degrees)."""
     table = Table(
-        title=f"{document['name']}: state after {document['sim_time']:.1f} s "
+        title=f"{literal(document['name'])}: state after {document['sim_time']:.1f} s "
         f"({document['distance_travelled']:.2f} m travelled, wall {document['wall_time']:.1f} s)"
     )
     for name in ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"):
