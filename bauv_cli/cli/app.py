@@ -15,6 +15,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from enum import StrEnum
+from importlib.metadata import version as package_version
 from pathlib import Path
 from typing import Annotated, Any, NoReturn
 
@@ -40,7 +41,12 @@ from bauv_cli.config.loading import (
     scenario_vehicle_path,
 )
 from bauv_cli.config.scenario import Scenario
-from bauv_cli.io.calibration import calibration_document, calibration_markdown, write_calibration
+from bauv_cli.io.calibration import (
+    calibration_document,
+    calibration_markdown,
+    calibration_table,
+    write_calibration,
+)
 from bauv_cli.io.coeffs import coeffs_document, write_coeffs
 from bauv_cli.io.files import check_output_dir, read_json
 from bauv_cli.io.sweep import sweep_document, sweep_table, write_sweep
@@ -188,11 +194,22 @@ def _guarded(ctx: typer.Context, action: Callable[[], Any]) -> Any:
         raise typer.Exit(code=1) from None
 
 
+def _show_version(value: bool | None) -> None:
+    if value:
+        console.print(f"bauv {package_version('bauv')}", markup=False, highlight=False)
+        raise typer.Exit(code=0)
+
+
 @app.callback()
 def _main(
     ctx: typer.Context,
     debug: Annotated[
-        bool, typer.Option("--debug", help="Show tracebacks for errors (for bug reports).")
+        bool,
+        typer.Option("--debug", help="Show tracebacks for errors (for bug reports); anywhere on the line."),
+    ] = False,
+    version: Annotated[
+        bool,
+        typer.Option("--version", help="Print the version and exit.", callback=_show_version, is_eager=True),
     ] = False,
 ) -> None:
     ctx.obj = CliOptions(debug=debug)
@@ -313,14 +330,8 @@ def calibrate(
         document = calibration_document(model.name, landscape, result, stability)
         markdown = calibration_markdown(model.name, landscape, result, stability, command)
         paths = write_calibration(out, document, markdown)
-        console.print(
-            f"span = {result.span:.4f} m cruises at {result.metrics.cruise_speed:.4f} m/s "
-            f"({'straight' if result.metrics.straight else 'circling'}), turning radius "
-            f"{result.metrics.turn_radius:.2f} m under half-span 3.5 Hz flapping",
-            markup=False,
-            highlight=False,
-        )
-        console.print("wrote " + ", ".join(str(p) for p in paths), markup=False, highlight=False)
+        console.print(calibration_table(document))
+        _say("wrote " + ", ".join(str(p) for p in paths))
 
     _guarded(ctx, action)
 
@@ -536,16 +547,42 @@ def report(
                 console.print(coefficients_table(document))
                 console.print(geometry_table(document))
             return
-        raise InputError(directory, "", "no bauv result file (coeffs.json, summary.json) here")
+        calibration_json = directory / "calibration.json"
+        if calibration_json.is_file():
+            document = read_json(calibration_json, "bauv.calibration/2")
+            with _fields(calibration_json):
+                console.print(calibration_table(document))
+            return
+        raise InputError(
+            directory,
+            "",
+            "no bauv result file here (summary.json, sweep.json, coeffs.json or calibration.json)",
+        )
 
     _guarded(ctx, action)
+
+
+def _arguments(argv: list[str]) -> list[str]:
+    """The command line with ``--debug`` moved before the subcommand, wherever it was given.
+
+    Raises
+    ------
+    click.UsageError
+        For an empty ``--out`` (it would mean the current directory, never what is meant).
+    """
+    for index, arg in enumerate(argv):
+        if arg == "--out=" or (arg == "--out" and index + 1 < len(argv) and argv[index + 1] == ""):
+            raise click_exceptions.UsageError("--out: an empty path is not an output directory")
+    if "--debug" not in argv:
+        return argv
+    return ["--debug", *(arg for arg in argv if arg != "--debug")]
 
 
 def main() -> None:
     """Console-script entry point: usage errors, like bad files, are one line and exit 2."""
     command = typer.main.get_command(app)
     try:
-        code = command.main(prog_name="bauv", standalone_mode=False)
+        code = command.main(args=_arguments(sys.argv[1:]), prog_name="bauv", standalone_mode=False)
     except click_exceptions.NoArgsIsHelpError as exc:
         console.print(exc.format_message(), markup=False, highlight=False)
         sys.exit(0)

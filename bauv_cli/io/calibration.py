@@ -7,7 +7,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from rich.table import Table
+
 from bauv_cli.io.files import atomic_write_text, json_text, write_json
+from bauv_cli.io.text import literal
 from bauv_cli.simulation.calibration import (
     STRAIGHT_TIME,
     STRAIGHT_YAW_RATE,
@@ -137,3 +140,36 @@ def write_calibration(out_dir: Path, document: dict[str, Any], markdown: str) ->
     write_json(json_path, text)
     atomic_write_text(md_path, markdown)
     return [json_path, md_path]
+
+
+#: Rows of the calibration's result table: (label, key of ``metrics``, unit).
+RESULT_ROWS = (
+    ("cruise speed, full range 2 Hz", "cruise_speed", "m/s"),
+    ("swims straight", "straight", ""),
+    ("heading wobble per stroke", "wobble_deg", "°"),
+    ("tracking error, peak", "tracking_error_deg", "°"),
+    ("turn (half span 3.5 Hz): yaw rate", "turn_yaw_rate", "rad/s"),
+    ("turn: radius", "turn_radius", "m"),
+    ("turn: speed", "turn_speed", "m/s"),
+    ("peak limb force", "peak_limb_force", "N"),
+)
+
+
+def calibration_table(document: dict[str, Any]) -> Table:
+    """The calibrated span and what the fin does with it (``bauv calibrate``, ``bauv report``)."""
+    table = Table(
+        title=f"Free-swimming fin calibration of {literal(document['vehicle'])}: span "
+        f"s = {document['span']:.4f} m for a straight cruise at {document['target_speed']:g} m/s "
+        f"({len(document['landscape'])} fins in the landscape)"
+    )
+    for column, justify in (("quantity", "left"), ("value", "right"), ("unit", "left")):
+        table.add_column(column, justify=justify)
+    metrics = document["metrics"]
+    for label, key, unit in RESULT_ROWS:
+        value = metrics[key]
+        if isinstance(value, bool):
+            text = "yes" if value else "no"
+        else:
+            text = "–" if value is None else f"{value:.4g}"
+        table.add_row(label, text, unit)
+    return table

@@ -135,6 +135,14 @@ def write_series_and_summary(
     return [json_path, csv_path]
 
 
+class _NonFiniteError(ValueError):
+    """A JSON constant NaN, Infinity or -Infinity (not JSON, though Python's parser takes it)."""
+
+
+def _refuse_constant(name: str) -> float:
+    raise _NonFiniteError(name)
+
+
 def read_json(path: Path, schema_prefix: str = "bauv.") -> dict[str, Any]:
     """Read a bauv JSON result file.
 
@@ -145,7 +153,9 @@ def read_json(path: Path, schema_prefix: str = "bauv.") -> dict[str, Any]:
     """
     path = Path(path)
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = json.loads(path.read_text(encoding="utf-8"), parse_constant=_refuse_constant)
+    except _NonFiniteError as exc:
+        raise InputError(path, "", f"damaged: {exc} is not a finite number (bauv never writes it)") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(path, "", f"cannot be read ({exc.__class__.__name__})") from None
     except json.JSONDecodeError as exc:
