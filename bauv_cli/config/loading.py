@@ -7,6 +7,7 @@ dotted field path and the problem; nothing here prints or exits.
 from __future__ import annotations
 
 import re
+import stat
 from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
@@ -116,6 +117,30 @@ def missing_mission_error(path: str | Path) -> InputError:
     return InputError(path, "", f"file does not exist (built-in missions: {names})")
 
 
+#: Largest input file read [bytes]: every bauv file is a few kB; a 1000-waypoint mission is
+#: about 40 kB.
+MAX_FILE_BYTES = 1 << 20
+#: Deepest nesting of mappings and lists in an input file (bauv's own files nest 3 deep).
+MAX_NESTING = 32
+
+
+def _check_regular_file(path: Path) -> None:
+    """Refuse, before opening it, what is not a regular file of a sane size.
+
+    A FIFO would block the read, a device (``/dev/zero``) never ends, and a huge file costs
+    memory and minutes before its first error.
+    """
+    info = path.stat()  # FileNotFoundError, NotADirectoryError: handled by the caller
+    if stat.S_ISDIR(info.st_mode):
+        raise IsADirectoryError(path)
+    if not stat.S_ISREG(info.st_mode):
+        raise InputError(path, "", "not a regular file (a pipe, a device or a socket)")
+    if info.st_size > MAX_FILE_BYTES:
+        raise InputError(
+            path, "", f"{info.st_size} bytes is more than the {MAX_FILE_BYTES} bytes an input file may have"
+        )
+
+
 def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
     """Read a YAML file whose top level must be a mapping.
 
@@ -126,6 +151,7 @@ def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
     """
     path = Path(path)
     try:
+        _check_regular_file(path)
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise InputError(path, "", "file does not exist") from None
@@ -137,6 +163,8 @@ def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
         raise InputError(path, "", f"cannot be read ({exc.__class__.__name__})") from None
     try:
         data = _load_checked(path, text)
+    except RecursionError:
+        raise InputError(path, "", f"nested deeper than {MAX_NESTING} levels") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -161,15 +189,19 @@ def _load_checked(path: Path, text: str) -> Any:
 
 
 def _refuse_duplicate_keys(
-    path: Path, node: yaml.Node | None, where: str = "", seen_nodes: set[int] | None = None
-) -> None:
+    path: Path, node: yaml.Node | None, where: str = "", seen_nodes: set[int] | None = None,
+    depth: int = 0,
+) -> None:  # fmt: skip
     """Refuse a mapping that repeats a key (PyYAML would silently keep the last value).
 
-    Each node is checked once, so aliases (even recursive ones) cost nothing more.
+    Each node is checked once, so aliases (even recursive ones) cost nothing more; nesting
+    deeper than :data:`MAX_NESTING` is refused.
     """
     seen_nodes = set() if seen_nodes is None else seen_nodes
     if node is None or id(node) in seen_nodes:
         return
+    if depth > MAX_NESTING:
+        raise InputError(path, where, f"nested deeper than {MAX_NESTING} levels")
     seen_nodes.add(id(node))
     if isinstance(node, yaml.MappingNode):
         seen: set[str] = set()
@@ -180,10 +212,11 @@ def _refuse_duplicate_keys(
                 line = key_node.start_mark.line + 1
                 raise InputError(path, field, f"duplicate key (again at line {line})")
             seen.add(key)
-            _refuse_duplicate_keys(path, value_node, field, seen_nodes)
+            _refuse_duplicate_keys(path, value_node, field, seen_nodes, depth + 1)
     elif isinstance(node, yaml.SequenceNode):
         for index, item in enumerate(node.value):
-            _refuse_duplicate_keys(path, item, f"{where}.{index}" if where else str(index), seen_nodes)
+            field = f"{where}.{index}" if where else str(index)
+            _refuse_duplicate_keys(path, item, field, seen_nodes, depth + 1)
 
 
 def _dotted(loc: tuple[int | str, ...]) -> str:
