@@ -38,6 +38,7 @@ def _mission(**changes) -> dict:
 NAN = float("nan")
 CASES = {
     "repeated_waypoint": (_mission(waypoints=[[-5, 15, 0], [-5, 15, 0]]), "", "repeated"),
+    "waypoint_within_two_radii": (_mission(waypoints=[[5, 0, 0], [4.75, 0, 0]]), "", "twice"),
     "waypoint_inside_start_radius": (_mission(waypoints=[[1.1, 0.0, 0.0]]), "", "waypoints.0"),
     "empty_waypoints": (_mission(waypoints=[]), "waypoints", "at least 1"),
     "non_numeric_waypoint": (_mission(waypoints=[["a", 1, 0]]), "waypoints.0.0", "number"),
@@ -86,6 +87,26 @@ def test_missing_mission_names_the_built_in_ones(tmp_path):
     result = _run(["mission", "nowhere"], tmp_path)
     assert result.returncode == 2
     assert "built-in missions: paper-table4, paper-table5, square" in result.stderr
+
+
+@pytest.mark.parametrize("paper", [[{"efficiency": 1.0}], [1]])
+def test_report_refuses_a_damaged_mission_summary(tmp_path, paper):
+    from bauv_cli.io.files import write_json
+
+    out = tmp_path / "o"
+    out.mkdir()
+    document = {
+        "schema": "bauv.mission/1", "name": "m", "completed": True, "sim_time": 1.0,
+        "wall_time": 1.0, "legs": [{"index": 1, "start": [0, 0, 0], "target": [1, 0, 0],
+        "ideal_distance": 1.0, "real_distance": 1.0, "efficiency": 100.0, "accuracy": 0.2,
+        "arrival_time": 1.0, "reached": True}] * 2, "average_efficiency": 100.0,
+        "average_accuracy": 0.2, "paper": paper,
+    }  # fmt: skip
+    write_json(out / "summary.json", document)
+    result = _run(["report", str(out)], tmp_path)
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "incomplete or altered result file" in result.stderr
+    assert "Traceback" not in result.stderr
 
 
 def test_shipped_missions_validate(tmp_path):

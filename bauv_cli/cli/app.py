@@ -174,7 +174,7 @@ def _fields(file: Path) -> Iterator[None]:
     """A result file that lacks a field the tables need is bad input, not a crash."""
     try:
         yield
-    except (KeyError, TypeError, ValueError) as exc:
+    except (LookupError, AttributeError, TypeError, ValueError) as exc:
         raise InputError(file, "", f"incomplete or altered result file ({exc!r})") from None
 
 

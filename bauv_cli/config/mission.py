@@ -166,10 +166,11 @@ class Mission(FileModel):
                     f"waypoints.0: the first waypoint lies {gap:.3g} m from the start, inside "
                     f"the acceptance radius guidance.radius = {radius:g} m"
                 )
-            if index > 0 and gap <= radius:
+            if index > 0 and gap <= 2.0 * radius:
                 raise ValueError(
-                    f"waypoints.{index}: lies {gap:.3g} m from waypoint {index - 1}, inside the "
-                    f"acceptance radius guidance.radius = {radius:g} m (a repeated waypoint?)"
+                    f"waypoints.{index}: lies {gap:.3g} m from waypoint {index - 1}, within twice "
+                    f"the acceptance radius guidance.radius = {radius:g} m (a repeated waypoint?): "
+                    "the vehicle could already be inside its circle on arriving at the previous one"
                 )
             previous = point
         return self

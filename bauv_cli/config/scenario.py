@@ -26,7 +26,7 @@ from pydantic import Field, StrictInt, field_validator, model_validator
 
 from bauv_cli.config.base import FileModel, Real
 from bauv_cli.config.nomenclature import CASE_ALIASES, MAX_FREQUENCY, MIN_FREQUENCY
-from bauv_cli.config.settings import DEFAULT_DT, SimulationSettings
+from bauv_cli.config.settings import DEFAULT_DT, MIN_DT, SimulationSettings
 
 Vector3 = tuple[Real, Real, Real]
 
@@ -110,7 +110,7 @@ class ScheduleEntry(FileModel):
 class RunSettings(FileModel):
     """Step, output rate and limb controller of a run (scenarios and missions)."""
 
-    dt: Real = Field(DEFAULT_DT, gt=0.0, le=0.1, description="Fixed RK4 step [s].")
+    dt: Real = Field(DEFAULT_DT, ge=MIN_DT, le=0.1, description="Fixed RK4 step [s].")
     output_rate: Real = Field(
         50.0, ge=50.0, le=10000.0, description="Output sampling rate [Hz] (at least 50)."
     )

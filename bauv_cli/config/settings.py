@@ -21,6 +21,12 @@ from bauv_cli.config.base import FileModel, Real
 
 #: Default fixed step of every run [s] (see the module docstring for its justification).
 DEFAULT_DT = 0.004
+#: Smallest step accepted [s]: omega dt = 5e-4 for the fastest dynamics (the 50 rad/s limb
+#: loop), far below any accuracy need; smaller steps only add round-off and hours of work.
+MIN_DT = 1.0e-5
+#: Most RK4 steps one run may take: 1.4 simulated hours at the default step, about 10 to 20
+#: minutes of wall time on this project's reference machine.
+MAX_STEPS = 1_250_000
 #: Relative tolerance for "the output interval is a whole number of steps".
 STEP_MULTIPLE_TOLERANCE = 1e-6
 
@@ -59,6 +65,16 @@ class SimulationSettings(FileModel):
         le=1.0e4,
         description="Sane bound of |p|, |q|, |r| [rad/s].",
     )
+
+    @model_validator(mode="after")
+    def _bounded_work(self) -> SimulationSettings:
+        steps = self.duration / self.dt
+        if steps > MAX_STEPS:
+            raise ValueError(
+                f"dt: {self.duration:g} s at dt = {self.dt:g} s is {steps:.3g} steps, more than "
+                f"the {MAX_STEPS:,} a run may take; use a larger dt or a shorter run"
+            )
+        return self
 
     @model_validator(mode="after")
     def _whole_output_interval(self) -> SimulationSettings:

@@ -36,14 +36,13 @@ from bauv_cli.guidance.rules import (
     heading_error,
     mirror_consistent,
     turn_sign,
-    wrap_angle,
 )
 from bauv_cli.propulsion.actuator import ActuatorReport
 from bauv_cli.propulsion.controller import TrackingReport
 from bauv_cli.propulsion.fin_load import FinFlowReport, fin_flow_report, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters, flapping_off
 from bauv_cli.simulation.events import EventOutcome, StateEvent
-from bauv_cli.simulation.integrator import simulate
+from bauv_cli.simulation.integrator import TIME_TOLERANCE, simulate
 from bauv_cli.simulation.results import SimulationResult
 from bauv_cli.simulation.swim import (
     SWIM_OUTPUT_NAMES,
@@ -80,6 +79,8 @@ class MissionState:
         Time of the next sampled arrival check [s] (inf with continuous arrival).
     psi_at_update, t_at_update
         Heading [rad, unwrapped] and time [s] of the last decision (mean yaw rate).
+    yaw_rate
+        The mean yaw rate the last decision used [rad/s].
     coast_until
         End of the coast [s] (inf before the last arrival).
     decisions
@@ -95,6 +96,7 @@ class MissionState:
     t_at_update: float
     coast_until: float = math.inf
     decisions: int = 0
+    yaw_rate: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -157,7 +159,7 @@ class _Mission:
 
     def __init__(
         self, model: SwimModel, settings: GuidanceSettings, waypoints: np.ndarray,
-        max_time: float, coast_time: float,
+        max_time: float, coast_time: float, dt: float,
     ) -> None:  # fmt: skip
         self.model = model
         self.settings = settings
@@ -168,13 +170,16 @@ class _Mission:
         self.n_vehicle = model.n_states  # the path length comes after these
         self.swim = swim_rhs(model)
         self.sampled = swim_outputs(model)
+        # event times are step ends: compare them with the integrator's tolerance
+        self.tolerance = TIME_TOLERANCE * dt
 
     # -- right-hand side and outputs ------------------------------------------------------
     def rhs(self, t: float, x: np.ndarray, state: MissionState) -> np.ndarray:
         n = self.n_vehicle
         out = np.empty(n + 1)
         out[:n] = self.swim(t, x[:n], state.generator)
-        out[n] = math.sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2])  # Eq. 54
+        vx, vy, vz = out[:3].tolist()
+        out[n] = math.sqrt(vx * vx + vy * vy + vz * vz)  # Eq. 54
         return out
 
     def target(self, state: MissionState) -> np.ndarray:
@@ -190,36 +195,52 @@ class _Mission:
         ]  # fmt: skip
 
     # -- decisions ------------------------------------------------------------------------
-    def decision(self, t: float, x: np.ndarray, state: MissionState) -> FlappingParameters:
+    def mean_yaw_rate(self, t: float, x: np.ndarray, state: MissionState) -> float:
+        """Mean yaw rate for a decision at ``t`` [rad/s].
+
+        d psi/dt since the last decision (psi is not wrapped), or the last mean when that was
+        less than half a period ago (a decision at an arrival): the raw rate swings at the
+        flapping frequency.
+        """
+        elapsed = t - state.t_at_update
+        if elapsed < 0.5 * self.settings.update_period:
+            return state.yaw_rate
+        return (float(x[5]) - state.psi_at_update) / elapsed
+
+    def apply(self, t: float, x: np.ndarray, state: MissionState, scheduled: bool = False) -> MissionState:
+        """A decision at ``t``: request the chosen law unless it is already the last one.
+
+        A scheduled update keeps the update clock (the next one a period after this one was
+        due, so that periods that are not a whole number of steps do not drift); a decision
+        at an arrival restarts it.
+        """
         x_d, y_d, _ = self.target(state).tolist()
         error = heading_error(desired_heading(x[0], x[1], x_d, y_d), x[5])
-        elapsed = t - state.t_at_update
-        mean_rate = wrap_angle(x[5] - state.psi_at_update) / elapsed if elapsed > 0.0 else x[11]
-        return decide(self.settings, error, distance_to(x[0], x[1], x_d, y_d), mean_rate)
-
-    def apply(self, t: float, x: np.ndarray, state: MissionState) -> MissionState:
-        """A decision at ``t``: request the chosen law unless it is already the last one."""
-        command = mirror_consistent(self.decision(t, x, state), state.command)
+        rate = self.mean_yaw_rate(t, x, state)
+        decided = decide(self.settings, error, distance_to(x[0], x[1], x_d, y_d), rate)
+        command = mirror_consistent(decided, state.command)
         generator = state.generator
         if command != state.command:
             generator = generator.request(command, t)
+        period = self.settings.update_period
+        due = state.next_update + period if scheduled else t + period
         return replace(
             state, generator=generator, command=command, psi_at_update=float(x[5]),
-            t_at_update=t, next_update=t + self.settings.update_period,
-            decisions=state.decisions + 1,
+            t_at_update=t, next_update=max(due, t + self.tolerance), decisions=state.decisions + 1,
+            yaw_rate=rate,
         )  # fmt: skip
 
     def initial(self, t0: float, x0: np.ndarray) -> MissionState:
         probe = MissionState(
             generator=FlappingGenerator.start(flapping_off(), t0), leg=0, command=flapping_off(),
             next_update=t0, next_check=math.inf, psi_at_update=float(x0[5]), t_at_update=t0,
+            yaw_rate=float(x0[11]),
         )  # fmt: skip
-        command = self.decision(t0, x0, probe)
+        first = self.apply(t0, x0, probe)
         check = self.settings.arrival_check_period
         return replace(
-            probe, generator=FlappingGenerator.start(command, t0), command=command,
-            next_update=t0 + self.settings.update_period,
-            next_check=t0 + check if check > 0.0 else math.inf, decisions=1,
+            first, generator=FlappingGenerator.start(first.command, t0),
+            next_check=t0 + check if check > 0.0 else math.inf,
         )  # fmt: skip
 
     # -- events ---------------------------------------------------------------------------
@@ -230,9 +251,10 @@ class _Mission:
             new = self.apply(t, x, replace(state, leg=leg))
             return EventOutcome(params=new, info=info)
         off = flapping_off()
+        coast_until = t + self.coast_time if self.coast_time > 0.0 else math.inf
         new = replace(
             state, leg=leg, generator=state.generator.request(off, t), command=off,
-            next_update=math.inf, next_check=math.inf, coast_until=t + self.coast_time,
+            next_update=math.inf, next_check=math.inf, coast_until=coast_until,
         )  # fmt: skip
         return EventOutcome(params=new, terminal=self.coast_time <= 0.0, info=info)
 
@@ -244,7 +266,7 @@ class _Mission:
 
     def check(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
         x_d, y_d, _ = self.waypoints[state.leg].tolist()
-        next_check = t + self.settings.arrival_check_period
+        next_check = max(state.next_check + self.settings.arrival_check_period, t + self.tolerance)
         if math.hypot(x_d - x[0], y_d - x[1]) <= self.settings.radius:
             outcome = self.arrive(t, x, state)
             params = outcome.params
@@ -257,12 +279,13 @@ class _Mission:
         n = self.n_waypoints
         return [
             StateEvent(
-                "update", lambda t, x, p: t - p.next_update,
-                lambda t, x, p: EventOutcome(params=self.apply(t, x, p)), direction=1, locate=False,
+                "update", lambda t, x, p: t - p.next_update + self.tolerance,
+                lambda t, x, p: EventOutcome(params=self.apply(t, x, p, scheduled=True)),
+                direction=1, locate=False,
             ),
             StateEvent("arrival", self.arrival_gap, self.arrive, direction=-1, locate=True),
             StateEvent(
-                "arrival_check", lambda t, x, p: t - p.next_check, self.check, direction=1,
+                "arrival_check", lambda t, x, p: t - p.next_check + self.tolerance, self.check, direction=1,
                 locate=False,
             ),
             StateEvent(
@@ -301,7 +324,7 @@ def run_mission(
     check_step(model.propulsion, sim.dt)
     settings = guidance_settings(vehicle, mission)
     waypoints = np.array(mission.waypoints, dtype=float)
-    flight = _Mission(model, settings, waypoints, sim.max_time, sim.coast_time)
+    flight = _Mission(model, settings, waypoints, sim.max_time, sim.coast_time, sim.dt)
     eta0, nu0 = mission.initial_state.eta, mission.initial_state.velocity
     probe_state = np.concatenate((np.asarray(eta0, float), np.asarray(nu0, float)))
     state0 = flight.initial(0.0, probe_state)

@@ -125,10 +125,10 @@ def leg_rich_table(document: dict[str, Any]) -> Table:
             _with_paper(leg["accuracy"], row.get("accuracy"), 4),
             "–" if leg["arrival_time"] is None else f"{leg['arrival_time']:.1f}",
         )  # fmt: skip
-    mean_paper = None
-    if paper:
-        mean_paper = float(np.mean([r["efficiency"] for r in paper]))
-    accuracy_paper = float(np.mean([r["accuracy"] for r in paper])) if paper else None
+    # the paper's means over the same legs as ours: the reached ones
+    shown = [row for row, leg in zip(paper or (), document["legs"], strict=False) if leg["reached"]]
+    mean_paper = float(np.mean([r["efficiency"] for r in shown])) if shown else None
+    accuracy_paper = float(np.mean([r["accuracy"] for r in shown])) if shown else None
     table.add_row(
         "mean", "", "", "", _with_paper(document["average_efficiency"], mean_paper, 2),
         _with_paper(document["average_accuracy"], accuracy_paper, 4), "", end_section=True,

@@ -7,6 +7,8 @@ its inputs. Two kinds of events, both evaluated at step ends (never inside an RK
 
 * :class:`PeriodicEvent`: fires at t_start + offset + k * period (at the first step end
   within 1e-9 dt of that time), e.g. a guidance update every 2 s.
+* :class:`TimedEvent`: fires once, at the first step end at or after its time (a schedule
+  entry); only the next pending one is compared with the clock.
 * :class:`StateEvent`: fires when its function g(t, x, params) changes sign over a step in
   the chosen direction, e.g. g = distance to the waypoint - radius (direction -1). With
   ``locate`` the crossing time is estimated by linear interpolation of g over the step, and the
@@ -90,6 +92,29 @@ class PeriodicEvent:
             raise ValueError(f"event {self.name!r}: period must be positive, got {self.period}")
         if not self.offset >= 0.0:
             raise ValueError(f"event {self.name!r}: offset must be >= 0, got {self.offset}")
+
+
+@dataclass(frozen=True)
+class TimedEvent:
+    """A discrete event at one given time, e.g. a schedule entry.
+
+    Fires at the first step end at or after ``time``. The integrator keeps timed events sorted
+    and compares only the next pending one with the clock, so a schedule of many entries
+    costs one comparison per step.
+
+    Attributes
+    ----------
+    name
+        Name in the event log.
+    time
+        When it fires [s].
+    action
+        Called when it fires.
+    """
+
+    name: str
+    time: float
+    action: EventAction
 
 
 @dataclass(frozen=True)

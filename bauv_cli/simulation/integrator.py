@@ -30,6 +30,7 @@ from bauv_cli.simulation.events import (
     EventRecord,
     PeriodicEvent,
     StateEvent,
+    TimedEvent,
 )
 from bauv_cli.simulation.results import SimulationResult
 
@@ -109,6 +110,7 @@ def simulate(
     state_bounds: Sequence[float] | np.ndarray | None = None,
     periodic_events: Sequence[PeriodicEvent] = (),
     state_events: Sequence[StateEvent] = (),
+    timed_events: Sequence[TimedEvent] = (),
     outputs: OutputFunction | None = None,
     output_names: Sequence[str] = (),
     progress: Callable[[float], None] | None = None,
@@ -135,8 +137,9 @@ def simulate(
         Sane bounds of |x_i| (n_x,); ``inf`` checks finiteness only. Default: the vehicle
         bounds of :func:`vehicle_state_bounds` for the first 12 states (when there are at
         least 12), ``inf`` elsewhere.
-    periodic_events, state_events
-        Event hooks (:mod:`bauv_cli.simulation.events`).
+    periodic_events, state_events, timed_events
+        Event hooks (:mod:`bauv_cli.simulation.events`); timed events fire, in time order,
+        before the state events of the same step.
     outputs
         Algebraic outputs evaluated at every sample, named by ``output_names``.
     progress
@@ -220,6 +223,27 @@ def simulate(
                     stop = event.name
         return state, p, stop, fired
 
+    timed = sorted(timed_events, key=lambda event: event.time)
+    next_timed = 0
+
+    def run_timed(t_now: float, state: np.ndarray, p: Any) -> tuple:
+        nonlocal next_timed
+        stop, fired = "", False
+        while next_timed < len(timed) and t_now >= timed[next_timed].time:
+            event = timed[next_timed]
+            next_timed += 1
+            fired = True
+            record_state = state.copy()
+            try:
+                outcome = event.action(t_now, state, p)
+            except SimulationError as exc:
+                raise _with_time(exc, t_now) from None
+            state, p, terminal, info = apply(outcome, state, p)
+            log.append(EventRecord(event.name, "timed", t_now, t_now, record_state, terminal, info))
+            if terminal and not stop:
+                stop = event.name
+        return state, p, stop, fired
+
     p = params
     x, p, terminal_name, _ = run_periodic(t, x, p)
     g_previous = [event.function(t, x, p) for event in state_events]
@@ -237,7 +261,9 @@ def simulate(
         steps_taken += 1
         if not np.all(np.abs(x) <= check_bounds):
             raise _bound_violation(t_end, x, bounds, names)
-        changed = False
+        x, p, stop, changed = run_timed(t_end, x, p)
+        if stop and not terminal_name:
+            terminal_name = stop
         for index, event in enumerate(state_events):
             g_now = event.function(t_end, x, p)
             if event.crossed(g_previous[index], g_now):

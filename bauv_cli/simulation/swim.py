@@ -41,7 +41,7 @@ from bauv_cli.propulsion.controller import (
 )
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters
-from bauv_cli.simulation.events import EventOutcome, PeriodicEvent, StateEvent
+from bauv_cli.simulation.events import EventOutcome, PeriodicEvent, StateEvent, TimedEvent
 from bauv_cli.simulation.integrator import simulate
 from bauv_cli.simulation.results import SimulationResult
 
@@ -155,21 +155,18 @@ def swim_outputs(model: SwimModel) -> Callable[[float, np.ndarray, FlappingGener
     return outputs
 
 
-def schedule_events(schedule: Sequence[tuple[float, FlappingParameters]]) -> list[StateEvent]:
-    """One event per later schedule entry: at its time, request the new flapping parameters.
+def schedule_events(schedule: Sequence[tuple[float, FlappingParameters]]) -> list[TimedEvent]:
+    """One timed event per later schedule entry: at its time, request the new flapping parameters.
 
     The request takes effect at the next neutral position of the running law (the generator's
     switching rule, docs/model.md), never as a jump of beta.
     """
 
-    def make(t_k: float, params: FlappingParameters) -> StateEvent:
+    def make(t_k: float, params: FlappingParameters) -> TimedEvent:
         def action(t: float, x: np.ndarray, generator: FlappingGenerator) -> EventOutcome:
             return EventOutcome(params=generator.request(params, t), info={"requested_at": t_k})
 
-        return StateEvent(
-            name=f"schedule@{t_k:g}", function=lambda t, x, p: t - t_k, action=action,
-            direction=1, locate=False,
-        )  # fmt: skip
+        return TimedEvent(name=f"schedule@{t_k:g}", time=t_k, action=action)
 
     return [make(t_k, params) for t_k, params in schedule[1:]]
 
@@ -226,7 +223,8 @@ def run_swim(
         t_start=t0,
         state_names=model.state_names,
         periodic_events=periodic_events,
-        state_events=(*schedule_events(schedule), *state_events),
+        state_events=state_events,
+        timed_events=schedule_events(schedule),
         outputs=swim_outputs(model),
         output_names=SWIM_OUTPUT_NAMES,
         progress=progress,
