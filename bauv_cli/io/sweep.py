@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from rich import box
+from rich.console import Group
 from rich.table import Table
 
 from bauv_cli.io.files import write_series_and_summary
@@ -68,33 +69,36 @@ def _fixed(value: float, digits: int) -> str:
     return text[1:] if text.startswith("-") and float(text) == 0.0 else text
 
 
-def sweep_table(document: dict[str, Any]) -> Table:
-    """Per step: case, frequency, mean wrench [mN, mN·m], peak limb speed and force."""
-    table = Table(
-        title=f"Set 1 sweep, {literal(document['mode'])}, towed at {document['speed']:g} m/s, "
-        f"{literal(document['controller'])} limbs: mean wrench over each step's settled last 2 s",
-        box=box.SIMPLE_HEAD,
-        pad_edge=False,
+def sweep_table(document: dict[str, Any]) -> Group:
+    """Per step: the mean wrench [mN, mN·m], then the limb demand, as two tables.
+
+    Two tables of at most eight columns each stay whole at 80 columns and in a pipe.
+    """
+    title = (
+        f"Set 1 sweep, {literal(document['mode'])}, towed at {document['speed']:g} m/s, "
+        f"{literal(document['controller'])} limbs, over each step's settled last 2 s"
     )
-    table.caption = (
-        "F in mN, K M N in mN·m; ḋ, F_i: peak limb speed [mm/s] and force [N]; "
-        "Δβ: peak tracking error of the limb controller [°]; all over the settled last 2 s "
-        "(sweep.json also has the whole-step peaks)"
+    wrench = Table(title=f"{title}: mean wrench", box=box.SIMPLE_HEAD, pad_edge=False)
+    wrench.caption = "F in mN, K M N in mN·m"
+    demand = Table(title="Limb demand per step", box=box.SIMPLE_HEAD, pad_edge=False)
+    demand.caption = (
+        "peak limb speed ḋ [mm/s] and force F_i [N]; Δβ: peak tracking error of the limb "
+        "controller [°]; sweep.json also has the whole-step peaks"
     )
-    table.add_column("case", no_wrap=True, min_width=9)
-    table.add_column("f Hz", justify="right", no_wrap=True)
+    for table in (wrench, demand):
+        table.add_column("case", no_wrap=True)
+        table.add_column("f Hz", justify="right", no_wrap=True)
     for name in WRENCH_NAMES:
-        table.add_column(name, justify="right", no_wrap=True, min_width=6)
-    table.add_column("ḋ", justify="right", no_wrap=True)
-    table.add_column("F_i", justify="right", no_wrap=True)
-    table.add_column("Δβ", justify="right", no_wrap=True)
+        wrench.add_column(name, justify="right", no_wrap=True)
+    for name in ("ḋ mm/s", "F_i N", "Δβ °"):
+        demand.add_column(name, justify="right", no_wrap=True)
     for seg in document["segments"]:
-        table.add_row(
-            seg["case_name"],
-            f"{seg['frequency']:.1f}",
-            *(_fixed(1e3 * seg["mean"][name], 1) for name in WRENCH_NAMES),
+        step = (seg["case_name"], f"{seg['frequency']:.1f}")
+        wrench.add_row(*step, *(_fixed(1e3 * seg["mean"][name], 1) for name in WRENCH_NAMES))
+        demand.add_row(
+            *step,
             f"{1e3 * seg['peak_limb_speed']:.0f}",
             f"{seg['peak_limb_force']:.2f}",
             f"{math.degrees(seg.get('beta_error_peak', 0.0)):.1f}",
         )
-    return table
+    return Group(wrench, demand)

@@ -68,17 +68,20 @@ def write_openloop(out_dir: Path, run: OpenLoopResult, document: dict[str, Any])
 
 
 def final_state_table(document: dict[str, Any]) -> Table:
-    """Final pose and velocity of a run (angles in degrees)."""
+    """Final pose and velocity of a run (angles in degrees), one state per row.
+
+    A row per state keeps the table 40 columns wide, so no number is cut at 80 columns or in a
+    pipe.
+    """
     table = Table(
         title=f"{literal(document['name'])}: state after {document['sim_time']:.1f} s "
         f"({document['distance_travelled']:.2f} m travelled, wall {document['wall_time']:.1f} s)"
     )
-    for name in ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"):
-        unit = UNITS[name].replace("rad", "°")
-        table.add_column(f"{name} {unit}", justify="right")
-    values = []
+    for column, justify in (("state", "left"), ("value", "right"), ("unit", "left")):
+        table.add_column(column, justify=justify, overflow="fold")
     for name in VEHICLE_STATE_NAMES:
         value = document["final_state"][name]
-        values.append(f"{math.degrees(value) if 'rad' in UNITS[name] else value:.3f}")
-    table.add_row(*values)
+        unit = UNITS[name]
+        shown = math.degrees(value) if "rad" in unit else value
+        table.add_row(name, f"{shown:.4f}", unit.replace("rad", "°"))
     return table
