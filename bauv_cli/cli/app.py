@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import os
+import signal
 import sys
 import time
 import traceback
@@ -148,6 +149,18 @@ def _number_in(low: float, high: float) -> Callable[[float], float]:
     return check
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like SIGINT: the run stops, unwinds and leaves no partial results."""
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise Terminated
+
+
+#: Exit codes of a run stopped by SIGINT and SIGTERM (128 + the signal number).
+INTERRUPTED, TERMINATED = 130, 143
+
+
 def _fail(message: str) -> NoReturn:
     error_console.print(visible(message), markup=False, highlight=False)
     raise typer.Exit(code=2)
@@ -192,6 +205,11 @@ def _guarded(ctx: typer.Context, action: Callable[[], Any]) -> Any:
             traceback.print_exc()
         error_console.print(f"simulation stopped: {visible(exc)}", markup=False, highlight=False)
         raise typer.Exit(code=1) from None
+    except KeyboardInterrupt as exc:  # SIGINT, and SIGTERM (Terminated): results are whole or absent
+        terminated = isinstance(exc, Terminated)
+        word, code = ("terminated", TERMINATED) if terminated else ("interrupted", INTERRUPTED)
+        error_console.print(f"{word}: the run stopped; no new result files", markup=False)
+        raise typer.Exit(code=code) from None
 
 
 def _show_version(value: bool | None) -> None:
@@ -580,6 +598,8 @@ def _arguments(argv: list[str]) -> list[str]:
 
 def main() -> None:
     """Console-script entry point: usage errors, like bad files, are one line and exit 2."""
+    signal.signal(signal.SIGTERM, _terminate)
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # even when started in the background
     command = typer.main.get_command(app)
     try:
         code = command.main(args=_arguments(sys.argv[1:]), prog_name="bauv", standalone_mode=False)
@@ -591,6 +611,6 @@ def main() -> None:
         message = " ".join(exc.format_message().split())
         error_console.print(prefix + message, markup=False)
         sys.exit(2)
-    except (typer.Abort, KeyboardInterrupt):  # pragma: no cover - interactive only
-        sys.exit(130)
+    except (click_exceptions.Abort, typer.Abort, KeyboardInterrupt):  # pragma: no cover
+        sys.exit(INTERRUPTED)
     sys.exit(code if isinstance(code, int) else 0)

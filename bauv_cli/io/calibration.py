@@ -9,7 +9,7 @@ from typing import Any
 
 from rich.table import Table
 
-from bauv_cli.io.files import atomic_write_text, json_text, write_json
+from bauv_cli.io.files import publish_result_set
 from bauv_cli.io.text import literal
 from bauv_cli.simulation.calibration import (
     STRAIGHT_TIME,
@@ -135,11 +135,7 @@ wrench under full-range 2 Hz flapping.
 
 def write_calibration(out_dir: Path, document: dict[str, Any], markdown: str) -> list[Path]:
     """Write ``calibration.json`` and ``calibration.md`` into ``out_dir``."""
-    json_path, md_path = out_dir / "calibration.json", out_dir / "calibration.md"
-    text = json_text(document)
-    write_json(json_path, text)
-    atomic_write_text(md_path, markdown)
-    return [json_path, md_path]
+    return publish_result_set(out_dir, "calibration.json", document, {"calibration.md": markdown})
 
 
 #: Rows of the calibration's result table: (label, key of ``metrics``, unit).

@@ -11,7 +11,7 @@ from bauv_cli.coefficients import CoefficientSet, compute_coefficients
 from bauv_cli.config.nomenclature import COEFFICIENT_NAMES, COEFFICIENT_SYMBOLS, COEFFICIENT_UNITS
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.hull import hull_geometry, mass_properties
-from bauv_cli.io.files import json_text, write_csv, write_json
+from bauv_cli.io.files import csv_text, publish_result_set
 
 SCHEMA = "bauv.coeffs/1"
 
@@ -100,7 +100,6 @@ def coeffs_document(vehicle: Vehicle, coefficients: CoefficientSet | None = None
 def write_coeffs(out_dir: Path, document: dict[str, Any]) -> list[Path]:
     """Write ``coeffs.json`` and ``coeffs.csv`` into ``out_dir``; return their paths."""
     json_path, csv_path = out_dir / "coeffs.json", out_dir / "coeffs.csv"
-    text = json_text(document)  # refuses non-finite values before any file is written
     rows = [
         (
             name,
@@ -113,10 +112,5 @@ def write_coeffs(out_dir: Path, document: dict[str, Any]) -> list[Path]:
         )
         for name in COEFFICIENT_NAMES
     ]
-    write_csv(
-        csv_path,
-        ("name", "symbol", "value", "unit", "paper", "relative_difference", "overridden"),
-        rows,
-    )
-    write_json(json_path, text)
-    return [json_path, csv_path]
+    header = ("name", "symbol", "value", "unit", "paper", "relative_difference", "overridden")
+    return publish_result_set(out_dir, json_path.name, document, {csv_path.name: csv_text(header, rows)})

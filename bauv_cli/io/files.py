@@ -1,14 +1,29 @@
-"""Atomic writing of result files and the result-directory layout."""
+"""Atomic writing of result files and the result-directory layout.
+
+A result is a *set*: a summary document (``summary.json``, ``sweep.json``, ``coeffs.json``,
+``calibration.json``) and the files it belongs with (a CSV time series, a table, a report).
+:func:`publish_result_set` writes the whole set into a hidden staging folder inside the output
+directory, then moves it into place with SIGINT and SIGTERM held back, the old summary removed
+first and the new one moved last; the summary names every member with its size and SHA-256
+(``files``), and :func:`verify_result_set` (``bauv report``) refuses a set that does not
+match. A failure or a signal before the move leaves the directory as it was, with no
+temporary file behind.
+"""
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import json
 import math
 import os
+import shutil
+import signal
 import tempfile
-from collections.abc import Iterable, Mapping, Sequence
+import threading
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -109,12 +124,137 @@ def write_json(path: Path, data: Mapping[str, Any] | str) -> None:
 
 def write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
     """Write a CSV file atomically; floats with 10 significant digits."""
+    atomic_write_text(path, csv_text(header, rows))
+
+
+def csv_text(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
+    """CSV text of a table; floats with 10 significant digits."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)
     for row in rows:
         writer.writerow([f"{v:.10g}" if isinstance(v, float) else v for v in row])
-    atomic_write_text(path, buffer.getvalue())
+    return buffer.getvalue()
+
+
+def series_text(header: Sequence[str], rows: np.ndarray) -> str:
+    """CSV text of a float time series."""
+    return csv_text(header, (tuple(float(v) for v in row) for row in rows))
+
+
+#: Signals held back while a result set is moved into place.
+HELD_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+@contextmanager
+def signals_held() -> Iterator[None]:
+    """Defer SIGINT and SIGTERM until the block ends, so that a set is published whole.
+
+    The handlers are swapped for a recorder and every signal that arrived is raised again,
+    in order, once the old handlers are back (a signal mask would not do: the kernel may hand
+    the signal to another thread of the process). Outside the main thread, where handlers
+    cannot be changed, the block runs as it is.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[int] = []
+    previous = {s: signal.signal(s, lambda signum, frame: pending.append(signum)) for s in HELD_SIGNALS}
+    try:
+        yield
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        for number in pending:
+            signal.raise_signal(number)
+
+
+def _digest(data: bytes) -> dict[str, Any]:
+    return {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+
+
+def _write_staged(path: Path, data: bytes) -> None:
+    with open(path, "wb") as handle:
+        handle.write(data)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.chmod(path, 0o666 & ~_current_umask())
+
+
+def publish_result_set(
+    out_dir: Path, summary_name: str, document: Mapping[str, Any], members: Mapping[str, str]
+) -> list[Path]:
+    """Write a summary and its member files into ``out_dir`` as one set (module docstring).
+
+    Parameters
+    ----------
+    out_dir
+        Output directory (created if needed).
+    summary_name
+        File name of the summary document, e.g. ``summary.json``.
+    document
+        The summary; a ``files`` block (name -> bytes, sha256) of the members is added.
+    members
+        File name -> text of every other file of the set.
+
+    Returns
+    -------
+    list of Path
+        The summary's path, then the members'.
+
+    Raises
+    ------
+    InputError
+        A file cannot be written (named, with the operating system's reason); nothing of the
+        new set is left in ``out_dir``.
+    """
+    out_dir = Path(out_dir)
+    encoded = {name: text.encode("utf-8") for name, text in members.items()}
+    summary = json_text({**document, "files": {n: _digest(d) for n, d in encoded.items()}})
+    encoded[summary_name] = summary.encode("utf-8")  # the summary last, after its members
+    target = out_dir / summary_name
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(prefix=".bauv-staging-", dir=out_dir))
+    except OSError as exc:
+        raise InputError(target, "", f"cannot write ({exc.strerror or exc})") from None
+    try:
+        for name, data in encoded.items():
+            _write_staged(staging / name, data)
+        with signals_held():
+            target.unlink(missing_ok=True)  # a crash from here on leaves no stale summary
+            for name in encoded:
+                os.replace(staging / name, out_dir / name)
+    except OSError as exc:
+        raise InputError(target, "", f"cannot write ({exc.strerror or exc})") from None
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return [target, *(out_dir / name for name in members)]
+
+
+def verify_result_set(summary_path: Path, document: Mapping[str, Any]) -> None:
+    """Check that the files a summary names are there and are the ones it was written with.
+
+    Raises
+    ------
+    InputError
+        A member is missing or its size or checksum differs (a mixed or damaged set).
+    """
+    files = document.get("files", {})
+    if not isinstance(files, Mapping):
+        raise InputError(summary_path, "files", "damaged: not a mapping of file names")
+    for name, expected in files.items():
+        path = Path(summary_path).parent / str(name)
+        try:
+            data = path.read_bytes()
+        except OSError:
+            raise InputError(
+                summary_path, "files", f"{name} is missing: the result set is incomplete"
+            ) from None
+        if not isinstance(expected, Mapping) or _digest(data) != dict(expected):
+            raise InputError(
+                summary_path, "files", f"{name} does not match this summary (another run's, or altered)"
+            )
 
 
 def write_series_and_summary(
@@ -124,15 +264,14 @@ def write_series_and_summary(
     json_path: Path,
     document: Mapping[str, Any],
 ) -> list[Path]:
-    """Write a time series (CSV, floats) and its summary document (JSON) of one result.
+    """Write a time series (CSV, floats) and its summary document (JSON) as one result set.
 
-    The JSON is serialised first, so a non-finite value in it leaves no file at all; each file
-    is then written atomically. Returns the paths, summary first.
+    The two paths must share a folder. Returns the paths, summary first.
     """
-    text = json_text(document)
-    write_csv(csv_path, header, (tuple(float(v) for v in row) for row in rows))
-    write_json(json_path, text)
-    return [json_path, csv_path]
+    if csv_path.parent != json_path.parent:
+        raise ValueError("a result set lives in one folder")
+    members = {csv_path.name: series_text(header, rows)}
+    return publish_result_set(json_path.parent, json_path.name, document, members)
 
 
 class _NonFiniteError(ValueError):
@@ -162,4 +301,5 @@ def read_json(path: Path, schema_prefix: str = "bauv.") -> dict[str, Any]:
         raise InputError(path, "", f"not JSON (line {exc.lineno}, column {exc.colno})") from None
     if not isinstance(data, dict) or not str(data.get("schema", "")).startswith(schema_prefix):
         raise InputError(path, "schema", "not a bauv result file")
+    verify_result_set(path, data)
     return data
