@@ -36,7 +36,7 @@ class SimulationSettings(FileModel):
 
     dt: Real = Field(
         DEFAULT_DT,
-        gt=0.0,
+        ge=MIN_DT,
         le=0.1,
         description="Fixed RK4 step [s]; 0.004 resolves the 50 rad/s limb controller.",
     )
