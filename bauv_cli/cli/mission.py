@@ -79,18 +79,18 @@ def mission(
         typer.Option("--out", help="Output directory (default: outputs/mission/STEM).", file_okay=False),
     ] = None,
 ) -> None:
-    r"""The paper's Set 3: fly a waypoint mission and print its leg table (Tables 4-5).
+    """The paper's Set 3: fly a waypoint mission and print its leg table (Tables 4-5).
 
     Writes summary.json (bauv.mission/1: per leg I_D, R_D, E_rel, E_d and arrival time, the
     means, limb demand and tracking error) and trajectory.csv (with waypoint, psi_d,
     heading_error, E_d). Exits 1, with the results written, when max_time runs out before
     every waypoint is reached.
 
-    \b
-    Examples:
-      bauv mission missions/square.yaml
-      bauv mission paper-table5                  a built-in mission by name
-      bauv mission paper-table4 --law proportional --out results/t4
+    Example: bauv mission missions/square.yaml
+
+    Example: bauv mission paper-table5 (a built-in mission by name, from any directory)
+
+    Example: bauv mission paper-table4 --law proportional --out results/t4
     """
 
     def action() -> None:
