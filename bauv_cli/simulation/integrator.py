@@ -204,18 +204,23 @@ def simulate(
             p = outcome.params
         return state, p, outcome.terminal, dict(outcome.info)
 
+    def fire(name: str, kind: str, action: Any, t_now: float, state: np.ndarray, p: Any) -> tuple:
+        """Apply one periodic or timed event at the step end ``t_now`` and log it."""
+        record_state = state.copy()
+        try:
+            outcome = action(t_now, state, p)
+        except SimulationError as exc:
+            raise _with_time(exc, t_now) from None
+        state, p, terminal, info = apply(outcome, state, p)
+        log.append(EventRecord(name, kind, t_now, t_now, record_state, terminal, info))
+        return state, p, terminal
+
     def run_periodic(t_now: float, state: np.ndarray, p: Any) -> tuple:
         stop, fired = "", False
         for index, event in enumerate(periodic_events):
             if t_now >= next_periodic[index] - TIME_TOLERANCE * dt:
                 fired = True
-                record_state = state.copy()
-                try:
-                    outcome = event.action(t_now, state, p)
-                except SimulationError as exc:
-                    raise _with_time(exc, t_now) from None
-                state, p, terminal, info = apply(outcome, state, p)
-                log.append(EventRecord(event.name, "periodic", t_now, t_now, record_state, terminal, info))
+                state, p, terminal = fire(event.name, "periodic", event.action, t_now, state, p)
                 # next firing: the first multiple of the period after now
                 k = math.floor((t_now - t_start - event.offset) / event.period + TIME_TOLERANCE)
                 next_periodic[index] = t_start + event.offset + (k + 1) * event.period
@@ -233,13 +238,7 @@ def simulate(
             event = timed[next_timed]
             next_timed += 1
             fired = True
-            record_state = state.copy()
-            try:
-                outcome = event.action(t_now, state, p)
-            except SimulationError as exc:
-                raise _with_time(exc, t_now) from None
-            state, p, terminal, info = apply(outcome, state, p)
-            log.append(EventRecord(event.name, "timed", t_now, t_now, record_state, terminal, info))
+            state, p, terminal = fire(event.name, "timed", event.action, t_now, state, p)
             if terminal and not stop:
                 stop = event.name
         return state, p, stop, fired
