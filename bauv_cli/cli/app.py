@@ -35,12 +35,15 @@ from bauv_cli.config.loading import (
     load_mission,
     load_scenario,
     load_vehicle,
+    missing_mission_error,
     missing_scenario_error,
     read_yaml_mapping,
     resolve_any_file,
+    resolve_mission_file,
     resolve_scenario_file,
     scenario_vehicle_path,
 )
+from bauv_cli.config.mission import Mission
 from bauv_cli.config.scenario import Scenario
 from bauv_cli.io.calibration import (
     calibration_document,
@@ -402,20 +405,37 @@ def sweep(
     _guarded(ctx, action)
 
 
-def _scenario_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Scenario, Any, Path | None]:
-    """Load a scenario and its vehicle (--vehicle wins over the scenario's own).
+def _plan_and_vehicle(
+    file: Path,
+    vehicle: Path | None,
+    resolve: Callable[[Path], Path],
+    missing: Callable[[Path], InputError],
+    load: Callable[[Path], Any],
+) -> tuple[Any, Any, Path | None]:
+    """Load a scenario or mission file (``load``) and its vehicle (--vehicle wins over its own).
 
-    The vehicle must be able to fly the scenario (its step and limb controller).
+    ``resolve`` maps a built-in name to its file, ``missing`` gives the error for a file that
+    is neither. The vehicle must be able to fly the plan (its step and limb controller).
     """
-    file = resolve_scenario_file(file)
+    file = resolve(file)
     if not file.exists():
-        raise missing_scenario_error(file)
-    scenario = load_scenario(file)
-    path = vehicle if vehicle is not None else scenario_vehicle_path(scenario, file)
+        raise missing(file)
+    plan = load(file)
+    path = vehicle if vehicle is not None else scenario_vehicle_path(plan, file)
     model = load_vehicle(path)
     with _about(path):
-        check_runnable(model, scenario.simulation.dt, scenario.simulation.limb_controller)
-    return scenario, model, path
+        check_runnable(model, plan.simulation.dt, plan.simulation.limb_controller)
+    return plan, model, path
+
+
+def _scenario_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Scenario, Any, Path | None]:
+    """Load a scenario and its vehicle (:func:`_plan_and_vehicle`)."""
+    return _plan_and_vehicle(file, vehicle, resolve_scenario_file, missing_scenario_error, load_scenario)
+
+
+def mission_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Mission, Any, Path | None]:
+    """Load a mission and its vehicle (:func:`_plan_and_vehicle`)."""
+    return _plan_and_vehicle(file, vehicle, resolve_mission_file, missing_mission_error, load_mission)
 
 
 @app.command()
@@ -505,11 +525,7 @@ def validate(
             )
             return
         if kind == "mission":
-            plan = load_mission(path)
-            vehicle_path = scenario_vehicle_path(plan, path)
-            model = load_vehicle(vehicle_path)
-            with _about(vehicle_path):
-                check_runnable(model, plan.simulation.dt, plan.simulation.limb_controller)
+            plan, model, _ = mission_and_vehicle(path, None)
             count = len(plan.waypoints)
             _say(
                 f"{file}: valid mission file ({plan.name}, {count} waypoint"

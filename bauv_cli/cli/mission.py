@@ -18,33 +18,13 @@ from bauv_cli.cli.app import (
     _say,
     app,
     console,
+    mission_and_vehicle,
 )
 from bauv_cli.config.errors import InputError
-from bauv_cli.config.loading import (
-    load_mission,
-    load_vehicle,
-    missing_mission_error,
-    resolve_mission_file,
-    scenario_vehicle_path,
-)
-from bauv_cli.config.mission import Mission
+from bauv_cli.config.mission import GUIDANCE_LAWS
 from bauv_cli.guidance.mission import run_mission
 from bauv_cli.io.files import check_output_dir
 from bauv_cli.io.mission import leg_rich_table, mission_document, mission_notes, write_mission
-from bauv_cli.simulation.checks import check_runnable
-
-
-def mission_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Mission, Any, Path | None]:
-    """Load a mission and its vehicle (--vehicle wins over the mission's own)."""
-    file = resolve_mission_file(file)
-    if not file.exists():
-        raise missing_mission_error(file)
-    mission = load_mission(file)
-    path = vehicle if vehicle is not None else scenario_vehicle_path(mission, file)
-    model = load_vehicle(path)
-    with _about(path):
-        check_runnable(model, mission.simulation.dt, mission.simulation.limb_controller)
-    return mission, model, path
 
 
 def print_mission(document: dict[str, Any]) -> None:
@@ -97,8 +77,9 @@ def mission(
         target = check_output_dir(out or Path("outputs/mission") / mission_file.stem)
         plan, model, vehicle_path = mission_and_vehicle(mission_file, vehicle)
         if law is not None:
-            if law not in ("paper", "proportional"):
-                raise InputError(None, "--law", f"{law!r} is not a guidance law: paper, proportional")
+            if law not in GUIDANCE_LAWS:
+                known = ", ".join(GUIDANCE_LAWS)
+                raise InputError(None, "--law", f"{law!r} is not a guidance law: {known}")
             guidance = plan.guidance.model_copy(update={"law": law})
             plan = plan.model_copy(update={"guidance": guidance})
         start = time.perf_counter()
