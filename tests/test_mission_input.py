@@ -91,8 +91,6 @@ def test_missing_mission_names_the_built_in_ones(tmp_path):
 
 @pytest.mark.parametrize("paper", [[{"efficiency": 1.0}], [1]])
 def test_report_refuses_a_damaged_mission_summary(tmp_path, paper):
-    from bauv_cli.io.files import write_json
-
     out = tmp_path / "o"
     out.mkdir()
     document = {
@@ -102,7 +100,7 @@ def test_report_refuses_a_damaged_mission_summary(tmp_path, paper):
         "arrival_time": 1.0, "reached": True}] * 2, "average_efficiency": 100.0,
         "average_accuracy": 0.2, "paper": paper,
     }  # fmt: skip
-    write_json(out / "summary.json", document)
+    (out / "summary.json").write_text(json.dumps(document))
     result = _run(["report", str(out)], tmp_path)
     assert result.returncode == 2, result.stdout + result.stderr
     assert "incomplete or altered result file" in result.stderr

@@ -65,37 +65,6 @@ def check_output_dir(out_dir: Path) -> Path:
     return out_dir
 
 
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` atomically: a temporary file in the same folder, then rename.
-
-    A crash leaves either the old file or the new one, never half a file. The file gets the
-    usual permissions (0666 less the umask), not the private 0600 of a temporary file.
-
-    Raises
-    ------
-    InputError
-        The file or its folder cannot be written (named, with the operating system's reason).
-    """
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    except OSError as exc:
-        raise InputError(path, "", f"cannot write ({exc.strerror or exc})") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.chmod(tmp, 0o666 & ~_current_umask())
-        os.replace(tmp, path)
-    except OSError as exc:
-        Path(tmp).unlink(missing_ok=True)
-        raise InputError(path, "", f"cannot write ({exc.strerror or exc})") from None
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def _json_safe(value: Any) -> Any:
     """Convert numpy scalars/arrays and tuples to plain JSON; refuse NaN and inf."""
     if isinstance(value, Mapping):
@@ -115,16 +84,6 @@ def json_text(data: Mapping[str, Any]) -> str:
     Writers call it before writing any file of a result, so a bad value leaves no files.
     """
     return json.dumps(_json_safe(data), indent=2, ensure_ascii=False) + "\n"
-
-
-def write_json(path: Path, data: Mapping[str, Any] | str) -> None:
-    """Write a JSON document (or text from :func:`json_text`) atomically."""
-    atomic_write_text(path, data if isinstance(data, str) else json_text(data))
-
-
-def write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
-    """Write a CSV file atomically; floats with 10 significant digits."""
-    atomic_write_text(path, csv_text(header, rows))
 
 
 def csv_text(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:

@@ -10,11 +10,10 @@ from typing import Any
 import numpy as np
 from rich.table import Table
 
-from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
 from bauv_cli.guidance.mission import MISSION_OUTPUT_NAMES, PATH_STATE, MissionRun
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import literal
-from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS
+from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS, sample_columns, swim_blocks
 from bauv_cli.metrics.legs import LegTable, leg_table, paper_legs
 
 MISSION_SCHEMA = "bauv.mission/1"
@@ -27,13 +26,8 @@ MISSION_UNITS = {
 
 def mission_columns(run: MissionRun) -> tuple[tuple[str, ...], np.ndarray]:
     """Header and rows of a mission's trajectory.csv (SI, angles in rad)."""
-    result = run.result
-    outputs = (*CONTRACT_OUTPUTS, *MISSION_OUTPUT_NAMES, *EXTRA_OUTPUTS)
-    header = ("t", *VEHICLE_STATE_NAMES, *outputs, PATH_STATE)
-    columns = [result.time, result.states[:, :12]]
-    columns += [result.output(name)[:, None] for name in outputs]
-    columns.append(run.path_length[:, None])
-    return header, np.column_stack(columns)
+    header, columns = sample_columns(run.result, (*CONTRACT_OUTPUTS, *MISSION_OUTPUT_NAMES, *EXTRA_OUTPUTS))
+    return (*header, PATH_STATE), np.column_stack([*columns, run.path_length[:, None]])
 
 
 def guidance_block(run: MissionRun) -> dict[str, Any]:
@@ -56,7 +50,6 @@ def mission_document(
 ) -> dict[str, Any]:
     """The ``summary.json`` document of a mission (interface contract, then extras)."""
     table = table or leg_table(run)
-    final = run.result.final_state
     return {
         "schema": MISSION_SCHEMA,
         "name": run.name,
@@ -77,16 +70,13 @@ def mission_document(
         "coast_time": run.coast_time,
         "guidance": guidance_block(run),
         "paper": paper_legs(run.start, run.waypoints),
-        "final_state": {name: float(final[i]) for i, name in enumerate(VEHICLE_STATE_NAMES)},
-        "actuator": run.actuator.as_dict(),
-        "tracking": run.tracking.as_dict(),
-        "fin_flow": run.fin_flow.as_dict(),
+        **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
         "units": MISSION_UNITS,
     }
 
 
 def write_mission(out_dir: Path, run: MissionRun, document: dict[str, Any]) -> list[Path]:
-    """Write ``trajectory.csv`` and then ``summary.json`` (atomically each)."""
+    """Publish ``summary.json`` and ``trajectory.csv`` as one result set (whole or absent)."""
     header, rows = mission_columns(run)
     return write_series_and_summary(
         out_dir / "trajectory.csv", header, rows, out_dir / "summary.json", document

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -12,7 +13,11 @@ from rich.table import Table
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import literal
+from bauv_cli.propulsion.actuator import ActuatorReport
+from bauv_cli.propulsion.controller import TrackingReport
+from bauv_cli.propulsion.fin_load import FinFlowReport
 from bauv_cli.simulation.openloop import OpenLoopResult
+from bauv_cli.simulation.results import SimulationResult
 
 OPENLOOP_SCHEMA = "bauv.openloop/1"
 #: Contract columns of trajectory.csv, then extras.
@@ -26,13 +31,33 @@ UNITS = {
 }  # fmt: skip
 
 
+def sample_columns(
+    result: SimulationResult, outputs: Sequence[str]
+) -> tuple[tuple[str, ...], list[np.ndarray]]:
+    """Header and columns of the samples: t, the 12 vehicle states, then ``outputs``."""
+    header = ("t", *VEHICLE_STATE_NAMES, *outputs)
+    columns = [result.time, result.states[:, :12]]
+    columns += [result.output(name)[:, None] for name in outputs]
+    return header, columns
+
+
 def trajectory_columns(run: OpenLoopResult) -> tuple[tuple[str, ...], np.ndarray]:
     """Header and rows of trajectory.csv (SI, angles in rad)."""
-    result = run.result
-    header = ("t", *VEHICLE_STATE_NAMES, *CONTRACT_OUTPUTS, *EXTRA_OUTPUTS)
-    columns = [result.time, result.states[:, :12]]
-    columns += [result.output(name)[:, None] for name in CONTRACT_OUTPUTS + EXTRA_OUTPUTS]
+    header, columns = sample_columns(run.result, CONTRACT_OUTPUTS + EXTRA_OUTPUTS)
     return header, np.column_stack(columns)
+
+
+def swim_blocks(
+    result: SimulationResult, actuator: ActuatorReport, tracking: TrackingReport, fin_flow: FinFlowReport
+) -> dict[str, Any]:
+    """The blocks every swimming run's summary has: final state, limb demand, tracking, fin flow."""
+    final = result.final_state
+    return {
+        "final_state": {name: float(final[i]) for i, name in enumerate(VEHICLE_STATE_NAMES)},
+        "actuator": actuator.as_dict(),
+        "tracking": tracking.as_dict(),
+        "fin_flow": fin_flow.as_dict(),
+    }
 
 
 def path_length(run: OpenLoopResult) -> float:
@@ -43,24 +68,20 @@ def path_length(run: OpenLoopResult) -> float:
 
 def openloop_document(run: OpenLoopResult, wall_time: float, vehicle_name: str) -> dict[str, Any]:
     """The ``summary.json`` document of an open-loop run (interface contract)."""
-    final = run.result.final_state
     return {
         "schema": OPENLOOP_SCHEMA,
         "name": run.name,
         "vehicle": vehicle_name,
         "sim_time": run.result.final_time,
         "wall_time": wall_time,
-        "final_state": {name: float(final[i]) for i, name in enumerate(VEHICLE_STATE_NAMES)},
         "distance_travelled": path_length(run),
-        "actuator": run.actuator.as_dict(),
-        "tracking": run.tracking.as_dict(),
-        "fin_flow": run.fin_flow.as_dict(),
+        **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
         "units": UNITS,
     }
 
 
 def write_openloop(out_dir: Path, run: OpenLoopResult, document: dict[str, Any]) -> list[Path]:
-    """Write ``trajectory.csv`` and then ``summary.json`` (atomically each)."""
+    """Publish ``summary.json`` and ``trajectory.csv`` as one result set (whole or absent)."""
     header, rows = trajectory_columns(run)
     return write_series_and_summary(
         out_dir / "trajectory.csv", header, rows, out_dir / "summary.json", document
