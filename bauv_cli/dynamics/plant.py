@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
@@ -32,6 +32,7 @@ from bauv_cli.dynamics.hydrostatics import (
     hull_slices,
     slice_sums,
 )
+from bauv_cli.dynamics.kernels import pack_plant
 from bauv_cli.dynamics.kinematics import PITCH_SINGULARITY_COS, PitchSingularityError
 from bauv_cli.dynamics.matrices import added_mass_matrix, rigid_body_mass_matrix
 from bauv_cli.hull import mass_properties
@@ -110,6 +111,8 @@ class PlantModel:
         omega_r [rad/s], the heave natural frequency of the floating hull.
     coefficients
         All coefficients by name (for reports; not used in the hot path).
+    packed
+        The constants as the compiled kernel reads them (:func:`~bauv_cli.dynamics.kernels.pack_plant`).
     """
 
     rigid: tuple[float, float, float, float, float, float, float]
@@ -123,6 +126,14 @@ class PlantModel:
     radiation_coefficient: float
     radiation_frequency: float
     coefficients: Mapping[str, float]
+    packed: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        packed = pack_plant(
+            self.rigid, self.hydro, self.weight, self.buoyancy, self.mass_inverse, self.slices,
+            self.buoyancy_per_volume, self.radiation_coefficient,
+        )  # fmt: skip
+        object.__setattr__(self, "packed", packed)
 
     @property
     def mass(self) -> float:

@@ -49,6 +49,7 @@ from bauv_cli.simulation.swim import (
     SwimModel,
     build_swim_model,
     check_step,
+    compiled_swim,
     initial_swim_state,
     limb_reports,
     swim_outputs,
@@ -173,7 +174,7 @@ class _Mission:
         # event times are step ends: compare them with the integrator's tolerance
         self.tolerance = TIME_TOLERANCE * dt
 
-    # -- right-hand side and outputs ------------------------------------------------------
+    # -- right-hand side (reference path) ---------------------------------------------------
     def rhs(self, t: float, x: np.ndarray, state: MissionState) -> np.ndarray:
         n = self.n_vehicle
         out = np.empty(n + 1)
@@ -182,17 +183,11 @@ class _Mission:
         out[n] = math.sqrt(vx * vx + vy * vy + vz * vz)  # Eq. 54
         return out
 
+    def outputs(self, t: float, x: np.ndarray, state: MissionState) -> list[float]:
+        return self.sampled(t, x[: self.n_vehicle], state.generator)
+
     def target(self, state: MissionState) -> np.ndarray:
         return self.waypoints[min(state.leg, self.n_waypoints - 1)]
-
-    def outputs(self, t: float, x: np.ndarray, state: MissionState) -> list[float]:
-        row = self.sampled(t, x[: self.n_vehicle], state.generator)
-        x_d, y_d, _ = self.target(state).tolist()
-        psi_d = desired_heading(x[0], x[1], x_d, y_d)
-        return [
-            *row, float(min(state.leg, self.n_waypoints - 1) + 1), psi_d,
-            heading_error(psi_d, x[5]), distance_to(x[0], x[1], x_d, y_d),
-        ]  # fmt: skip
 
     # -- decisions ------------------------------------------------------------------------
     def mean_yaw_rate(self, t: float, x: np.ndarray, state: MissionState) -> float:
@@ -258,11 +253,12 @@ class _Mission:
         )  # fmt: skip
         return EventOutcome(params=new, terminal=self.coast_time <= 0.0, info=info)
 
-    def arrival_gap(self, t: float, x: np.ndarray, state: MissionState) -> float:
+    def arrival_target(self, state: MissionState) -> tuple[float, float, float] | None:
+        """The active waypoint (x_d, y_d) and radius r for the arrival crossing (Eq. 53)."""
         if state.leg >= self.n_waypoints or self.settings.arrival_check_period > 0.0:
-            return 1.0
+            return None
         x_d, y_d, _ = self.waypoints[state.leg].tolist()
-        return math.hypot(x_d - x[0], y_d - x[1]) - self.settings.radius
+        return (x_d, y_d, self.settings.radius)
 
     def check(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
         x_d, y_d, _ = self.waypoints[state.leg].tolist()
@@ -276,27 +272,37 @@ class _Mission:
         return EventOutcome(params=replace(state, next_check=next_check))
 
     def events(self) -> list[StateEvent]:
-        n = self.n_waypoints
+        n, tolerance = self.n_waypoints, self.tolerance
         return [
-            StateEvent(
-                "update", lambda t, x, p: t - p.next_update + self.tolerance,
+            StateEvent.clock(
+                "update", lambda p: p.next_update - tolerance,
                 lambda t, x, p: EventOutcome(params=self.apply(t, x, p, scheduled=True)),
-                direction=1, locate=False,
             ),
-            StateEvent("arrival", self.arrival_gap, self.arrive, direction=-1, locate=True),
-            StateEvent(
-                "arrival_check", lambda t, x, p: t - p.next_check + self.tolerance, self.check, direction=1,
-                locate=False,
+            StateEvent.within("arrival", self.arrival_target, self.arrive),
+            StateEvent.clock("arrival_check", lambda p: p.next_check - tolerance, self.check),
+            StateEvent.clock(
+                "max_time", lambda p: self.max_time if p.leg < n else math.inf, terminal=True
             ),
-            StateEvent(
-                "max_time", lambda t, x, p: t - self.max_time if p.leg < n else -1.0,
-                direction=1, terminal=True, locate=False,
-            ),
-            StateEvent(
-                "coast_end", lambda t, x, p: t - p.coast_until, direction=1, terminal=True,
-                locate=False,
-            ),
-        ]  # fmt: skip
+            StateEvent.clock("coast_end", lambda p: p.coast_until, terminal=True),
+        ]
+
+    def mission_outputs(self, result: SimulationResult) -> np.ndarray:
+        """The MISSION_OUTPUT_NAMES columns of every sample (n, 4).
+
+        The waypoint in force at a sample is the one after every arrival logged at or before
+        it (a sample at an arrival's step is taken after the event).
+        """
+        arrivals = np.array(
+            [r.time for r in result.events if r.name in ("arrival", "arrival_check") and "leg" in r.info]
+        )
+        leg = np.minimum(np.searchsorted(arrivals, result.time, side="right"), self.n_waypoints - 1)
+        target = self.waypoints[leg]
+        x, y, psi = result.state("x"), result.state("y"), result.state("psi")
+        psi_d = np.arctan2(target[:, 1] - y, target[:, 0] - x)  # Eq. 51
+        error = np.fmod(psi_d - psi + math.pi, 2.0 * math.pi)  # Eq. 52, wrapped to (-pi, pi]
+        error = np.where(error <= 0.0, error + 2.0 * math.pi, error) - math.pi
+        distance = np.hypot(target[:, 0] - x, target[:, 1] - y)  # Eq. 53
+        return np.column_stack((leg + 1.0, psi_d, error, distance))
 
 
 def arrivals_from_log(result: SimulationResult, n_vehicle: int) -> tuple[Arrival, ...]:
@@ -315,10 +321,22 @@ def arrivals_from_log(result: SimulationResult, n_vehicle: int) -> tuple[Arrival
     return tuple(found)
 
 
+def _generator(state: MissionState) -> FlappingGenerator:
+    return state.generator
+
+
 def run_mission(
-    vehicle: Vehicle, mission: Mission, progress: Callable[[float], None] | None = None
+    vehicle: Vehicle,
+    mission: Mission,
+    progress: Callable[[float], None] | None = None,
+    *,
+    use_compiled: bool = True,
 ) -> MissionRun:
-    """Fly ``mission`` with ``vehicle`` under its guidance (pure function of its inputs)."""
+    """Fly ``mission`` with ``vehicle`` under its guidance (pure function of its inputs).
+
+    ``use_compiled=False`` integrates the reference right-hand side in Python (tests,
+    benchmarks); the default takes the steps in the compiled kernels.
+    """
     sim = mission.simulation
     model = build_swim_model(vehicle, controller=sim.limb_controller)
     check_step(model.propulsion, sim.dt)
@@ -329,11 +347,16 @@ def run_mission(
     probe_state = np.concatenate((np.asarray(eta0, float), np.asarray(nu0, float)))
     state0 = flight.initial(0.0, probe_state)
     x0 = np.append(initial_swim_state(model, state0.generator, eta0, nu0), 0.0)
+    compiled = compiled_swim(model, path_length=True, generator_of=_generator) if use_compiled else None
     result = simulate(
         flight.rhs, x0, sim.settings(), params=state0,
         state_names=(*model.state_names, PATH_STATE), state_events=flight.events(),
-        outputs=flight.outputs, output_names=(*SWIM_OUTPUT_NAMES, *MISSION_OUTPUT_NAMES),
-        progress=progress,
+        outputs=flight.outputs, output_names=SWIM_OUTPUT_NAMES, progress=progress,
+        compiled=compiled,
+    )  # fmt: skip
+    result = replace(
+        result, outputs=np.column_stack((result.outputs, flight.mission_outputs(result))),
+        output_names=(*SWIM_OUTPUT_NAMES, *MISSION_OUTPUT_NAMES),
     )  # fmt: skip
     arrivals = tuple(
         replace(a, distance=distance_to(a.state[0], a.state[1], *waypoints[a.leg][:2].tolist()))

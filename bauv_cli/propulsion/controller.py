@@ -181,6 +181,17 @@ PD_STATES = 4
 WORKSPACE_LIMIT = math.radians(60.0)
 
 
+def workspace_error(t: float, alpha: float, beta_m: float) -> SimulationError:
+    """The platform left its workspace at time ``t`` [s], angles alpha, beta_M [rad]."""
+    return SimulationError(
+        f"limb controller: at t = {t:.4g} s the platform is at alpha = "
+        f"{math.degrees(alpha):.3g} deg, beta_M = {math.degrees(beta_m):.3g} deg, beyond "
+        f"the +-{math.degrees(WORKSPACE_LIMIT):.0f} deg workspace: the PD law (whose model "
+        "omits the water load) cannot hold the fin; use the ideal controller, "
+        "feedforward_fin_load, or a smaller fin virtual mass"
+    )
+
+
 def no_fin_load(
     e_axis: np.ndarray,
     n_plate: np.ndarray,
@@ -544,13 +555,7 @@ def _step_floats(
 
     alpha, beta_m, alpha_dot, beta_m_dot = _floats(state)
     if not (abs(alpha) <= WORKSPACE_LIMIT and abs(beta_m) <= WORKSPACE_LIMIT):
-        raise SimulationError(
-            f"limb controller: at t = {t:.4g} s the platform is at alpha = "
-            f"{math.degrees(alpha):.3g} deg, beta_M = {math.degrees(beta_m):.3g} deg, beyond "
-            f"the +-{math.degrees(WORKSPACE_LIMIT):.0f} deg workspace: the PD law (whose model "
-            "omits the water load) cannot hold the fin; use the ideal controller, "
-            "feedforward_fin_load, or a smaller fin virtual mass"
-        )
+        raise workspace_error(t, alpha, beta_m)
     gamma = ref.gamma
     pose, u_x, u_y, omega, bias = _platform_motion(
         geometry, alpha, beta_m, gamma, alpha_dot, beta_m_dot, ref.gamma_dot, ref.gamma_ddot

@@ -39,6 +39,12 @@ AXIS_TOLERANCE = 1e-6
 
 Vec = tuple[float, float, float]
 
+#: Message of a fin load that is not finite.
+NOT_FINITE_MESSAGE = (
+    "caudal_fin_load: the fin load is not finite; check the vehicle velocity nu, "
+    "nu_dot and the fin's angular velocity and acceleration"
+)
+
 _INV_SQRT3 = 1.0 / math.sqrt(3.0)  # 2-point Gauss-Legendre nodes at mid -/+ half/sqrt(3)
 
 
@@ -383,10 +389,7 @@ def _load_sums(t: tuple[float, ...]) -> tuple[Vec, Vec]:
     force = (t[0] + t[3] + t[6], t[1] + t[4] + t[7], t[2] + t[5] + t[8])
     moment = (t[9] + t[12] + t[15], t[10] + t[13] + t[16], t[11] + t[14] + t[17])
     if not math.isfinite(force[0] + force[1] + force[2] + moment[0] + moment[1] + moment[2]):
-        raise SimulationError(
-            "caudal_fin_load: the fin load is not finite; check the vehicle velocity nu, "
-            "nu_dot and the fin's angular velocity and acceleration"
-        )
+        raise SimulationError(NOT_FINITE_MESSAGE)
     return force, moment
 
 

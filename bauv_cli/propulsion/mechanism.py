@@ -63,8 +63,21 @@ def solve2_floats(a: float, b: float, c: float, d: float, r0: float, r1: float) 
     det = a * d - b * c
     scale = abs(a * d) + abs(b * c)
     if not (math.isfinite(det) and abs(det) > 1e-14 * scale):
-        raise SimulationError(f"mechanism: singular 2 x 2 system (determinant {det:.3g})")
+        raise singular_system_error(det)
     return (d * r0 - b * r1) / det, (a * r1 - c * r0) / det
+
+
+def singular_system_error(det: float) -> SimulationError:
+    """A singular 2 x 2 system of the limb controller (determinant ``det``)."""
+    return SimulationError(f"mechanism: singular 2 x 2 system (determinant {det:.3g})")
+
+
+def degenerate_limb_error(d: float, alpha: float, beta: float, gamma: float) -> SimulationError:
+    """A limb of length ``d`` [m] that is zero or not finite at the platform angles [rad]."""
+    return SimulationError(
+        f"mechanism: a limb length of {d!r} m at platform angles (alpha, beta_M, gamma)"
+        f" = ({alpha:.4g}, {beta:.4g}, {gamma:.4g}) rad is degenerate or not finite"
+    )
 
 
 def gram_condition(a: float, b: float, d: float) -> float:
@@ -320,10 +333,7 @@ def pose_lists(geometry: MechanismGeometry, alpha: float, beta: float, gamma: fl
         lx, ly, lz = jx - ax, jy - ay, jz - az
         d = math.sqrt(lx * lx + ly * ly + lz * lz)
         if not (d > 1e-9 and math.isfinite(d)):
-            raise SimulationError(
-                f"mechanism: a limb length of {d!r} m at platform angles (alpha, beta_M, gamma)"
-                f" = ({alpha:.4g}, {beta:.4g}, {gamma:.4g}) rad is degenerate or not finite"
-            )
+            raise degenerate_limb_error(d, alpha, beta, gamma)
         nx, ny, nz = lx / d, ly / d, lz / d
         levers.append((rx, ry, rz))
         joints.append((jx, jy, jz))

@@ -22,6 +22,7 @@ Every firing is logged as an :class:`EventRecord`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -135,6 +136,15 @@ class StateEvent:
         End the run when it fires (in addition to what the action says).
     locate
         Estimate the crossing time and state by linear interpolation over the step.
+    due
+        Set by :meth:`clock`: the time at which g = t - due(params) crosses zero, so that the
+        compiled integrator can take the steps before it without calling Python.
+    target
+        Set by :meth:`within`: the watched point and radius (x_d, y_d, r) [m] or ``None``,
+        which the compiled integrator checks after every step.
+
+    A state event with neither is evaluated in Python after every step (the compiled
+    integrator then takes one step at a time).
     """
 
     name: str
@@ -143,10 +153,45 @@ class StateEvent:
     direction: int = 0
     terminal: bool = False
     locate: bool = True
+    due: Callable[[Any], float] | None = None
+    target: Callable[[Any], tuple[float, float, float] | None] | None = None
 
     def __post_init__(self) -> None:
         if self.direction not in (-1, 0, 1):
             raise ValueError(f"event {self.name!r}: direction must be -1, 0 or 1")
+
+    @classmethod
+    def clock(
+        cls, name: str, due: Callable[[Any], float], action: EventAction | None = None, *,
+        terminal: bool = False,
+    ) -> StateEvent:  # fmt: skip
+        """An event at the first step end at or after ``due(params)`` [s] (g = t - due)."""
+
+        def function(t: float, x: np.ndarray, params: Any) -> float:
+            return t - due(params)
+
+        return cls(name, function, action, direction=1, terminal=terminal, locate=False, due=due)
+
+    @classmethod
+    def within(
+        cls, name: str, target: Callable[[Any], tuple[float, float, float] | None],
+        action: EventAction | None = None, *, terminal: bool = False, locate: bool = True,
+    ) -> StateEvent:  # fmt: skip
+        """An event when the horizontal distance to ``target(params)`` falls to its radius.
+
+        g = |(x_d, y_d) - (x, y)| - r (Eq. 53 minus the radius), +1 while there is no target.
+        """
+
+        def function(t: float, x: np.ndarray, params: Any) -> float:
+            aim = target(params)
+            if aim is None:
+                return 1.0
+            x_d, y_d, radius = aim
+            return math.hypot(x_d - x[0], y_d - x[1]) - radius
+
+        return cls(
+            name, function, action, direction=-1, terminal=terminal, locate=locate, target=target
+        )
 
     def crossed(self, before: float, after: float) -> bool:
         """Whether a sign change from ``before`` to ``after`` fires this event."""

@@ -32,6 +32,14 @@ from bauv_cli.simulation.events import (
     StateEvent,
     TimedEvent,
 )
+from bauv_cli.simulation.compiled import (
+    WATCH_SIZE,
+    CompiledSwim,
+    finite_bounds,
+    first_step_at,
+    step_end,
+)
+from bauv_cli.simulation.kernels import SWIM_OUTPUT_NAMES
 from bauv_cli.simulation.results import SimulationResult
 
 #: Right-hand side of the ODE: (t [s], x, params) -> dx/dt.
@@ -100,7 +108,7 @@ def _safe_step(rhs: Rhs, t: float, x: np.ndarray, h: float, params: Any) -> np.n
 
 
 def simulate(
-    rhs: Rhs,
+    rhs: Rhs | None,
     x0: Sequence[float] | np.ndarray,
     settings: SimulationSettings,
     *,
@@ -114,13 +122,14 @@ def simulate(
     outputs: OutputFunction | None = None,
     output_names: Sequence[str] = (),
     progress: Callable[[float], None] | None = None,
+    compiled: CompiledSwim | None = None,
 ) -> SimulationResult:
     """Integrate ``rhs`` from ``x0`` over ``settings.duration`` with fixed RK4 steps.
 
     Parameters
     ----------
     rhs
-        dx/dt = rhs(t, x, params).
+        dx/dt = rhs(t, x, params) (unused with ``compiled``).
     x0
         Initial state (n_x,).
     settings
@@ -141,10 +150,15 @@ def simulate(
         Event hooks (:mod:`bauv_cli.simulation.events`); timed events fire, in time order,
         before the state events of the same step.
     outputs
-        Algebraic outputs evaluated at every sample, named by ``output_names``.
+        Algebraic outputs evaluated at every sample, named by ``output_names`` (with
+        ``compiled``: its own outputs, SWIM_OUTPUT_NAMES).
     progress
-        Called with the simulated time [s] at every output sample (e.g. a progress bar);
-        it must not change anything.
+        Called with the simulated time [s] after output samples (e.g. a progress bar); it
+        must not change anything.
+    compiled
+        Take the steps in compiled code (:mod:`bauv_cli.simulation.compiled`): every step
+        on which no event can fire runs inside the kernel, the others here, so the result
+        is the reference loop's step for step.
 
     Raises
     ------
@@ -154,161 +168,248 @@ def simulate(
     ValueError
         On inconsistent arguments (sizes, names).
     """
-    x = np.array(x0, dtype=float)
-    if x.ndim != 1 or x.size == 0:
-        raise ValueError("x0 must be a non-empty 1-D state vector")
-    n_x = x.size
-    names = _state_names(state_names, n_x)
-    bounds = _state_bounds(state_bounds, settings, n_x)
-    check_bounds = np.where(np.isfinite(bounds), bounds, np.finfo(float).max)
-    if not np.all(np.abs(x) <= check_bounds):
-        raise _bound_violation(t_start, x, bounds, names)
-    output_names = tuple(output_names)
+    run = _Run(x0, settings, params, t_start, state_names, state_bounds, compiled)
+    run.events(periodic_events, state_events, timed_events)
+    run.output_function(compiled.outputs if compiled is not None else outputs, output_names)
+    return run.execute(rhs, progress)
 
-    dt = settings.dt
-    n_full = math.floor(settings.duration / dt + TIME_TOLERANCE)
-    remainder = settings.duration - n_full * dt
-    n_steps = n_full + (1 if remainder > TIME_TOLERANCE * dt else 0)
-    every = settings.output_every
-    capacity = n_steps // every + 2
-    times = np.empty(capacity)
-    samples = np.empty((capacity, n_x))
-    sampled_outputs = np.empty((capacity, len(output_names)))
-    log: list[EventRecord] = []
 
-    def sample(index: int, t: float, state: np.ndarray, p: Any) -> None:
-        times[index] = t
-        samples[index] = state
-        if outputs is not None:
-            values = np.asarray(outputs(t, state, p), dtype=float)
-            if values.shape != (len(output_names),):
+class _Run:
+    """The integrator's loop state for one call of :func:`simulate` (not shared)."""
+
+    def __init__(
+        self, x0: Sequence[float] | np.ndarray, settings: SimulationSettings, params: Any,
+        t_start: float, state_names: Sequence[str] | None,
+        state_bounds: Sequence[float] | np.ndarray | None, compiled: CompiledSwim | None,
+    ) -> None:  # fmt: skip
+        x = np.array(x0, dtype=float)
+        if x.ndim != 1 or x.size == 0:
+            raise ValueError("x0 must be a non-empty 1-D state vector")
+        if compiled is not None and x.size != compiled.n_states:
+            raise ValueError(f"x0 has {x.size} states, the compiled model {compiled.n_states}")
+        self.x, self.n_x, self.p, self.t_start = x, x.size, params, t_start
+        self.names = _state_names(state_names, self.n_x)
+        self.bounds = _state_bounds(state_bounds, settings, self.n_x)
+        self.check_bounds = finite_bounds(self.bounds)
+        if not np.all(np.abs(x) <= self.check_bounds):
+            raise _bound_violation(t_start, x, self.bounds, self.names)
+        self.compiled = compiled
+        self.dt = dt = settings.dt
+        self.duration = settings.duration
+        self.n_full = math.floor(settings.duration / dt + TIME_TOLERANCE)
+        self.remainder = settings.duration - self.n_full * dt
+        self.n_steps = self.n_full + (1 if self.remainder > TIME_TOLERANCE * dt else 0)
+        self.every = settings.output_every
+        capacity = self.n_steps // self.every + 2
+        self.times = np.empty(capacity)
+        self.samples = np.empty((capacity, self.n_x))
+        self.log: list[EventRecord] = []
+        self.count = 0
+        self.terminal_name = ""
+        self.max_chunk = max(self.every, round(1.0 / dt))
+
+    # -- set-up -----------------------------------------------------------------------------
+    def events(
+        self, periodic: Sequence[PeriodicEvent], state: Sequence[StateEvent], timed: Sequence[TimedEvent]
+    ) -> None:
+        self.periodic = tuple(periodic)
+        self.next_periodic = [self.t_start + event.offset for event in self.periodic]
+        self.state_events = tuple(state)
+        self.timed = sorted(timed, key=lambda event: event.time)
+        self.next_timed = 0
+        self.watched = [i for i, event in enumerate(self.state_events) if event.target is not None]
+        self.opaque = any(e.due is None and e.target is None for e in self.state_events)
+
+    def output_function(self, outputs: OutputFunction | None, names: Sequence[str]) -> None:
+        self.outputs = outputs
+        self.output_names = tuple(names) if self.compiled is None else SWIM_OUTPUT_NAMES
+        self.sampled_outputs = np.empty((self.times.size, len(self.output_names)))
+
+    def sample(self, t: float) -> None:
+        index = self.count
+        self.times[index] = t
+        self.samples[index] = self.x
+        if self.outputs is not None:
+            values = np.asarray(self.outputs(t, self.x, self.p), dtype=float)
+            if values.shape != (len(self.output_names),):
                 raise ValueError(
                     f"outputs returned {values.shape[0] if values.ndim else 0} values for "
-                    f"{len(output_names)} output names"
+                    f"{len(self.output_names)} output names"
                 )
-            sampled_outputs[index] = values
+            self.sampled_outputs[index] = values
+        self.count += 1
 
-    next_periodic = [t_start + event.offset for event in periodic_events]
-    t = t_start
-    terminal_name = ""
-
-    def apply(outcome: EventOutcome | None, state: np.ndarray, p: Any) -> tuple:
+    # -- events -----------------------------------------------------------------------------
+    def apply(self, outcome: EventOutcome | None) -> tuple[bool, dict]:
         if outcome is None:
-            return state, p, False, {}
+            return False, {}
         if outcome.state is not None:
             new_state = np.array(outcome.state, dtype=float)
-            if new_state.shape != state.shape:
+            if new_state.shape != self.x.shape:
                 raise ValueError("an event returned a state of the wrong size")
-            state = new_state
+            self.x = new_state
         if outcome.params is not UNCHANGED:
-            p = outcome.params
-        return state, p, outcome.terminal, dict(outcome.info)
+            self.p = outcome.params
+        return outcome.terminal, dict(outcome.info)
 
-    def fire(name: str, kind: str, action: Any, t_now: float, state: np.ndarray, p: Any) -> tuple:
+    def fire(self, name: str, kind: str, action: Any, t_now: float) -> bool:
         """Apply one periodic or timed event at the step end ``t_now`` and log it."""
-        record_state = state.copy()
+        record_state = self.x.copy()
         try:
-            outcome = action(t_now, state, p)
+            outcome = action(t_now, self.x, self.p)
         except SimulationError as exc:
             raise _with_time(exc, t_now) from None
-        state, p, terminal, info = apply(outcome, state, p)
-        log.append(EventRecord(name, kind, t_now, t_now, record_state, terminal, info))
-        return state, p, terminal
+        terminal, info = self.apply(outcome)
+        self.log.append(EventRecord(name, kind, t_now, t_now, record_state, terminal, info))
+        return terminal
 
-    def run_periodic(t_now: float, state: np.ndarray, p: Any) -> tuple:
-        stop, fired = "", False
-        for index, event in enumerate(periodic_events):
-            if t_now >= next_periodic[index] - TIME_TOLERANCE * dt:
+    def stop(self, name: str) -> None:
+        if name and not self.terminal_name:
+            self.terminal_name = name
+
+    def run_periodic(self, t_now: float) -> bool:
+        fired = False
+        for index, event in enumerate(self.periodic):
+            if t_now >= self.next_periodic[index] - TIME_TOLERANCE * self.dt:
                 fired = True
-                state, p, terminal = fire(event.name, "periodic", event.action, t_now, state, p)
+                if self.fire(event.name, "periodic", event.action, t_now):
+                    self.stop(event.name)
                 # next firing: the first multiple of the period after now
-                k = math.floor((t_now - t_start - event.offset) / event.period + TIME_TOLERANCE)
-                next_periodic[index] = t_start + event.offset + (k + 1) * event.period
-                if terminal and not stop:
-                    stop = event.name
-        return state, p, stop, fired
+                k = math.floor((t_now - self.t_start - event.offset) / event.period + TIME_TOLERANCE)
+                self.next_periodic[index] = self.t_start + event.offset + (k + 1) * event.period
+        return fired
 
-    timed = sorted(timed_events, key=lambda event: event.time)
-    next_timed = 0
-
-    def run_timed(t_now: float, state: np.ndarray, p: Any) -> tuple:
-        nonlocal next_timed
-        stop, fired = "", False
-        while next_timed < len(timed) and t_now >= timed[next_timed].time:
-            event = timed[next_timed]
-            next_timed += 1
+    def run_timed(self, t_now: float) -> bool:
+        fired = False
+        while self.next_timed < len(self.timed) and t_now >= self.timed[self.next_timed].time:
+            event = self.timed[self.next_timed]
+            self.next_timed += 1
             fired = True
-            state, p, terminal = fire(event.name, "timed", event.action, t_now, state, p)
-            if terminal and not stop:
-                stop = event.name
-        return state, p, stop, fired
+            if self.fire(event.name, "timed", event.action, t_now):
+                self.stop(event.name)
+        return fired
 
-    p = params
-    x, p, terminal_name, _ = run_periodic(t, x, p)
-    g_previous = [event.function(t, x, p) for event in state_events]
-    count = 0
-    sample(count, t, x, p)
-    count += 1
-    steps_taken = 0
-    for step in range(n_steps):
-        if terminal_name:
-            break
-        h = dt if step < n_full else remainder
-        t_end = t_start + (step + 1) * dt if step < n_full else t_start + settings.duration
-        x_previous = x
-        x = _safe_step(rhs, t, x, h, p)
-        steps_taken += 1
-        if not np.all(np.abs(x) <= check_bounds):
-            raise _bound_violation(t_end, x, bounds, names)
-        x, p, stop, changed = run_timed(t_end, x, p)
-        if stop and not terminal_name:
-            terminal_name = stop
-        for index, event in enumerate(state_events):
-            g_now = event.function(t_end, x, p)
-            if event.crossed(g_previous[index], g_now):
+    def run_state_events(self, t: float, t_end: float, h: float, x_previous: np.ndarray) -> bool:
+        changed = False
+        for index, event in enumerate(self.state_events):
+            g_now = event.function(t_end, self.x, self.p)
+            before = self.g_previous[index]
+            if event.crossed(before, g_now):
                 if event.locate:
-                    fraction = g_previous[index] / (g_previous[index] - g_now)
+                    fraction = before / (before - g_now)
                     t_cross = t + fraction * h
-                    x_cross = x_previous + fraction * (x - x_previous)
+                    x_cross = x_previous + fraction * (self.x - x_previous)
                 else:
-                    t_cross, x_cross = t_end, x.copy()
+                    t_cross, x_cross = t_end, self.x.copy()
                 outcome = None
                 if event.action is not None:
                     try:
-                        outcome = event.action(t_end, x, p)
+                        outcome = event.action(t_end, self.x, self.p)
                     except SimulationError as exc:
                         raise _with_time(exc, t_end) from None
-                x, p, terminal, info = apply(outcome, x, p)
+                terminal, info = self.apply(outcome)
                 terminal = terminal or event.terminal
-                log.append(EventRecord(event.name, "state", t_end, t_cross, x_cross, terminal, info))
+                self.log.append(EventRecord(event.name, "state", t_end, t_cross, x_cross, terminal, info))
                 changed = True
-                if terminal and not terminal_name:
-                    terminal_name = event.name
-            g_previous[index] = g_now
-        t = t_end
-        x, p, stop, fired = run_periodic(t, x, p)
-        if stop and not terminal_name:
-            terminal_name = stop
-        if changed or fired:
-            # parameters or state may have changed: re-arm the state events at this point
-            g_previous = [event.function(t, x, p) for event in state_events]
-        if (step + 1) % every == 0 or step + 1 == n_steps or terminal_name:
-            sample(count, t, x, p)
-            count += 1
-            if progress is not None:
+                if terminal:
+                    self.stop(event.name)
+            self.g_previous[index] = g_now
+        return changed
+
+    def arm(self, t: float, x: np.ndarray) -> None:
+        self.g_previous = [event.function(t, x, self.p) for event in self.state_events]
+
+    # -- steps ------------------------------------------------------------------------------
+    def step_end(self, step: int) -> float:
+        return step_end(self.t_start, step, self.dt, self.n_full, self.duration)
+
+    def chunk_end(self, step: int) -> int:
+        """The last step of the chunk from ``step``: before it no event can fire."""
+        if self.opaque or len(self.watched) > 1:
+            return step
+        last = min(self.n_steps - 1, step + self.max_chunk - 1)
+
+        def at(due: float) -> int:
+            return first_step_at(due, step, self.n_steps, self.t_start, self.dt, self.n_full, self.duration)
+
+        if self.next_timed < len(self.timed):
+            last = min(last, at(self.timed[self.next_timed].time))
+        for due in self.next_periodic:
+            last = min(last, at(due - TIME_TOLERANCE * self.dt))
+        for index, event in enumerate(self.state_events):
+            if event.due is not None and self.g_previous[index] < 0.0:
+                last = min(last, at(event.due(self.p)))
+        return last
+
+    def compiled_chunk(self, step: int, clock: np.ndarray, watch: np.ndarray) -> tuple[int, np.ndarray]:
+        """Advance through the chunk from ``step``; returns its last step and x before it."""
+        last = self.chunk_end(step)
+        clock[2], clock[3] = step, last - step + 1
+        watch[0] = 0.0
+        if self.watched:
+            index = self.watched[0]
+            aim = self.state_events[index].target(self.p)
+            if aim is not None:
+                watch[0], watch[4] = 1.0, self.g_previous[index]
+                watch[1:4] = aim
+        x_previous = np.empty(self.n_x)
+        self.x = self.x.copy()  # events may hold the previous array
+        done, self.count = self.compiled.advance(
+            self.x, x_previous, self.p, clock, watch, self.check_bounds, self.names,
+            (self.times, self.samples, self.sampled_outputs), self.count,
+        )  # fmt: skip
+        last = step + done - 1
+        if done > 1:  # the chunk's inner steps: no event fired, g as after step last - 1
+            self.arm(self.t_start + last * self.dt, x_previous)
+        return last, x_previous
+
+    def execute(self, rhs: Rhs | None, progress: Callable[[float], None] | None) -> SimulationResult:
+        t = self.t_start
+        self.run_periodic(t)
+        self.arm(t, self.x)
+        self.sample(t)
+        steps_taken = step = 0
+        clock = np.array([self.t_start, self.dt, 0, 0, self.n_full, self.remainder, self.duration,
+                          self.n_steps, self.every], dtype=float)  # fmt: skip
+        watch = np.zeros(WATCH_SIZE)
+        while step < self.n_steps and not self.terminal_name:
+            count_before = self.count
+            if self.compiled is None:
+                last, x_previous = step, self.x
+                self.x = _safe_step(rhs, t, self.x, self.dt if step < self.n_full else self.remainder, self.p)
+                if not np.all(np.abs(self.x) <= self.check_bounds):
+                    raise _bound_violation(self.step_end(step), self.x, self.bounds, self.names)
+            else:
+                last, x_previous = self.compiled_chunk(step, clock, watch)
+            steps_taken += last - step + 1
+            t = self.t_start + last * self.dt if last > 0 else self.t_start
+            h = self.dt if last < self.n_full else self.remainder
+            t_end = self.step_end(last)
+            changed = self.run_timed(t_end)
+            changed = self.run_state_events(t, t_end, h, x_previous) or changed
+            t = t_end
+            fired = self.run_periodic(t)
+            if changed or fired:
+                # parameters or state may have changed: re-arm the state events at this point
+                self.arm(t, self.x)
+            if (last + 1) % self.every == 0 or last + 1 == self.n_steps or self.terminal_name:
+                self.sample(t)
+            if progress is not None and self.count > count_before:
                 progress(t)
-    return SimulationResult(
-        time=times[:count].copy(),
-        states=samples[:count].copy(),
-        state_names=names,
-        outputs=sampled_outputs[:count].copy(),
-        output_names=output_names,
-        events=tuple(log),
-        params=p,
-        stop_reason=f"event {terminal_name}" if terminal_name else "duration",
-        dt=dt,
-        steps=steps_taken,
-    )
+            step = last + 1
+        count = self.count
+        return SimulationResult(
+            time=self.times[:count].copy(),
+            states=self.samples[:count].copy(),
+            state_names=self.names,
+            outputs=self.sampled_outputs[:count].copy(),
+            output_names=self.output_names,
+            events=tuple(self.log),
+            params=self.p,
+            stop_reason=f"event {self.terminal_name}" if self.terminal_name else "duration",
+            dt=self.dt,
+            steps=steps_taken,
+        )
 
 
 def _state_names(state_names: Sequence[str] | None, n_x: int) -> tuple[str, ...]:

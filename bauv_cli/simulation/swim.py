@@ -19,6 +19,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
+from typing import Any
 
 import numpy as np
 
@@ -42,15 +43,12 @@ from bauv_cli.propulsion.controller import (
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters
 from bauv_cli.simulation.events import EventOutcome, PeriodicEvent, StateEvent, TimedEvent
+from bauv_cli.propulsion.packing import compilable, pack_fin, pack_mechanism
+from bauv_cli.simulation.compiled import CompiledSwim
 from bauv_cli.simulation.integrator import simulate
+from bauv_cli.simulation.kernels import SWIM_OUTPUT_NAMES
 from bauv_cli.simulation.results import SimulationResult
 
-#: Algebraic outputs of a swimming run, sampled with the states.
-SWIM_OUTPUT_NAMES: tuple[str, ...] = (
-    "beta", "beta_desired", "F_X", "F_Y", "F_Z", "K", "M", "N",
-    "d_1", "d_2", "d_3", "d_dot_1", "d_dot_2", "d_dot_3", "F_1", "F_2", "F_3",
-    "d_D_1", "d_D_2", "d_D_3", "fin_axial_flow",
-)  # fmt: skip
 PROPULSION_STATE_NAMES = ("alpha", "beta_M", "alpha_dot", "beta_M_dot")
 
 
@@ -105,6 +103,34 @@ def build_swim_model(vehicle: Vehicle, *, controller: str = PD) -> SwimModel:
             vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=controller
         ),
     )
+
+
+def _identity(params: Any) -> Any:
+    return params
+
+
+def compiled_swim(
+    model: SwimModel,
+    *,
+    path_length: bool = False,
+    generator_of: Callable[[Any], FlappingGenerator] = _identity,
+) -> CompiledSwim | None:
+    """The swimming vehicle packed for the compiled kernels, or ``None`` if they cannot run it.
+
+    ``generator_of`` maps the integrator's ``params`` to the flapping generator (default: the
+    params are the generator); ``path_length`` appends the path length s (Eq. 54). Hand-made
+    fin loads and the spherical joint run on the reference path
+    (:func:`~bauv_cli.propulsion.packing.compilable`).
+    """
+    propulsion = model.propulsion
+    if not compilable(propulsion):
+        return None
+    plant, slices = model.plant.packed
+    return CompiledSwim(
+        plant=plant, slices=slices, mech=pack_mechanism(propulsion),
+        fin=pack_fin(propulsion.fin_load.model), n_propulsion=propulsion.n_states,
+        path_length=path_length, generator_of=generator_of,
+    )  # fmt: skip
 
 
 def swim_rhs(model: SwimModel) -> Callable[[float, np.ndarray, FlappingGenerator], np.ndarray]:
@@ -190,6 +216,7 @@ def run_swim(
     periodic_events: Sequence[PeriodicEvent] = (),
     state_events: Sequence[StateEvent] = (),
     progress: Callable[[float], None] | None = None,
+    use_compiled: bool = True,
 ) -> SimulationResult:
     """Integrate the swimming vehicle from (eta0, nu0) under a flapping schedule.
 
@@ -208,15 +235,19 @@ def run_swim(
     periodic_events, state_events
         Further event hooks (guidance, waypoint arrival).
     progress
-        Called with the simulated time at every output sample.
+        Called with the simulated time after output samples.
+    use_compiled
+        Take the steps in the compiled kernels (when they can run the model); ``False``
+        integrates the reference right-hand side in Python (tests, benchmarks).
     """
     if not schedule:
         raise ValueError("a swimming run needs at least one schedule entry")
     check_step(model.propulsion, settings.dt)
     t0, first = schedule[0]
     generator = FlappingGenerator.start(first, t0)
+    compiled = compiled_swim(model) if use_compiled else None
     return simulate(
-        swim_rhs(model),
+        swim_rhs(model) if compiled is None else None,
         initial_swim_state(model, generator, eta0, nu0),
         settings,
         params=generator,
@@ -228,6 +259,7 @@ def run_swim(
         outputs=swim_outputs(model),
         output_names=SWIM_OUTPUT_NAMES,
         progress=progress,
+        compiled=compiled,
     )
 
 

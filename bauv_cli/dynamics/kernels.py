@@ -1,0 +1,216 @@
+"""Compiled plant kernel: Eqs. 7-9 and 50 with the free-surface slices (numba, no I/O).
+
+The one fast copy of the vehicle's equations of motion. The readable reference forms are
+:mod:`bauv_cli.dynamics.matrices`, :mod:`bauv_cli.dynamics.kinematics` and
+:func:`bauv_cli.dynamics.hydrostatics.submerged_part`; the tests hold this kernel to them
+(1e-10 relative). Constants are packed once per run (:func:`pack_plant`) into
+
+* ``plant`` (float64, :data:`PLANT_SIZE`): mass properties, the 26 coefficients of Tables
+  A3-A4, W, B, M^-1 row-major and the slice scalars, at the ``P_*`` offsets below;
+* ``slices`` (float64, n x 8): per Gauss-Legendre node 1/r, x/r, w r^2, w r^2 x, (2/3) w r^3,
+  4 w r^2, 4 w r^2 x, 4 w r^2 x^2.
+
+Kernels signal failure through ``status`` (int64 array: code, then the state index where
+relevant) and ``info`` (float64 array), never by raising: :mod:`bauv_cli.simulation.compiled`
+turns a status into the same :class:`~bauv_cli.config.errors.SimulationError` as the
+reference path.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from bauv_cli.dynamics.kinematics import PITCH_SINGULARITY_COS
+
+#: Kernel options: cached on disk, IEEE results for 1/0 and 0/0 (inf/NaN, caught by the
+#: integrator's finiteness check) instead of exceptions.
+KERNEL_OPTIONS = {"cache": True, "error_model": "numpy", "nogil": True}
+
+#: Status codes shared by every kernel (0: fine).
+OK = 0
+PITCH_SINGULARITY = 1
+
+# offsets in the packed plant constants
+P_MASS, P_XG, P_YG, P_ZG, P_IXX, P_IYY, P_IZZ = 0, 1, 2, 3, 4, 5, 6
+P_HYDRO = 7  # 26 coefficients in plant.HYDRO_ORDER
+P_WEIGHT, P_BUOYANCY = 33, 34
+P_MINV = 35  # 36 entries, row-major
+P_XMIN, P_XMAX, P_RMAX, P_CENTROID, P_BPV, P_RADIATION = 71, 72, 73, 74, 75, 76
+PLANT_SIZE = 77
+
+
+def pack_plant(
+    rigid: tuple[float, ...],
+    hydro: tuple[float, ...],
+    weight: float,
+    buoyancy: float,
+    mass_inverse: np.ndarray,
+    slices: object,
+    buoyancy_per_volume: float,
+    radiation_coefficient: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Pack a plant's constants into the kernel's two arrays (once per run)."""
+    plant = np.zeros(PLANT_SIZE)
+    plant[P_MASS : P_IZZ + 1] = rigid
+    plant[P_HYDRO : P_HYDRO + 26] = hydro
+    plant[P_WEIGHT], plant[P_BUOYANCY] = weight, buoyancy
+    plant[P_MINV : P_MINV + 36] = np.asarray(mass_inverse, dtype=float).ravel()
+    plant[P_XMIN], plant[P_XMAX] = slices.x_min, slices.x_max
+    plant[P_RMAX], plant[P_CENTROID] = slices.radius_max, slices.centroid_x
+    plant[P_BPV], plant[P_RADIATION] = buoyancy_per_volume, radiation_coefficient
+    table = np.column_stack(
+        (
+            slices.inverse_radius, slices.x_over_radius, slices.area_weights[0],
+            slices.area_weights[1], slices.moment_weights, slices.beam_weights[0],
+            slices.beam_weights[1], slices.beam_weights[2],
+        )
+    )  # fmt: skip
+    plant.flags.writeable = False
+    table = np.ascontiguousarray(table)
+    table.flags.writeable = False
+    return plant, table
+
+
+@njit(**KERNEL_OPTIONS)
+def slice_sums_kernel(slices, z, st, ct):
+    """Submerged volume, its moments and the waterline-beam moments of the slices.
+
+    Returns (V, S_x, S_n, R_0, R_1, R_2) as
+    :func:`~bauv_cli.dynamics.hydrostatics.slice_sums` (docs/model.md, "Free surface").
+    """
+    volume = first_x = first_n = beam0 = beam1 = beam2 = 0.0
+    inverse_ct = 1.0 / ct
+    for i in range(slices.shape[0]):
+        ratio = (z * slices[i, 0] - st * slices[i, 1]) * inverse_ct  # d / r
+        ratio = min(max(ratio, -1.0), 1.0)
+        chord = 1.0 - ratio * ratio
+        root = math.sqrt(chord)
+        shape = math.pi - math.acos(ratio) + ratio * root  # A / r^2
+        volume += slices[i, 2] * shape
+        first_x += slices[i, 3] * shape
+        first_n += slices[i, 4] * chord * root
+        beam0 += slices[i, 5] * chord
+        beam1 += slices[i, 6] * chord
+        beam2 += slices[i, 7] * chord
+    return volume, first_x, first_n, beam0, beam1, beam2
+
+
+@njit(**KERNEL_OPTIONS)
+def _rigid_and_hydro(c, u, v, w, p, q, r):
+    """-C_RB(nu) nu (Eq. 33) plus tau_hydro(nu) (Tables A3-A4, Eq. 41)."""
+    m, x_g, y_g, z_g = c[P_MASS], c[P_XG], c[P_YG], c[P_ZG]
+    i_xx, i_yy, i_zz = c[P_IXX], c[P_IYY], c[P_IZZ]
+    a_u = -v * r + w * q
+    a_v = -w * p + u * r
+    a_w = -u * q + v * p
+    f0 = -m * (a_u - x_g * (q * q + r * r) + y_g * p * q + z_g * p * r)
+    f1 = -m * (a_v - y_g * (p * p + r * r) + z_g * q * r + x_g * q * p)
+    f2 = -m * (a_w - z_g * (p * p + q * q) + x_g * r * p + y_g * r * q)
+    f3 = -((i_zz - i_yy) * q * r + m * (y_g * a_w - z_g * a_v))
+    f4 = -((i_xx - i_zz) * p * r + m * (z_g * a_u - x_g * a_w))
+    f5 = -((i_yy - i_xx) * p * q + m * (x_g * a_v - y_g * a_u))
+    h = P_HYDRO
+    f0 += c[h] * u * abs(u) + c[h + 1] * v * r + c[h + 2] * w * q + c[h + 3] * q * q + c[h + 4] * r * r
+    f1 += c[h + 5] * v * abs(v) + c[h + 6] * u * r + c[h + 7] * u * v + c[h + 8] * w * p + c[h + 9] * p * q
+    f2 += (
+        c[h + 10] * w * abs(w) + c[h + 11] * u * q + c[h + 12] * u * w + c[h + 13] * v * p
+        + c[h + 14] * r * p
+    )  # fmt: skip
+    f3 += c[h + 15] * p * abs(p)
+    f4 += (
+        c[h + 16] * q * abs(q) + c[h + 17] * u * q + c[h + 18] * u * w + c[h + 19] * v * p
+        + c[h + 20] * r * p
+    )  # fmt: skip
+    f5 += (
+        c[h + 21] * r * abs(r) + c[h + 22] * u * r + c[h + 23] * u * v + c[h + 24] * w * p
+        + c[h + 25] * p * q
+    )  # fmt: skip
+    return f0, f1, f2, f3, f4, f5
+
+
+@njit(**KERNEL_OPTIONS)
+def _restoring(c, slices, z, sf, cf, st, ct, u, v, w, q, r):
+    """Weight at r_g and the buoyancy of the submerged slices with its radiation damping.
+
+    Fossen's g(eta) (Eq. 49 up to its sign slips) with B from the free-surface model.
+    """
+    x_g, y_g, z_g = c[P_XG], c[P_YG], c[P_ZG]
+    e1, e2, e3 = -st, ct * sf, ct * cf  # earth "down" in the body frame
+    weight = c[P_WEIGHT]
+    f0, f1, f2 = weight * e1, weight * e2, weight * e3
+    f3 = weight * (y_g * e3 - z_g * e2)
+    f4 = weight * (z_g * e1 - x_g * e3)
+    f5 = weight * (x_g * e2 - y_g * e1)
+    highest = max(c[P_XMIN] * st, c[P_XMAX] * st)
+    if z - highest >= c[P_RMAX] * ct:  # every slice submerged: B at the CB, no moment
+        buoyancy = c[P_BUOYANCY]
+        return f0 - buoyancy * e1, f1 - buoyancy * e2, f2 - buoyancy * e3, f3, f4, f5
+    volume, s_x, s_n, beam0, beam1, beam2 = slice_sums_kernel(slices, z, st, ct)
+    k = c[P_BPV]
+    buoyancy = k * volume
+    l1 = k * (s_x - volume * c[P_CENTROID])  # lever of B_sub about the CB
+    l2 = k * s_n * sf
+    l3 = k * s_n * cf
+    f0 -= buoyancy * e1
+    f1 -= buoyancy * e2
+    f2 -= buoyancy * e3
+    f3 += e2 * l3 - e3 * l2
+    f4 += e3 * l1 - e1 * l3
+    f5 += e1 * l2 - e2 * l1
+    c_rad = c[P_RADIATION]
+    if c_rad > 0.0 and beam0 > 0.0:
+        # strip radiation damping of the piercing slices on V_z(x) = v0 + x v1
+        v0 = e1 * u + e2 * v + e3 * w
+        v1 = ct * (sf * r - cf * q)
+        heave = -c_rad * (v0 * beam0 + v1 * beam1)
+        lever = -c_rad * (v0 * beam1 + v1 * beam2)
+        f0 += heave * e1
+        f1 += heave * e2
+        f2 += heave * e3
+        f4 -= lever * e3
+        f5 += lever * e2
+    return f0, f1, f2, f3, f4, f5
+
+
+@njit(**KERNEL_OPTIONS)
+def vehicle_rates_kernel(c, slices, x, tau, out, status, info):
+    """d/dt [eta, nu] into ``out[0:12]`` (Eqs. 7-9 and 50); ``x[0:12]`` the vehicle state.
+
+    ``tau``: the input wrench (6,) about the CB. Sets ``status[0] = PITCH_SINGULARITY`` and
+    ``info[0] = theta`` when |cos theta| < PITCH_SINGULARITY_COS (and leaves ``out``).
+    """
+    z, phi, theta, psi = x[2], x[3], x[4], x[5]
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    ct = math.cos(theta)
+    if ct < PITCH_SINGULARITY_COS:
+        status[0] = PITCH_SINGULARITY
+        info[0] = theta
+        return
+    st, sf, cf = math.sin(theta), math.sin(phi), math.cos(phi)
+    sp, cp = math.sin(psi), math.cos(psi)
+    a0, a1, a2, a3, a4, a5 = _rigid_and_hydro(c, u, v, w, p, q, r)
+    b0, b1, b2, b3, b4, b5 = _restoring(c, slices, z, sf, cf, st, ct, u, v, w, q, r)
+    # Eq. 8: J1 (u, v, w)
+    out[0] = ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
+    out[1] = ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
+    out[2] = -st * u + sf * ct * v + cf * ct * w
+    # Eq. 9: J2 (p, q, r)
+    out[3] = p + (sf * q + cf * r) * (st / ct)
+    out[4] = cf * q - sf * r
+    out[5] = (sf * q + cf * r) / ct
+    # Eq. 50: nu_dot = M^-1 [forces + tau]
+    g0 = a0 + b0 + tau[0]
+    g1 = a1 + b1 + tau[1]
+    g2 = a2 + b2 + tau[2]
+    g3 = a3 + b3 + tau[3]
+    g4 = a4 + b4 + tau[4]
+    g5 = a5 + b5 + tau[5]
+    for i in range(6):
+        row = P_MINV + 6 * i
+        out[6 + i] = (
+            c[row] * g0 + c[row + 1] * g1 + c[row + 2] * g2 + c[row + 3] * g3 + c[row + 4] * g4
+            + c[row + 5] * g5
+        )  # fmt: skip

@@ -1,0 +1,197 @@
+"""The typed boundary of the compiled core: packed constants in, chunks of steps out.
+
+:class:`CompiledSwim` is what :func:`bauv_cli.simulation.integrator.simulate` drives instead
+of a Python right-hand side. It holds the constants packed once per run from the validated
+model objects (:func:`compiled_swim`), packs the flapping generator again only when an event
+replaces it, calls :func:`~bauv_cli.simulation.kernels.advance_kernel` for each chunk of steps
+and turns a kernel's status into the same :class:`~bauv_cli.config.errors.SimulationError`
+as the reference path (:func:`kernel_error`). Nothing here is global: a run is still a pure
+function of its inputs; the generator cache belongs to the run's own object.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from bauv_cli.config.errors import SimulationError
+from bauv_cli.dynamics.kernels import PITCH_SINGULARITY
+from bauv_cli.dynamics.kinematics import PitchSingularityError
+from bauv_cli.propulsion.controller import workspace_error
+from bauv_cli.propulsion.fin_load import NOT_FINITE_MESSAGE
+from bauv_cli.propulsion.flapping import FlappingGenerator
+from bauv_cli.propulsion.kernels import (
+    DEGENERATE_LIMB, FIN_LOAD_NOT_FINITE, RESULT_SIZE, SINGULAR_POSE, SINGULAR_SYSTEM, WORKSPACE,
+)  # fmt: skip
+from bauv_cli.propulsion.mechanism import degenerate_limb_error, singular_pose_error, singular_system_error
+from bauv_cli.propulsion.packing import pack_generator
+from bauv_cli.propulsion.step_kernels import WORK_SIZE
+from bauv_cli.simulation.kernels import (
+    N_OUTPUTS,
+    NOT_FINITE,
+    OUT_OF_BOUNDS,
+    advance_kernel,
+    swim_outputs_kernel,
+)
+
+#: Fields of the chunk clock passed to the kernel.
+CLOCK_SIZE = 9
+#: Fields of the watched waypoint: active, x_d, y_d, radius, g before the chunk.
+WATCH_SIZE = 5
+
+
+def kernel_error(
+    status: np.ndarray, info: np.ndarray, t: float, t_end: float, names: Sequence[str], bounds: np.ndarray
+) -> SimulationError:
+    """The error of a failed kernel call, worded as the reference path words it.
+
+    ``t``: start of the failed step [s] (right-hand-side failures); ``t_end``: its end (a
+    state that left its bounds).
+    """
+    code = int(status[0])
+    if code == PITCH_SINGULARITY:
+        return PitchSingularityError(float(info[0]), t)
+    if code in (NOT_FINITE, OUT_OF_BOUNDS):
+        index, value = int(status[1]), float(info[0])
+        name = names[index]
+        if code == NOT_FINITE:
+            return SimulationError(f"t = {t_end:.4f} s: state {name!r} = {value} is not finite")
+        return SimulationError(
+            f"t = {t_end:.4f} s: state {name!r} = {value:.6g} leaves its sane bound "
+            f"|{name}| <= {bounds[index]:g}"
+        )
+    if code == WORKSPACE:
+        cause: Exception = workspace_error(float(info[0]), float(info[1]), float(info[2]))
+    elif code == SINGULAR_POSE:
+        angles = (float(info[0]), float(info[1]), float(info[2]))
+        cause = singular_pose_error(angles, "twist-locked limb Jacobian J U", float(info[3]))
+    elif code == SINGULAR_SYSTEM:
+        cause = singular_system_error(float(info[0]))
+    elif code == DEGENERATE_LIMB:
+        cause = degenerate_limb_error(float(info[0]), float(info[1]), float(info[2]), float(info[3]))
+    elif code == FIN_LOAD_NOT_FINITE:
+        cause = SimulationError(NOT_FINITE_MESSAGE)
+    else:  # pragma: no cover - every code is mapped above
+        cause = SimulationError(f"compiled kernel failed with status {code}")
+    return SimulationError(f"t = {t:.4f} s: {cause}")
+
+
+@dataclass(frozen=True)
+class CompiledSwim:
+    """A swimming vehicle ready for the compiled kernels (constants packed once per run).
+
+    Attributes
+    ----------
+    plant, slices
+        :func:`~bauv_cli.dynamics.kernels.pack_plant` of the plant.
+    mech, fin
+        :mod:`bauv_cli.propulsion.packing` of the propulsion model.
+    n_propulsion
+        Propulsion states after the vehicle's 12 (4 pd, 0 ideal).
+    path_length
+        A path-length state (Eq. 54) follows the propulsion states.
+    generator_of
+        The flapping generator in force for the integrator's ``params``.
+    """
+
+    plant: np.ndarray
+    slices: np.ndarray
+    mech: np.ndarray
+    fin: np.ndarray
+    n_propulsion: int
+    path_length: bool
+    generator_of: Callable[[Any], FlappingGenerator]
+    _packed: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def n_states(self) -> int:
+        """Length of the state vector."""
+        return 12 + self.n_propulsion + (1 if self.path_length else 0)
+
+    def generator_table(self, params: Any) -> np.ndarray:
+        """The packed generator of ``params`` (packed again only when it changes)."""
+        generator = self.generator_of(params)
+        cached = self._packed.get("generator")
+        if cached is None or cached[0] is not generator:
+            cached = (generator, pack_generator(generator))
+            self._packed["generator"] = cached
+        return cached[1]
+
+    def buffers(self) -> tuple[np.ndarray, ...]:
+        """Per-call scratch of :meth:`outputs` (one set per run)."""
+        scratch = self._packed.get("scratch")
+        if scratch is None:
+            scratch = (np.empty(RESULT_SIZE), np.zeros(WORK_SIZE), np.zeros(6), np.zeros(2, np.int64), np.zeros(8))
+            self._packed["scratch"] = scratch
+        return scratch
+
+    def outputs(self, t: float, x: np.ndarray, params: Any) -> np.ndarray:
+        """The swimming outputs (SWIM_OUTPUT_NAMES) at (t, x)."""
+        res, work, still, status, info = self.buffers()
+        status[:] = 0
+        row = np.empty(N_OUTPUTS)
+        gen = self.generator_table(params)
+        swim_outputs_kernel(self.mech, self.fin, gen, self.n_propulsion, t, x, row, res, work, still, status, info)
+        if status[0] != 0:
+            raise kernel_error(status, info, t, t, (), np.zeros(0))
+        return row
+
+    def advance(
+        self, x: np.ndarray, x_prev: np.ndarray, params: Any, clock: np.ndarray, watch: np.ndarray,
+        bounds: np.ndarray, names: Sequence[str], sampled: tuple[np.ndarray, np.ndarray, np.ndarray],
+        count: int,
+    ) -> tuple[int, int]:  # fmt: skip
+        """Advance ``x`` in place by up to ``clock[3]`` steps; returns (steps taken, samples).
+
+        Raises
+        ------
+        SimulationError
+            As the reference path would, with the time of the failing step.
+        """
+        _, _, _, status, info = self.buffers()
+        status[:] = 0
+        times, samples, outputs = sampled
+        done, count = advance_kernel(
+            self.plant, self.slices, self.mech, self.fin, self.generator_table(params),
+            self.n_propulsion, self.path_length, x, x_prev, clock, watch, bounds, times, samples,
+            outputs, count, status, info,
+        )  # fmt: skip
+        if status[0] != 0:
+            t_start, dt, first = clock[0], clock[1], int(clock[2])
+            step = first + done - (1 if status[0] in (NOT_FINITE, OUT_OF_BOUNDS) else 0)
+            t = t_start + step * dt
+            n_full = int(clock[4])
+            t_end = t_start + (step + 1) * dt if step < n_full else t_start + clock[6]
+            raise kernel_error(status, info, t, t_end, names, bounds)
+        return int(done), int(count)
+
+
+def finite_bounds(bounds: np.ndarray) -> np.ndarray:
+    """Bounds with inf replaced by the largest float (the kernel's comparison)."""
+    return np.where(np.isfinite(bounds), bounds, np.finfo(float).max)
+
+
+def step_end(t_start: float, step: int, dt: float, n_full: int, duration: float) -> float:
+    """End time of step ``step`` (0-based) exactly as the integrator computes it [s]."""
+    return t_start + (step + 1) * dt if step < n_full else t_start + duration
+
+
+def first_step_at(
+    due: float, step: int, n_steps: int, t_start: float, dt: float, n_full: int, duration: float
+) -> int:
+    """The first step index >= ``step`` whose end time is >= ``due`` (n_steps - 1 if none)."""
+    last = n_steps - 1
+    if not due <= step_end(t_start, last, dt, n_full, duration):
+        return last  # not before the run's end (or inf, NaN)
+    if step_end(t_start, step, dt, n_full, duration) >= due:
+        return step
+    guess = min(max(math.ceil((due - t_start) / dt) - 1, step), last)
+    while guess > step and step_end(t_start, guess - 1, dt, n_full, duration) >= due:
+        guess -= 1
+    while guess < last and step_end(t_start, guess, dt, n_full, duration) < due:
+        guess += 1
+    return guess

@@ -1,0 +1,161 @@
+"""Compiled swimming right-hand side and RK4 driver (numba, no I/O).
+
+``swim_rhs_kernel`` is dx/dt of the free-swimming vehicle: one propulsion step
+(:mod:`bauv_cli.propulsion.step_kernels`) and one plant evaluation
+(:mod:`bauv_cli.dynamics.kernels`), plus the optional path length ds/dt = |d(x, y, z)/dt|
+(Eq. 54). ``advance_kernel`` takes up to ``n_chunk`` classical RK4 steps, exactly as
+:func:`bauv_cli.simulation.integrator.rk4_step` does, checks every new state (finite and
+inside its bounds), writes the output samples that fall strictly inside the chunk and stops
+early after a step on which the watched waypoint distance crosses its radius. Events,
+decisions, errors and I/O stay in Python between chunks (:mod:`bauv_cli.simulation.compiled`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from bauv_cli.dynamics.kernels import KERNEL_OPTIONS, vehicle_rates_kernel
+from bauv_cli.propulsion.kernels import (
+    M_PIVOT, R_BETA, R_BETA_D, R_FIN_AXIS, R_FORCES, R_LENGTHS, R_LENGTHS_D, R_SPEEDS, R_WRENCH,
+    RESULT_SIZE,
+)  # fmt: skip
+from bauv_cli.propulsion.step_kernels import WORK_SIZE, propulsion_kernel
+
+# integrator status codes (after the plant's and the propulsion's)
+NOT_FINITE = 7  # status[1]: state index; info[0]: value
+OUT_OF_BOUNDS = 8  # status[1]: state index; info[0]: value
+#: Algebraic outputs of a swimming run, sampled with the states (swim_outputs_kernel's order).
+SWIM_OUTPUT_NAMES: tuple[str, ...] = (
+    "beta", "beta_desired", "F_X", "F_Y", "F_Z", "K", "M", "N",
+    "d_1", "d_2", "d_3", "d_dot_1", "d_dot_2", "d_dot_3", "F_1", "F_2", "F_3",
+    "d_D_1", "d_D_2", "d_D_3", "fin_axial_flow",
+)  # fmt: skip
+N_OUTPUTS = len(SWIM_OUTPUT_NAMES)
+#: |g| below which a watched crossing is left to Python's own evaluation [m].
+WATCH_MARGIN = 1e-9
+
+
+@njit(**KERNEL_OPTIONS)
+def swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t, x, out, res, work, still, status, info):
+    """dx/dt of the swimming vehicle into ``out`` (Eqs. 7-9, 50 with the propulsion wrench).
+
+    ``n_p``: propulsion states after the vehicle's 12 (4 pd, 0 ideal); ``path``: a path-length
+    state follows them. ``still``: six zeros (the fin load's vehicle acceleration, left out).
+    """
+    propulsion_kernel(mech, fin, gen, t, x[12 : 12 + n_p], x[6:12], still, res, work, status, info)
+    if status[0] != 0:
+        return
+    vehicle_rates_kernel(plant, slices, x, res[R_WRENCH : R_WRENCH + 6], out, status, info)
+    for i in range(n_p):
+        out[12 + i] = res[i]
+    if path:
+        out[12 + n_p] = math.sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2])
+
+
+@njit(**KERNEL_OPTIONS)
+def swim_outputs_kernel(mech, fin, gen, n_p, t, x, row, res, work, still, status, info):
+    """The 21 sampled outputs at (t, x) into ``row`` (SWIM_OUTPUT_NAMES order)."""
+    propulsion_kernel(mech, fin, gen, t, x[12 : 12 + n_p], x[6:12], still, res, work, status, info)
+    if status[0] != 0:
+        return
+    row[0], row[1] = res[R_BETA], res[R_BETA_D]
+    for i in range(6):
+        row[2 + i] = res[R_WRENCH + i]
+    for i in range(3):
+        row[8 + i] = res[R_LENGTHS + i]
+        row[11 + i] = res[R_SPEEDS + i]
+        row[14 + i] = res[R_FORCES + i]
+        row[17 + i] = res[R_LENGTHS_D + i]
+    # axial flow at the fin: -(v + omega_b x r_P) . e (controller.fin_axial_flow)
+    px, py, pz = mech[M_PIVOT], mech[M_PIVOT + 1], mech[M_PIVOT + 2]
+    vx, vy, vz, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    ex, ey, ez = res[R_FIN_AXIS], res[R_FIN_AXIS + 1], res[R_FIN_AXIS + 2]
+    row[20] = -((vx + q * pz - r * py) * ex + (vy + r * px - p * pz) * ey + (vz + p * py - q * px) * ez)
+
+
+@njit(**KERNEL_OPTIONS)
+def _check_state(x, bounds, status, info):
+    """NOT_FINITE or OUT_OF_BOUNDS for the first state that is either (integrator order)."""
+    for i in range(x.shape[0]):
+        value = x[i]
+        if not math.isfinite(value):
+            status[0], status[1] = NOT_FINITE, i
+            info[0] = value
+            return
+        if abs(value) > bounds[i]:
+            status[0], status[1] = OUT_OF_BOUNDS, i
+            info[0] = value
+            return
+
+
+@njit(**KERNEL_OPTIONS)
+def advance_kernel(
+    plant, slices, mech, fin, gen, n_p, path, x, x_prev, clock, watch, bounds,
+    times, samples, outputs, count, status, info,
+):  # fmt: skip
+    """Up to ``clock[3]`` RK4 steps from ``x`` (updated in place); returns (steps, count).
+
+    ``clock``: t_start, dt, first step index, steps in the chunk, full steps, remainder,
+    duration, steps of the run, steps per output sample. ``watch``: active flag, x_d, y_d,
+    radius and g before the chunk (updated to g after the last step); a falling crossing of
+    g = |(x_d, y_d) - (x, y)| - r ends the chunk after its step. Samples strictly inside the
+    chunk are written at ``count`` onwards; the chunk's last step is left to the caller.
+    """
+    t_start, dt = clock[0], clock[1]
+    first, n_chunk, n_full = int(clock[2]), int(clock[3]), int(clock[4])
+    remainder, duration, n_steps, every = clock[5], clock[6], int(clock[7]), int(clock[8])
+    n = x.shape[0]
+    k1, k2, k3, k4, stage = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    res, work, still = np.empty(RESULT_SIZE), np.zeros(WORK_SIZE), np.zeros(6)
+    done = 0
+    for j in range(n_chunk):
+        step = first + j
+        h = dt if step < n_full else remainder
+        t = t_start + step * dt
+        t_end = t_start + (step + 1) * dt if step < n_full else t_start + duration
+        half = 0.5 * h
+        swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t, x, k1, res, work, still, status, info)
+        if status[0] != 0:
+            return done, count
+        for i in range(n):
+            stage[i] = x[i] + half * k1[i]
+        swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t + half, stage, k2, res, work, still, status, info)
+        if status[0] != 0:
+            return done, count
+        for i in range(n):
+            stage[i] = x[i] + half * k2[i]
+        swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t + half, stage, k3, res, work, still, status, info)
+        if status[0] != 0:
+            return done, count
+        for i in range(n):
+            stage[i] = x[i] + h * k3[i]
+        swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t + h, stage, k4, res, work, still, status, info)
+        if status[0] != 0:
+            return done, count
+        scale = h / 6.0
+        for i in range(n):
+            x_prev[i] = x[i]
+            x[i] = x[i] + scale * (k1[i] + k4[i] + 2.0 * (k2[i] + k3[i]))
+        done += 1
+        _check_state(x, bounds, status, info)
+        if status[0] != 0:
+            return done, count
+        if watch[0] != 0.0:
+            g = math.hypot(watch[1] - x[0], watch[2] - x[1]) - watch[3]
+            crossed = watch[4] > -WATCH_MARGIN and g <= WATCH_MARGIN
+            watch[4] = g
+            if crossed:
+                return done, count
+        if j == n_chunk - 1:
+            return done, count
+        if (step + 1) % every == 0 or step + 1 == n_steps:
+            times[count] = t_end
+            samples[count, :] = x
+            swim_outputs_kernel(mech, fin, gen, n_p, t_end, x, outputs[count], res, work, still, status, info)
+            if status[0] != 0:
+                return done, count
+            count += 1
+    return done, count
