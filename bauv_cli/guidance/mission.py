@@ -275,14 +275,13 @@ class _Mission:
         n, tolerance = self.n_waypoints, self.tolerance
         return [
             StateEvent.clock(
-                "update", lambda p: p.next_update - tolerance,
+                "update",
+                lambda p: p.next_update - tolerance,
                 lambda t, x, p: EventOutcome(params=self.apply(t, x, p, scheduled=True)),
             ),
             StateEvent.within("arrival", self.arrival_target, self.arrive),
             StateEvent.clock("arrival_check", lambda p: p.next_check - tolerance, self.check),
-            StateEvent.clock(
-                "max_time", lambda p: self.max_time if p.leg < n else math.inf, terminal=True
-            ),
+            StateEvent.clock("max_time", lambda p: self.max_time if p.leg < n else math.inf, terminal=True),
             StateEvent.clock("coast_end", lambda p: p.coast_until, terminal=True),
         ]
 

@@ -11,9 +11,30 @@ import numpy as np
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, FinLoadModel
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingLaw, beta_sign, mode_gamma
 from bauv_cli.propulsion.kernels import (
-    F_DRAG, F_LENGTH, F_M0, F_M1, F_M2, F_MV, F_PIVOT, F_ROOT, FIN_SIZE, LAW, M_BASE, M_COM,
-    M_FEEDFORWARD, M_IDEAL, M_INERTIA, M_KP, M_KV, M_MASS, M_PIVOT, M_PLATFORM, M_ROT, MECH_SIZE,
-    SEGMENT_COLUMNS, TRANSITION,
+    F_DRAG,
+    F_LENGTH,
+    F_M0,
+    F_M1,
+    F_M2,
+    F_MV,
+    F_PIVOT,
+    F_ROOT,
+    FIN_SIZE,
+    LAW,
+    M_BASE,
+    M_COM,
+    M_FEEDFORWARD,
+    M_IDEAL,
+    M_INERTIA,
+    M_KP,
+    M_KV,
+    M_MASS,
+    M_PIVOT,
+    M_PLATFORM,
+    M_ROT,
+    MECH_SIZE,
+    SEGMENT_COLUMNS,
+    TRANSITION,
 )  # fmt: skip
 from bauv_cli.propulsion.transmission import CARDAN
 

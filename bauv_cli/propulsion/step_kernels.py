@@ -16,11 +16,39 @@ from numba import njit
 
 from bauv_cli.dynamics.kernels import KERNEL_OPTIONS
 from bauv_cli.propulsion.kernels import (
-    M_COM, M_FEEDFORWARD, M_IDEAL, M_INERTIA, M_KP, M_KV, M_MASS, M_PIVOT, M_ROT, POSE_SIZE,
-    R_BETA, R_BETA_D, R_COUPLE, R_FIN_AXIS, R_FIN_FORCE, R_FIN_MOMENT, R_FORCES, R_GAMMA,
-    R_LENGTHS, R_LENGTHS_D, R_RATES, R_RESTRICTIVE, R_SPEEDS, R_WRENCH, SINGULAR_POSE,
-    SINGULAR_SYSTEM, SINGULARITY_CONDITION, WORKSPACE, WORKSPACE_LIMIT, FIN_LOAD_NOT_FINITE,
-    fin_terms_kernel, flapping_reference_kernel, pose_kernel,
+    FIN_LOAD_NOT_FINITE,
+    M_COM,
+    M_FEEDFORWARD,
+    M_IDEAL,
+    M_INERTIA,
+    M_KP,
+    M_KV,
+    M_MASS,
+    M_PIVOT,
+    M_ROT,
+    POSE_SIZE,
+    R_BETA,
+    R_BETA_D,
+    R_COUPLE,
+    R_FIN_AXIS,
+    R_FIN_FORCE,
+    R_FIN_MOMENT,
+    R_FORCES,
+    R_GAMMA,
+    R_LENGTHS,
+    R_LENGTHS_D,
+    R_RATES,
+    R_RESTRICTIVE,
+    R_SPEEDS,
+    R_WRENCH,
+    SINGULAR_POSE,
+    SINGULAR_SYSTEM,
+    SINGULARITY_CONDITION,
+    WORKSPACE,
+    WORKSPACE_LIMIT,
+    fin_terms_kernel,
+    flapping_reference_kernel,
+    pose_kernel,
 )  # fmt: skip
 
 #: Work buffer of a step: actual pose, desired pose, fin-load terms, 3-vector scratch.
@@ -132,9 +160,9 @@ def _frame_axes(mech, gamma):
 
 
 @njit(**KERNEL_OPTIONS)
-def desired_motion_kernel(mech, ref, pose):
+def desired_motion_kernel(mech, ref):
     """(u_y, omega, omega_dot) of the reference motion alpha = 0, beta_M = s beta (Eq. 10)."""
-    beta, beta_dot, beta_ddot, gamma, gamma_dot, gamma_ddot, s = ref
+    _, beta_dot, beta_ddot, gamma, gamma_dot, gamma_ddot, s = ref
     b_dot, b_ddot = s * beta_dot, s * beta_ddot
     cg, sg = math.cos(gamma), math.sin(gamma)
     bg = b_dot * gamma_dot
@@ -183,7 +211,7 @@ def platform_motion_kernel(mech, pose, beta_m, gamma, alpha_dot, beta_m_dot, gam
 
 @njit(**KERNEL_OPTIONS)
 def _velocity_term(pose, o, wx, wy, wz):
-    """c = n . (omega x v) + (|v|^2 - (n . v)^2) / d with v = omega x r (limb_velocity_terms)."""
+    """C = n . (omega x v) + (|v|^2 - (n . v)^2) / d with v = omega x r (limb_velocity_terms)."""
     rx, ry, rz = pose[o], pose[o + 1], pose[o + 2]
     nx, ny, nz = pose[o + 9], pose[o + 10], pose[o + 11]
     vx, vy, vz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx
@@ -281,8 +309,10 @@ def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info
     pose_kernel(mech, alpha, beta_m, gamma, pose, status, info)
     if status[0] != 0:
         return
-    u_y, omega, bias = platform_motion_kernel(mech, pose, beta_m, gamma, alpha_dot, beta_m_dot, ref[4], ref[5])
-    _, des_omega, des_accel = desired_motion_kernel(mech, ref, desired)
+    u_y, omega, bias = platform_motion_kernel(
+        mech, pose, beta_m, gamma, alpha_dot, beta_m_dot, ref[4], ref[5]
+    )
+    _, des_omega, des_accel = desired_motion_kernel(mech, ref)
     uxx, uxy, uxz = pose[0], pose[3], pose[6]
     uyx, uyy, uyz = u_y
     wx, wy, wz = omega
@@ -334,8 +364,16 @@ def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info
     t0 = ma0 - gx - (ixx * bx + ixy * by + ixz * bz)
     t1 = ma1 - gy - (ixy * bx + iyy * by + iyz * bz)
     t2 = ma2 - gz - (ixz * bx + iyz * by + izz * bz)
-    iux0, iux1, iux2 = ixx * uxx + ixy * uxy + ixz * uxz, ixy * uxx + iyy * uxy + iyz * uxz, ixz * uxx + iyz * uxy + izz * uxz
-    iuy0, iuy1, iuy2 = ixx * uyx + ixy * uyy + ixz * uyz, ixy * uyx + iyy * uyy + iyz * uyz, ixz * uyx + iyz * uyy + izz * uyz
+    iux0, iux1, iux2 = (
+        ixx * uxx + ixy * uxy + ixz * uxz,
+        ixy * uxx + iyy * uxy + iyz * uxz,
+        ixz * uxx + iyz * uxy + izz * uxz,
+    )
+    iuy0, iuy1, iuy2 = (
+        ixx * uyx + ixy * uyy + ixz * uyz,
+        ixy * uyx + iyy * uyy + iyz * uyz,
+        ixz * uyx + iyz * uyy + izz * uyz,
+    )
     qa, qb = solve2_kernel(
         (uxx * iux0 + uxy * iux1 + uxz * iux2) - (uxx * kmx0 + uxy * kmx1 + uxz * kmx2),
         (uxx * iuy0 + uxy * iuy1 + uxz * iuy2) - (uxx * kmy0 + uxy * kmy1 + uxz * kmy2),
@@ -363,7 +401,7 @@ def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info
 @njit(**KERNEL_OPTIONS)
 def _ideal_step(mech, fin, ref, pose, nu, nu_dot, res, work, status, info):
     """Beta exact: the platform follows the reference; limb forces by inverse dynamics."""
-    u_y, omega, omega_dot = desired_motion_kernel(mech, ref, pose)
+    u_y, omega, omega_dot = desired_motion_kernel(mech, ref)
     (fa0, fa1, fa2), (ma0, ma1, ma2) = fin_load_kernel(fin, pose, omega, omega_dot, nu, nu_dot, work, status)
     if status[0] != 0:
         return

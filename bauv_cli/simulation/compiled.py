@@ -25,7 +25,12 @@ from bauv_cli.propulsion.controller import workspace_error
 from bauv_cli.propulsion.fin_load import NOT_FINITE_MESSAGE
 from bauv_cli.propulsion.flapping import FlappingGenerator
 from bauv_cli.propulsion.kernels import (
-    DEGENERATE_LIMB, FIN_LOAD_NOT_FINITE, RESULT_SIZE, SINGULAR_POSE, SINGULAR_SYSTEM, WORKSPACE,
+    DEGENERATE_LIMB,
+    FIN_LOAD_NOT_FINITE,
+    RESULT_SIZE,
+    SINGULAR_POSE,
+    SINGULAR_SYSTEM,
+    WORKSPACE,
 )  # fmt: skip
 from bauv_cli.propulsion.mechanism import degenerate_limb_error, singular_pose_error, singular_system_error
 from bauv_cli.propulsion.packing import pack_generator
@@ -125,7 +130,13 @@ class CompiledSwim:
         """Per-call scratch of :meth:`outputs` (one set per run)."""
         scratch = self._packed.get("scratch")
         if scratch is None:
-            scratch = (np.empty(RESULT_SIZE), np.zeros(WORK_SIZE), np.zeros(6), np.zeros(2, np.int64), np.zeros(8))
+            scratch = (
+                np.empty(RESULT_SIZE),
+                np.zeros(WORK_SIZE),
+                np.zeros(6),
+                np.zeros(2, np.int64),
+                np.zeros(8),
+            )
             self._packed["scratch"] = scratch
         return scratch
 
@@ -135,7 +146,9 @@ class CompiledSwim:
         status[:] = 0
         row = np.empty(N_OUTPUTS)
         gen = self.generator_table(params)
-        swim_outputs_kernel(self.mech, self.fin, gen, self.n_propulsion, t, x, row, res, work, still, status, info)
+        swim_outputs_kernel(
+            self.mech, self.fin, gen, self.n_propulsion, t, x, row, res, work, still, status, info
+        )
         if status[0] != 0:
             raise kernel_error(status, info, t, t, (), np.zeros(0))
         return row

@@ -189,9 +189,7 @@ class StateEvent:
             x_d, y_d, radius = aim
             return math.hypot(x_d - x[0], y_d - x[1]) - radius
 
-        return cls(
-            name, function, action, direction=-1, terminal=terminal, locate=locate, target=target
-        )
+        return cls(name, function, action, direction=-1, terminal=terminal, locate=locate, target=target)
 
     def crossed(self, before: float, after: float) -> bool:
         """Whether a sign change from ``before`` to ``after`` fires this event."""

@@ -24,6 +24,13 @@ from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.settings import SimulationSettings
 from bauv_cli.dynamics.kinematics import PitchSingularityError
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
+from bauv_cli.simulation.compiled import (
+    WATCH_SIZE,
+    CompiledSwim,
+    finite_bounds,
+    first_step_at,
+    step_end,
+)
 from bauv_cli.simulation.events import (
     UNCHANGED,
     EventOutcome,
@@ -31,13 +38,6 @@ from bauv_cli.simulation.events import (
     PeriodicEvent,
     StateEvent,
     TimedEvent,
-)
-from bauv_cli.simulation.compiled import (
-    WATCH_SIZE,
-    CompiledSwim,
-    finite_bounds,
-    first_step_at,
-    step_end,
 )
 from bauv_cli.simulation.kernels import SWIM_OUTPUT_NAMES
 from bauv_cli.simulation.results import SimulationResult

@@ -19,7 +19,15 @@ from numba import njit
 
 from bauv_cli.dynamics.kernels import KERNEL_OPTIONS, vehicle_rates_kernel
 from bauv_cli.propulsion.kernels import (
-    M_PIVOT, R_BETA, R_BETA_D, R_FIN_AXIS, R_FORCES, R_LENGTHS, R_LENGTHS_D, R_SPEEDS, R_WRENCH,
+    M_PIVOT,
+    R_BETA,
+    R_BETA_D,
+    R_FIN_AXIS,
+    R_FORCES,
+    R_LENGTHS,
+    R_LENGTHS_D,
+    R_SPEEDS,
+    R_WRENCH,
     RESULT_SIZE,
 )  # fmt: skip
 from bauv_cli.propulsion.step_kernels import WORK_SIZE, propulsion_kernel
@@ -92,6 +100,44 @@ def _check_state(x, bounds, status, info):
 
 
 @njit(**KERNEL_OPTIONS)
+def rk4_step_kernel(plant, slices, mech, fin, gen, n_p, path, t, h, x, x_prev, stages, scratch, status, info):
+    """One classical RK4 step of size ``h`` from (t, x), in place (x_prev: the state before).
+
+    The same stages and combination as :func:`~bauv_cli.simulation.integrator.rk4_step`;
+    ``stages`` (5, n) holds k1..k4 and the stage state, ``scratch`` the result, work and
+    still buffers of the propulsion step.
+    """
+    res, work, still = scratch
+    k1, k2, k3, k4, stage = stages[0], stages[1], stages[2], stages[3], stages[4]
+    n = x.shape[0]
+    half = 0.5 * h
+    swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t, x, k1, res, work, still, status, info)
+    for k, previous, factor in ((k2, k1, half), (k3, k2, half), (k4, k3, h)):
+        if status[0] != 0:
+            return
+        for i in range(n):
+            stage[i] = x[i] + factor * previous[i]
+        swim_rhs_kernel(
+            plant, slices, mech, fin, gen, n_p, path, t + factor, stage, k, res, work, still, status, info
+        )
+    if status[0] != 0:
+        return
+    scale = h / 6.0
+    for i in range(n):
+        x_prev[i] = x[i]
+        x[i] = x[i] + scale * (k1[i] + k4[i] + 2.0 * (k2[i] + k3[i]))
+
+
+@njit(**KERNEL_OPTIONS)
+def _watch_crossed(watch, x):
+    """Update the watched g and say whether it crossed its radius (falling) on this step."""
+    g = math.hypot(watch[1] - x[0], watch[2] - x[1]) - watch[3]
+    crossed = watch[4] > -WATCH_MARGIN and g <= WATCH_MARGIN
+    watch[4] = g
+    return crossed
+
+
+@njit(**KERNEL_OPTIONS)
 def advance_kernel(
     plant, slices, mech, fin, gen, n_p, path, x, x_prev, clock, watch, bounds,
     times, samples, outputs, count, status, info,
@@ -101,61 +147,34 @@ def advance_kernel(
     ``clock``: t_start, dt, first step index, steps in the chunk, full steps, remainder,
     duration, steps of the run, steps per output sample. ``watch``: active flag, x_d, y_d,
     radius and g before the chunk (updated to g after the last step); a falling crossing of
-    g = |(x_d, y_d) - (x, y)| - r ends the chunk after its step. Samples strictly inside the
-    chunk are written at ``count`` onwards; the chunk's last step is left to the caller.
+    g = |(x_d, y_d) - (x, y)| - r ends the chunk after its step (within WATCH_MARGIN, so that
+    the caller's own evaluation decides). Samples strictly inside the chunk are written at
+    ``count`` onwards; the chunk's last step is left to the caller.
     """
     t_start, dt = clock[0], clock[1]
     first, n_chunk, n_full = int(clock[2]), int(clock[3]), int(clock[4])
     remainder, duration, n_steps, every = clock[5], clock[6], int(clock[7]), int(clock[8])
-    n = x.shape[0]
-    k1, k2, k3, k4, stage = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    stages = np.empty((5, x.shape[0]))
     res, work, still = np.empty(RESULT_SIZE), np.zeros(WORK_SIZE), np.zeros(6)
-    done = 0
+    scratch = (res, work, still)
     for j in range(n_chunk):
         step = first + j
         h = dt if step < n_full else remainder
-        t = t_start + step * dt
         t_end = t_start + (step + 1) * dt if step < n_full else t_start + duration
-        half = 0.5 * h
-        swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t, x, k1, res, work, still, status, info)
+        rk4_step_kernel(
+            plant, slices, mech, fin, gen, n_p, path, t_start + step * dt, h, x, x_prev, stages,
+            scratch, status, info,
+        )  # fmt: skip
         if status[0] != 0:
-            return done, count
-        for i in range(n):
-            stage[i] = x[i] + half * k1[i]
-        swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t + half, stage, k2, res, work, still, status, info)
-        if status[0] != 0:
-            return done, count
-        for i in range(n):
-            stage[i] = x[i] + half * k2[i]
-        swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t + half, stage, k3, res, work, still, status, info)
-        if status[0] != 0:
-            return done, count
-        for i in range(n):
-            stage[i] = x[i] + h * k3[i]
-        swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t + h, stage, k4, res, work, still, status, info)
-        if status[0] != 0:
-            return done, count
-        scale = h / 6.0
-        for i in range(n):
-            x_prev[i] = x[i]
-            x[i] = x[i] + scale * (k1[i] + k4[i] + 2.0 * (k2[i] + k3[i]))
-        done += 1
+            return j, count
         _check_state(x, bounds, status, info)
-        if status[0] != 0:
-            return done, count
-        if watch[0] != 0.0:
-            g = math.hypot(watch[1] - x[0], watch[2] - x[1]) - watch[3]
-            crossed = watch[4] > -WATCH_MARGIN and g <= WATCH_MARGIN
-            watch[4] = g
-            if crossed:
-                return done, count
-        if j == n_chunk - 1:
-            return done, count
+        if status[0] != 0 or (watch[0] != 0.0 and _watch_crossed(watch, x)) or j == n_chunk - 1:
+            return j + 1, count
         if (step + 1) % every == 0 or step + 1 == n_steps:
             times[count] = t_end
             samples[count, :] = x
             swim_outputs_kernel(mech, fin, gen, n_p, t_end, x, outputs[count], res, work, still, status, info)
             if status[0] != 0:
-                return done, count
+                return j + 1, count
             count += 1
-    return done, count
+    return n_chunk, count

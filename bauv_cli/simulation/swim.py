@@ -42,9 +42,9 @@ from bauv_cli.propulsion.controller import (
 )
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters
-from bauv_cli.simulation.events import EventOutcome, PeriodicEvent, StateEvent, TimedEvent
 from bauv_cli.propulsion.packing import compilable, pack_fin, pack_mechanism
 from bauv_cli.simulation.compiled import CompiledSwim
+from bauv_cli.simulation.events import EventOutcome, PeriodicEvent, StateEvent, TimedEvent
 from bauv_cli.simulation.integrator import simulate
 from bauv_cli.simulation.kernels import SWIM_OUTPUT_NAMES
 from bauv_cli.simulation.results import SimulationResult
