@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+import shutil
 import sys
 from pathlib import Path
 
@@ -97,6 +98,7 @@ def test_generated_files_never_crash_the_cli(tmp_path, monkeypatch, capsys, exam
     checked = capsys.readouterr()
     assert code in (0, 2) and "Traceback" not in checked.err
     out = Path(f"out-{kind}")
+    shutil.rmtree(out, ignore_errors=True)  # hypothesis reuses tmp_path between examples
     run = {
         "vehicle": ["coeffs", "--vehicle", str(path), "--out", str(out)],
         "scenario": ["openloop", str(path), "--out", str(out)],
@@ -111,9 +113,11 @@ def test_generated_files_never_crash_the_cli(tmp_path, monkeypatch, capsys, exam
         assert len(captured.err.strip().splitlines()) == 1, captured.err
     for result in out.glob("*") if out.exists() else ():
         text = result.read_text(encoding="utf-8")
-        assert "NaN" not in text and "Infinity" not in text, result
         if result.suffix == ".json":
             json.loads(text, parse_constant=lambda name: math.nan / 0)  # refuses NaN/inf
+        else:  # numbers only: no field may be a non-finite value (user text may say "NaN")
+            fields = {field.strip().lower() for line in text.splitlines() for field in line.split(",")}
+            assert not fields & {"nan", "inf", "-inf", "infinity", "-infinity"}, result
     if out.exists():
         for item in out.iterdir():
             item.unlink()

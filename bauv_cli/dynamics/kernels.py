@@ -176,6 +176,26 @@ def _restoring(c, slices, z, sf, cf, st, ct, u, v, w, q, r):
 
 
 @njit(**KERNEL_OPTIONS)
+def vehicle_forces_kernel(c, slices, x, out, status, info):
+    """-C_RB nu + tau_hydro + g_restoring + surface terms into ``out[0:6]`` (Eq. 50 without tau).
+
+    ``x[0:12]`` the vehicle state; PITCH_SINGULARITY as :func:`vehicle_rates_kernel`.
+    """
+    theta = x[4]
+    ct = math.cos(theta)
+    if ct < PITCH_SINGULARITY_COS:
+        status[0] = PITCH_SINGULARITY
+        info[0] = theta
+        return
+    st, sf, cf = math.sin(theta), math.sin(x[3]), math.cos(x[3])
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    a = _rigid_and_hydro(c, u, v, w, p, q, r)
+    b = _restoring(c, slices, x[2], sf, cf, st, ct, u, v, w, q, r)
+    for i in range(6):
+        out[i] = a[i] + b[i]
+
+
+@njit(**KERNEL_OPTIONS)
 def vehicle_rates_kernel(c, slices, x, tau, out, status, info):
     """d/dt [eta, nu] into ``out[0:12]`` (Eqs. 7-9 and 50); ``x[0:12]`` the vehicle state.
 

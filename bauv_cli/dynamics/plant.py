@@ -1,4 +1,4 @@
-"""The 6-DOF plant of Eq. 50, built once per run and evaluated in plain float maths.
+"""The 6-DOF plant of Eq. 50, built once per run and evaluated by the compiled kernel.
 
 ``build_plant(vehicle)`` turns a validated :class:`~bauv_cli.config.schema.Vehicle` into a
 frozen :class:`PlantModel`: the coefficients of Tables A2-A4 (overrides applied), the mass
@@ -9,8 +9,9 @@ properties, M = M_RB + M_A (Eq. 39) and its inverse, and the hull slices of the 
     nu_dot  = M^-1 [-C_RB(nu) nu + tau_hydro(nu) + g_restoring(eta) + tau_surface + tau]
 
 with the terms of :mod:`bauv_cli.dynamics.matrices` written out (docs/model.md, "Dynamics").
-The hot path reads only floats and small read-only arrays of the model; nothing is looked up by
-name and nothing is allocated except the few arrays of the result.
+The equations live once, in :mod:`bauv_cli.dynamics.kernels` (numba), which reads the
+constants packed at build time (``PlantModel.packed``); the matrix form they are tested
+against is :mod:`bauv_cli.dynamics.reference`.
 """
 
 from __future__ import annotations
@@ -32,8 +33,13 @@ from bauv_cli.dynamics.hydrostatics import (
     hull_slices,
     slice_sums,
 )
-from bauv_cli.dynamics.kernels import pack_plant
-from bauv_cli.dynamics.kinematics import PITCH_SINGULARITY_COS, PitchSingularityError
+from bauv_cli.dynamics.kernels import (
+    PITCH_SINGULARITY,
+    pack_plant,
+    vehicle_forces_kernel,
+    vehicle_rates_kernel,
+)
+from bauv_cli.dynamics.kinematics import PitchSingularityError
 from bauv_cli.dynamics.matrices import added_mass_matrix, rigid_body_mass_matrix
 from bauv_cli.hull import mass_properties
 
@@ -228,8 +234,15 @@ def build_plant(
     )
 
 
-def _as_floats(values: Sequence[float] | np.ndarray) -> list[float]:
-    return values.tolist() if isinstance(values, np.ndarray) else list(values)
+def _kernel_state(eta: Sequence[float] | np.ndarray, nu: Sequence[float] | np.ndarray) -> np.ndarray:
+    state = np.empty(12)
+    state[:6], state[6:] = eta, nu
+    return state
+
+
+def _raise_pitch(status: np.ndarray, info: np.ndarray) -> None:
+    if status[0] == PITCH_SINGULARITY:
+        raise PitchSingularityError(float(info[0]))
 
 
 def vehicle_forces(
@@ -240,116 +253,19 @@ def vehicle_forces(
     """Sum of the body-frame forces except tau: -C_RB nu + tau_hydro + g_restoring + surface.
 
     Returns the right-hand side of Eq. 50 without the input wrench [N, N m] (docs/model.md,
-    "Dynamics"). Used by :func:`vehicle_derivatives`, which adds tau and applies M^-1.
+    "Dynamics"), from the compiled kernel
+    (:func:`~bauv_cli.dynamics.kernels.vehicle_forces_kernel`).
 
     Raises
     ------
     PitchSingularityError
         When |cos theta| < ``PITCH_SINGULARITY_COS`` (no time attached; the integrator adds it).
     """
-    _, _, z, phi, theta, _ = _as_floats(eta)
-    u, v, w, p, q, r = _as_floats(nu)
-    m, x_g, y_g, z_g, i_xx, i_yy, i_zz = model.rigid
-    ct = math.cos(theta)
-    if ct < PITCH_SINGULARITY_COS:
-        raise PitchSingularityError(theta)
-    st, sf, cf = math.sin(theta), math.sin(phi), math.cos(phi)
-
-    # -C_RB(nu) nu, Eq. 33 (velocity terms moved to the right-hand side)
-    a_u = -v * r + w * q
-    a_v = -w * p + u * r
-    a_w = -u * q + v * p
-    f0 = -m * (a_u - x_g * (q * q + r * r) + y_g * p * q + z_g * p * r)
-    f1 = -m * (a_v - y_g * (p * p + r * r) + z_g * q * r + x_g * q * p)
-    f2 = -m * (a_w - z_g * (p * p + q * q) + x_g * r * p + y_g * r * q)
-    f3 = -((i_zz - i_yy) * q * r + m * (y_g * a_w - z_g * a_v))
-    f4 = -((i_xx - i_zz) * p * r + m * (z_g * a_u - x_g * a_w))
-    f5 = -((i_yy - i_xx) * p * q + m * (x_g * a_v - y_g * a_u))
-
-    # tau_hydro(nu): Tables A3 (Eq. 41) and A4 in Prestero's right-hand-side form
-    (
-        x_uu,
-        x_vr,
-        x_wq,
-        x_qq,
-        x_rr,
-        y_vv,
-        y_ur,
-        y_uv,
-        y_wp,
-        y_pq,
-        z_ww,
-        z_uq,
-        z_uw,
-        z_vp,
-        z_rp,
-        k_pp,
-        m_qq,
-        m_uq,
-        m_uw,
-        m_vp,
-        m_rp,
-        n_rr,
-        n_ur,
-        n_uv,
-        n_wp,
-        n_pq,
-    ) = model.hydro
-    f0 += x_uu * u * abs(u) + x_vr * v * r + x_wq * w * q + x_qq * q * q + x_rr * r * r
-    f1 += y_vv * v * abs(v) + y_ur * u * r + y_uv * u * v + y_wp * w * p + y_pq * p * q
-    f2 += z_ww * w * abs(w) + z_uq * u * q + z_uw * u * w + z_vp * v * p + z_rp * r * p
-    f3 += k_pp * p * abs(p)
-    f4 += m_qq * q * abs(q) + m_uq * u * q + m_uw * u * w + m_vp * v * p + m_rp * r * p
-    f5 += n_rr * r * abs(r) + n_ur * u * r + n_uv * u * v + n_wp * w * p + n_pq * p * q
-
-    # Restoring forces (Fossen's g(eta); Eq. 49 up to its sign slips): weight W at r_g,
-    # buoyancy through the free-surface model. e = earth "down" in the body frame.
-    e1, e2, e3 = -st, ct * sf, ct * cf
-    weight = model.weight
-    f0 += weight * e1
-    f1 += weight * e2
-    f2 += weight * e3
-    f3 += weight * (y_g * e3 - z_g * e2)
-    f4 += weight * (z_g * e1 - x_g * e3)
-    f5 += weight * (x_g * e2 - y_g * e1)
-    slices = model.slices
-    highest = max(slices.x_min * st, slices.x_max * st)
-    if z - highest >= slices.radius_max * ct:
-        # every slice submerged: B acts at the CB (the body origin), no moment
-        buoyancy = model.buoyancy
-        f0 -= buoyancy * e1
-        f1 -= buoyancy * e2
-        f2 -= buoyancy * e3
-    else:
-        volume, s_x, s_n, beam0, beam1, beam2 = slice_sums(slices, z, st, ct)
-        k = model.buoyancy_per_volume
-        buoyancy = k * volume
-        # lever of B_sub about the CB: (B / V_hull) (S_sub - V_sub c_full)
-        l1 = k * (s_x - volume * slices.centroid_x)
-        l2 = k * s_n * sf
-        l3 = k * s_n * cf
-        f0 -= buoyancy * e1
-        f1 -= buoyancy * e2
-        f2 -= buoyancy * e3
-        # e x L = L x (-e): the buoyancy moment. Its K part vanishes identically for
-        # circular sections (the lever's (y, z) part is along n, parallel to e's (y, z)
-        # part): buoyancy on a body of revolution passes through its axis.
-        f3 += e2 * l3 - e3 * l2
-        f4 += e3 * l1 - e1 * l3
-        f5 += e1 * l2 - e2 * l1
-        c_rad = model.radiation_coefficient
-        if c_rad > 0.0 and beam0 > 0.0:
-            # strip radiation damping of the piercing slices on their vertical velocity
-            # V_z(x) = v0 + x v1 (earth z rate of the slice centre)
-            v0 = e1 * u + e2 * v + e3 * w
-            v1 = ct * (sf * r - cf * q)
-            heave = -c_rad * (v0 * beam0 + v1 * beam1)
-            lever = -c_rad * (v0 * beam1 + v1 * beam2)
-            f0 += heave * e1
-            f1 += heave * e2
-            f2 += heave * e3
-            f4 -= lever * e3
-            f5 += lever * e2
+    out, status, info = np.empty(6), np.zeros(2, np.int64), np.zeros(1)
+    plant, slices = model.packed
+    vehicle_forces_kernel(plant, slices, _kernel_state(eta, nu), out, status, info)
+    _raise_pitch(status, info)
+    f0, f1, f2, f3, f4, f5 = out.tolist()
     return (f0, f1, f2, f3, f4, f5)
 
 
@@ -359,7 +275,9 @@ def vehicle_derivatives(
     nu: Sequence[float] | np.ndarray,
     tau: Sequence[float] | np.ndarray,
 ) -> np.ndarray:
-    """d/dt [eta, nu] of the vehicle, Eqs. 7-9 and 50 (12,).
+    """d/dt [eta, nu] of the vehicle, Eqs. 7-9 and 50 (12,), from the compiled kernel.
+
+    The matrix form is :func:`bauv_cli.dynamics.reference.reference_vehicle_derivatives`.
 
     Parameters
     ----------
@@ -377,31 +295,11 @@ def vehicle_derivatives(
     PitchSingularityError
         When |cos theta| < ``PITCH_SINGULARITY_COS``.
     """
-    eta_f = _as_floats(eta)
-    nu_f = _as_floats(nu)
-    f0, f1, f2, f3, f4, f5 = vehicle_forces(model, eta_f, nu_f)
-    t0, t1, t2, t3, t4, t5 = _as_floats(tau)
-    _, _, _, phi, theta, psi = eta_f
-    u, v, w, p, q, r = nu_f
-    sf, cf = math.sin(phi), math.cos(phi)
-    st, ct = math.sin(theta), math.cos(theta)
-    sp, cp = math.sin(psi), math.cos(psi)
-    out = np.empty(12)
-    # Eq. 8: J1 (u, v, w)
-    out[0] = ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
-    out[1] = ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
-    out[2] = -st * u + sf * ct * v + cf * ct * w
-    # Eq. 9: J2 (p, q, r); cos theta >= PITCH_SINGULARITY_COS was checked above
-    tt = st / ct
-    out[3] = p + (sf * q + cf * r) * tt
-    out[4] = cf * q - sf * r
-    out[5] = (sf * q + cf * r) / ct
-    # Eq. 50: nu_dot = M^-1 [forces + tau]
-    np.dot(
-        model.mass_inverse,
-        np.array((f0 + t0, f1 + t1, f2 + t2, f3 + t3, f4 + t4, f5 + t5)),
-        out=out[6:],
-    )
+    out, status, info = np.empty(12), np.zeros(2, np.int64), np.zeros(1)
+    plant, slices = model.packed
+    wrench = np.asarray(tau, dtype=float)
+    vehicle_rates_kernel(plant, slices, _kernel_state(eta, nu), wrench, out, status, info)
+    _raise_pitch(status, info)
     return out
 
 
@@ -413,7 +311,7 @@ def kinetic_energy(model: PlantModel, nu: Sequence[float] | np.ndarray) -> float
 
 def submerged_buoyancy(model: PlantModel, eta: Sequence[float] | np.ndarray) -> float:
     """Buoyancy of the submerged part of the hull, B V_sub / V_hull [N]."""
-    _, _, z, _, theta, _ = _as_floats(eta)
+    z, theta = float(eta[2]), float(eta[4])
     st, ct = math.sin(theta), math.cos(theta)
     slices = model.slices
     if z - max(slices.x_min * st, slices.x_max * st) >= slices.radius_max * ct:

@@ -1,0 +1,114 @@
+"""The vehicle's equations of motion in readable matrix form (the reference of the kernel).
+
+``reference_vehicle_derivatives`` composes the array functions of
+:mod:`bauv_cli.dynamics.matrices`, :mod:`bauv_cli.dynamics.kinematics` and
+:mod:`bauv_cli.dynamics.hydrostatics` exactly as the equations read::
+
+    eta_dot = [J1(phi, theta, psi) nu_1, J2(phi, theta) nu_2]                  (Eqs. 7-9)
+    M nu_dot = -C_RB(nu) nu + tau_hydro(nu) + g(eta) + tau_radiation + tau     (Eq. 50)
+
+with g(eta) the weight at r_g and the buoyancy of the submerged slices at their centroid, and
+tau_radiation the strip radiation damping of the surface-piercing slices (docs/model.md,
+"Free surface"). It is slow (numpy on 3-vectors, a 6 x 6 solve) and used by the tests and the
+benchmarks; runs use :func:`bauv_cli.dynamics.plant.vehicle_derivatives` (the compiled kernel).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from bauv_cli.dynamics.hydrostatics import submerged_part
+from bauv_cli.dynamics.kinematics import J1, J2, PITCH_SINGULARITY_COS, PitchSingularityError
+from bauv_cli.dynamics.matrices import hydrodynamic_force, rigid_body_coriolis_force
+from bauv_cli.dynamics.plant import PlantModel
+
+
+def earth_down(phi: float, theta: float) -> np.ndarray:
+    """The earth's down direction in body axes, the third row of J1 [-] (3,)."""
+    return J1(phi, theta, 0.0)[2]
+
+
+def reference_restoring_force(model: PlantModel, eta: Sequence[float]) -> np.ndarray:
+    """Weight at r_g and the buoyancy of the submerged hull at its centroid [N, N m] (6,).
+
+    B_sub = B V_sub / V_hull acts up at the submerged part's centroid c_sub, measured from
+    the hull's own centroid c_hull (the CB when the hull is fully submerged), so a submerged
+    hull has no buoyancy moment (Fossen's g(eta) for the paper's r_b = 0, Eq. 49 up to its
+    sign slips).
+    """
+    _, _, z, phi, theta, _ = (float(value) for value in eta)
+    e = earth_down(phi, theta)
+    weight = model.weight * e
+    force, moment = weight.copy(), np.cross(np.asarray(model.r_g), weight)
+    slices = model.slices
+    if _fully_submerged(model, z, theta):
+        return np.concatenate((force - model.buoyancy * e, moment))
+    part = submerged_part(slices, z, phi, theta)
+    buoyancy = -model.buoyancy_per_volume * part.volume * e
+    if part.volume > 0.0:
+        lever = part.centroid - np.array([slices.centroid_x, 0.0, 0.0])
+        moment = moment + np.cross(lever, buoyancy)
+    return np.concatenate((force + buoyancy, moment))
+
+
+def _fully_submerged(model: PlantModel, z: float, theta: float) -> bool:
+    """Every slice under water (the plant's own test, so both take the same branch)."""
+    slices = model.slices
+    st, ct = math.sin(theta), math.cos(theta)
+    return z - max(slices.x_min * st, slices.x_max * st) >= slices.radius_max * ct
+
+
+def reference_radiation_force(model: PlantModel, eta: Sequence[float], nu: Sequence[float]) -> np.ndarray:
+    """Strip radiation damping of the surface-piercing slices [N, N m] (6,).
+
+    Each slice at x_i with waterline beam b_i = 2 sqrt(r_i^2 - d_i^2) feels the vertical force
+    -rho omega_r b_i^2 V_z(x_i) per unit length, V_z the earth z rate of the slice centre
+    (x_i, 0, 0); force and moment summed with the quadrature weights.
+    """
+    _, _, z, phi, theta, _ = (float(value) for value in eta)
+    c_rad = model.radiation_coefficient
+    if c_rad <= 0.0 or _fully_submerged(model, z, theta):
+        return np.zeros(6)
+    slices = model.slices
+    st, ct = math.sin(theta), math.cos(theta)
+    ratio = np.clip((z - slices.x * st) / (ct * slices.radius), -1.0, 1.0)  # d / r
+    beam_squared = 4.0 * (slices.radius**2) * (1.0 - ratio**2)
+    e = earth_down(phi, theta)
+    nu = np.asarray(nu, dtype=float)
+    out = np.zeros(6)
+    for x_i, w_i, b2 in zip(slices.x, slices.weight, beam_squared, strict=True):
+        lever = np.array([x_i, 0.0, 0.0])
+        v_point = nu[:3] + np.cross(nu[3:], lever)
+        force = -c_rad * w_i * b2 * float(e @ v_point) * e
+        out[:3] += force
+        out[3:] += np.cross(lever, force)
+    return out
+
+
+def reference_vehicle_derivatives(
+    model: PlantModel, eta: Sequence[float], nu: Sequence[float], tau: Sequence[float]
+) -> np.ndarray:
+    """d/dt [eta, nu] of Eqs. 7-9 and 50 in matrix form (12,).
+
+    Raises
+    ------
+    PitchSingularityError
+        When |cos theta| < PITCH_SINGULARITY_COS.
+    """
+    eta = np.asarray(eta, dtype=float)
+    nu = np.asarray(nu, dtype=float)
+    phi, theta, psi = eta[3:6].tolist()
+    if math.cos(theta) < PITCH_SINGULARITY_COS:
+        raise PitchSingularityError(theta)
+    eta_dot = np.concatenate((J1(phi, theta, psi) @ nu[:3], J2(phi, theta) @ nu[3:]))
+    forces = (
+        rigid_body_coriolis_force(model.mass, model.r_g, model.inertia, nu)
+        + hydrodynamic_force(model.coefficients, nu)
+        + reference_restoring_force(model, eta)
+        + reference_radiation_force(model, eta, nu)
+        + np.asarray(tau, dtype=float)
+    )
+    return np.concatenate((eta_dot, np.linalg.solve(model.mass_matrix, forces)))
