@@ -78,14 +78,10 @@ def reference_radiation_force(model: PlantModel, eta: Sequence[float], nu: Seque
     beam_squared = 4.0 * (slices.radius**2) * (1.0 - ratio**2)
     e = earth_down(phi, theta)
     nu = np.asarray(nu, dtype=float)
-    out = np.zeros(6)
-    for x_i, w_i, b2 in zip(slices.x, slices.weight, beam_squared, strict=True):
-        lever = np.array([x_i, 0.0, 0.0])
-        v_point = nu[:3] + np.cross(nu[3:], lever)
-        force = -c_rad * w_i * b2 * float(e @ v_point) * e
-        out[:3] += force
-        out[3:] += np.cross(lever, force)
-    return out
+    levers = np.column_stack((slices.x, np.zeros_like(slices.x), np.zeros_like(slices.x)))
+    vertical = (nu[:3] + np.cross(nu[3:], levers)) @ e  # V_z of each slice centre
+    forces = (-c_rad * slices.weight * beam_squared * vertical)[:, None] * e
+    return np.concatenate((forces.sum(axis=0), np.cross(levers, forces).sum(axis=0)))
 
 
 def reference_vehicle_derivatives(

@@ -28,35 +28,40 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.propulsion.fin_load import FinLoadAffine
-from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingReference
+from bauv_cli.propulsion.flapping import FlappingGenerator
+from bauv_cli.propulsion.kernels import (
+    R_BETA,
+    R_BETA_D,
+    R_COUPLE,
+    R_FIN_AXIS,
+    R_FIN_FORCE,
+    R_FIN_MOMENT,
+    R_FORCES,
+    R_GAMMA,
+    R_LENGTHS,
+    R_LENGTHS_D,
+    R_RATES,
+    R_RESTRICTIVE,
+    R_SPEEDS,
+    R_WRENCH,
+)  # fmt: skip
 from bauv_cli.propulsion.mechanism import (
-    SINGULARITY_CONDITION,
+    WORKSPACE_LIMIT,
     MechanismGeometry,
-    PoseLists,
     Vec,
-    condition_number,
-    gram_condition,
     mechanism_geometry,
-    pose_lists,
-    singular_pose_error,
-    solve2_floats,
+    workspace_error,
 )
-from bauv_cli.propulsion.transmission import (
-    CARDAN,
-    JOINT_MODELS,
-    MovingBody,
-    body_inertia_floats,
-    loads_floats,
-    moving_body,
-)
+from bauv_cli.propulsion.packing import compilable, kernel_step, pack_mechanism
+from bauv_cli.propulsion.reference import reference_ideal_step, reference_pd_step
+from bauv_cli.propulsion.transmission import CARDAN, JOINT_MODELS, MovingBody, moving_body
 
 #: fin_load(e_axis, n_plate, omega_fin, omega_fin_dot, nu, nu_dot) -> (force [N],
 #: moment about the pivot [N m]), body frame, numpy arrays (e.g. ``no_fin_load``; the
@@ -175,21 +180,6 @@ IDEAL = "ideal"
 CONTROLLERS = (PD, IDEAL)
 #: Number of propulsion states of the ``pd`` controller: (alpha, beta_M, alpha_dot, beta_M_dot).
 PD_STATES = 4
-#: Largest |alpha|, |beta_M| the platform may reach [rad]: twice the +-30 deg design range.
-#: Beyond it the limbs would have to pass the fin through the hull; a controller that lets the
-#: fin get there cannot hold it against its load, and the run stops (docs/model.md).
-WORKSPACE_LIMIT = math.radians(60.0)
-
-
-def workspace_error(t: float, alpha: float, beta_m: float) -> SimulationError:
-    """The platform left its workspace at time ``t`` [s], angles alpha, beta_M [rad]."""
-    return SimulationError(
-        f"limb controller: at t = {t:.4g} s the platform is at alpha = "
-        f"{math.degrees(alpha):.3g} deg, beta_M = {math.degrees(beta_m):.3g} deg, beyond "
-        f"the +-{math.degrees(WORKSPACE_LIMIT):.0f} deg workspace: the PD law (whose model "
-        "omits the water load) cannot hold the fin; use the ideal controller, "
-        "feedforward_fin_load, or a smaller fin virtual mass"
-    )
 
 
 def no_fin_load(
@@ -236,6 +226,7 @@ class PropulsionModel:
     controller: str = PD
     feedforward_fin_load: bool = False
     joint: str = CARDAN
+    packed: np.ndarray | None = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.controller not in CONTROLLERS:
@@ -255,6 +246,9 @@ class PropulsionModel:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise ValueError(f"limb gain {name} = {value!r} must be > 0")
+
+        packed = pack_mechanism(self) if compilable(self) else None
+        object.__setattr__(self, "packed", packed)
 
     @property
     def n_states(self) -> int:
@@ -357,97 +351,6 @@ def initial_state(
     return np.array([0.0, s * ref.beta, 0.0, rate])
 
 
-def _platform_motion(
-    geometry: MechanismGeometry,
-    alpha: float,
-    beta_m: float,
-    gamma: float,
-    alpha_dot: float,
-    beta_m_dot: float,
-    gamma_dot: float,
-    gamma_ddot: float,
-) -> tuple[PoseLists, Vec, Vec, Vec, Vec]:
-    """(pose, u_x, u_y, omega, a_v) of one platform configuration and motion, body axes.
-
-    u_x = x_M and u_y = R_B^F Rz(gamma) e_y are the free axes of alpha and beta_M, omega =
-    R_B^F E q_dot the platform's angular velocity relative to the hull and a_v = R_B^F (E_dot
-    q_dot) + e_z gamma_ddot, so that omega_dot = u_x alpha_ddot + u_y beta_M_ddot + a_v: the
-    relations of :func:`~bauv_cli.propulsion.mechanism.euler_rate_matrix` and
-    ``euler_rate_product`` (Eqs. 8, 19, 22-23), in plain floats.
-    """
-    pose = pose_lists(geometry, alpha, beta_m, gamma)
-    cb, sb = math.cos(beta_m), math.sin(beta_m)
-    cg, sg = math.cos(gamma), math.sin(gamma)
-    uxf0, uxf1, uxf2 = cg * cb, sg * cb, -sb  # u_x, u_y in {O_F}
-    uyf0, uyf1 = -sg, cg
-    wp0, wp1 = beta_m_dot * uyf0, beta_m_dot * uyf1  # gamma_dot e_z + beta_dot u_y
-    bg = beta_m_dot * gamma_dot
-    # E_dot q_dot in {O_F}
-    edq0 = -bg * uyf1 + alpha_dot * (wp1 * uxf2 - gamma_dot * uxf1)
-    edq1 = bg * uyf0 + alpha_dot * (gamma_dot * uxf0 - wp0 * uxf2)
-    edq2 = alpha_dot * (wp0 * uxf1 - wp1 * uxf0)
-    (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = geometry.rotation_rows
-    (uxx, _, _), (uxy, _, _), (uxz, _, _) = pose.rotation  # x_M = R_B^F (cg cb, sg cb, -sb)
-    uyx, uyy, uyz = f00 * uyf0 + f01 * uyf1, f10 * uyf0 + f11 * uyf1, f20 * uyf0 + f21 * uyf1
-    omega = (
-        uxx * alpha_dot + uyx * beta_m_dot + f02 * gamma_dot,
-        uxy * alpha_dot + uyy * beta_m_dot + f12 * gamma_dot,
-        uxz * alpha_dot + uyz * beta_m_dot + f22 * gamma_dot,
-    )
-    bias = (
-        f00 * edq0 + f01 * edq1 + f02 * edq2 + f02 * gamma_ddot,
-        f10 * edq0 + f11 * edq1 + f12 * edq2 + f12 * gamma_ddot,
-        f20 * edq0 + f21 * edq1 + f22 * edq2 + f22 * gamma_ddot,
-    )
-    return pose, (uxx, uxy, uxz), (uyx, uyy, uyz), omega, bias
-
-
-def _desired_motion(
-    geometry: MechanismGeometry, ref: FlappingReference
-) -> tuple[PoseLists, Vec, Vec, Vec, Vec]:
-    """(pose, u_x, u_y, omega, omega_dot) of the reference motion: alpha = 0, beta_M = s beta.
-
-    :func:`_platform_motion` with alpha = alpha_dot = 0 and the reference's beta_M_ddot =
-    s beta_ddot (Eq. 10), so omega_dot = u_y beta_M_ddot + a_v with a_v = R_B^F (beta_M_dot
-    gamma_dot e_z x u_y) + e_z gamma_ddot.
-    """
-    s = ref.beta_sign
-    gamma, gamma_dot, gamma_ddot = ref.gamma, ref.gamma_dot, ref.gamma_ddot
-    b_dot, b_ddot = s * ref.beta_dot, s * ref.beta_ddot
-    pose = pose_lists(geometry, 0.0, s * ref.beta, gamma)
-    cg, sg = math.cos(gamma), math.sin(gamma)
-    bg = b_dot * gamma_dot
-    edq0, edq1 = -bg * cg, bg * -sg  # E_dot q_dot in {O_F} (its z component is 0)
-    (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = geometry.rotation_rows
-    (uxx, _, _), (uxy, _, _), (uxz, _, _) = pose.rotation  # x_M
-    uyx, uyy, uyz = f00 * -sg + f01 * cg, f10 * -sg + f11 * cg, f20 * -sg + f21 * cg
-    omega = (
-        uyx * b_dot + f02 * gamma_dot,
-        uyy * b_dot + f12 * gamma_dot,
-        uyz * b_dot + f22 * gamma_dot,
-    )
-    omega_dot = (
-        uyx * b_ddot + (f00 * edq0 + f01 * edq1 + f02 * gamma_ddot),
-        uyy * b_ddot + (f10 * edq0 + f11 * edq1 + f12 * gamma_ddot),
-        uyz * b_ddot + (f20 * edq0 + f21 * edq1 + f22 * gamma_ddot),
-    )
-    return pose, (uxx, uxy, uxz), (uyx, uyy, uyz), omega, omega_dot
-
-
-def _free_axis_gram(
-    ju: Sequence[tuple[float, float]], angles: tuple[float, float, float]
-) -> tuple[float, float, float]:
-    """(J U)^T (J U) = [[a, b], [b, d]] after the singularity check of the twist-locked pivot."""
-    (p0, q0), (p1, q1), (p2, q2) = ju
-    a = p0 * p0 + p1 * p1 + p2 * p2
-    b = p0 * q0 + p1 * q1 + p2 * q2
-    d = q0 * q0 + q1 * q1 + q2 * q2
-    cond = gram_condition(a, b, d)
-    if not cond <= SINGULARITY_CONDITION:
-        raise singular_pose_error(angles, "twist-locked limb Jacobian J U", cond)
-    return a, b, d
-
-
 def propulsion_step(
     model: PropulsionModel,
     t: float,
@@ -478,26 +381,48 @@ def propulsion_step(
     SimulationError
         Singular mechanism pose, platform outside its workspace, or non-finite fin load.
     """
-    (
-        rates, wrench, beta, beta_desired, gamma, lengths, lengths_desired, speeds, forces,
-        fin_force, fin_moment, restrictive, couple, fin_axis,
-    ) = _step_floats(model, t, state, nu, generator, nu_dot)  # fmt: skip
-    return PropulsionOutput(
-        state_derivative=np.array(rates),
-        wrench=np.array(wrench),
-        beta=beta,
-        beta_desired=beta_desired,
-        gamma=gamma,
-        limb_lengths=np.array(lengths),
-        limb_lengths_desired=np.array(lengths_desired),
-        limb_speeds=np.array(speeds),
-        limb_forces=np.array(forces),
-        fin_force=np.array(fin_force),
-        fin_moment=np.array(fin_moment),
-        restrictive_force=np.array(restrictive),
-        joint_couple=np.array(couple),
-        fin_axis=np.array(fin_axis),
-    )
+    if compilable(model):
+        res = kernel_step(model, t, state, nu, generator, nu_dot)
+        return PropulsionOutput(
+            state_derivative=res[R_RATES : R_RATES + model.n_states].copy(),
+            wrench=res[R_WRENCH : R_WRENCH + 6].copy(),
+            beta=float(res[R_BETA]),
+            beta_desired=float(res[R_BETA_D]),
+            gamma=float(res[R_GAMMA]),
+            limb_lengths=res[R_LENGTHS : R_LENGTHS + 3].copy(),
+            limb_lengths_desired=res[R_LENGTHS_D : R_LENGTHS_D + 3].copy(),
+            limb_speeds=res[R_SPEEDS : R_SPEEDS + 3].copy(),
+            limb_forces=res[R_FORCES : R_FORCES + 3].copy(),
+            fin_force=res[R_FIN_FORCE : R_FIN_FORCE + 3].copy(),
+            fin_moment=res[R_FIN_MOMENT : R_FIN_MOMENT + 3].copy(),
+            restrictive_force=res[R_RESTRICTIVE : R_RESTRICTIVE + 3].copy(),
+            joint_couple=res[R_COUPLE : R_COUPLE + 3].copy(),
+            fin_axis=res[R_FIN_AXIS : R_FIN_AXIS + 3].copy(),
+        )
+    return PropulsionOutput(**reference_step(model, t, state, nu, generator, nu_dot))
+
+
+def reference_step(
+    model: PropulsionModel,
+    t: float,
+    state: Sequence[float] | np.ndarray,
+    nu: Sequence[float] | np.ndarray,
+    generator: FlappingGenerator,
+    nu_dot: Sequence[float] | np.ndarray | None = None,
+) -> dict:
+    """:func:`propulsion_step` by the matrix-form reference (any fin load, both joints).
+
+    Returns the fields of :class:`PropulsionOutput` by name (:mod:`bauv_cli.propulsion.reference`).
+    """
+    nu = np.asarray(nu, dtype=float)
+    nu_dot = None if nu_dot is None else np.asarray(nu_dot, dtype=float)
+    ref = generator.reference(t)
+    if model.controller == IDEAL:
+        return reference_ideal_step(model, ref, nu, nu_dot)
+    alpha, beta_m = float(state[0]), float(state[1])
+    if not (abs(alpha) <= WORKSPACE_LIMIT and abs(beta_m) <= WORKSPACE_LIMIT):
+        raise workspace_error(t, alpha, beta_m)
+    return reference_pd_step(model, ref, state, nu, nu_dot)
 
 
 def fin_axial_flow(model: PropulsionModel, output: PropulsionOutput, nu: Sequence[float]) -> float:
@@ -509,10 +434,9 @@ def fin_axial_flow(model: PropulsionModel, output: PropulsionOutput, nu: Sequenc
     Lighthill's wake term, which sheds vorticity at the trailing edge, is outside its range
     (docs/model.md, "Known limits").
     """
-    vx, vy, vz, p, q, r = (float(value) for value in nu)
-    px, py, pz = model.geometry.pivot_xyz
-    pivot_velocity = (vx + q * pz - r * py, vy + r * px - p * pz, vz + p * py - q * px)
-    return -float(np.dot(pivot_velocity, output.fin_axis))
+    nu = np.asarray(nu, dtype=float)
+    pivot_velocity = nu[:3] + np.cross(nu[3:], model.geometry.pivot)
+    return -float(pivot_velocity @ output.fin_axis)
 
 
 def propulsion_rates(
@@ -525,231 +449,13 @@ def propulsion_rates(
 ) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """Return d x_p / dt and the propulsion wrench (X, Y, Z, K, M, N) [N, N m], plain floats.
 
-    :func:`propulsion_step` without building its arrays: what the integrator needs every
-    right-hand side (arguments and errors as for :func:`propulsion_step`).
+    What an integrator needs of :func:`propulsion_step` (arguments and errors as there).
     """
-    out = _step_floats(model, t, state, nu, generator, nu_dot)
-    return out[0], out[1]
-
-
-def _step_floats(
-    model: PropulsionModel,
-    t: float,
-    state: Sequence[float] | np.ndarray,
-    nu: Sequence[float] | np.ndarray,
-    generator: FlappingGenerator,
-    nu_dot: Sequence[float] | np.ndarray | None,
-) -> tuple:
-    """:func:`propulsion_step` in plain floats (hot path).
-
-    Returns the fields of :class:`PropulsionOutput` in their order, as floats and tuples.
-    """
-    nu = _floats(nu)
-    if nu_dot is not None:
-        nu_dot = _floats(nu_dot)
-    ref = generator.reference(t)
-    geometry = model.geometry
-    des_pose, des_ux, des_uy, des_omega, des_accel = _desired_motion(geometry, ref)
-    if model.controller == IDEAL:
-        return _ideal_step(model, ref, des_pose, des_ux, des_uy, des_omega, des_accel, nu, nu_dot)
-
-    alpha, beta_m, alpha_dot, beta_m_dot = _floats(state)
-    if not (abs(alpha) <= WORKSPACE_LIMIT and abs(beta_m) <= WORKSPACE_LIMIT):
-        raise workspace_error(t, alpha, beta_m)
-    gamma = ref.gamma
-    pose, u_x, u_y, omega, bias = _platform_motion(
-        geometry, alpha, beta_m, gamma, alpha_dot, beta_m_dot, ref.gamma_dot, ref.gamma_ddot
-    )
-    uxx, uxy, uxz = u_x
-    uyx, uyy, uyz = u_y
-    wx, wy, wz = omega
-    bx, by, bz = bias
-    dax, day, daz = des_accel
-    dwx, dwy, dwz = des_omega
-    jac = pose.jacobian
-    kp, kv = model.kp, model.kv
-    # -- controller, Eqs. 28-31: f' = d_ddot_D + kp e + kv e_dot, e = d_D - d ------------------
-    # per limb: d_dot = J omega, d_ddot = J omega_dot + c with the velocity term
-    # c = n . (omega x v) + (|v|^2 - (n . v)^2) / d, v = omega x r (limb_velocity_terms), for the
-    # actual pose and for the desired one (subscript D); then the least-squares q_cmd of
-    # (J U) q_ddot = f' - J a_v - c, from the normal equations G q_cmd = (J U)^T rest
-    d_dot, ju = [], []
-    r0 = r1 = 0.0
-    for (rx, ry, rz), (nx, ny, nz), (jx, jy, jz), d, (rdx, rdy, rdz), (ndx, ndy, ndz), (
-        jdx, jdy, jdz
-    ), dd in zip(
-        pose.levers, pose.directions, jac, pose.lengths, des_pose.levers, des_pose.directions,
-        des_pose.jacobian, des_pose.lengths, strict=True,
-    ):  # fmt: skip
-        vx, vy, vz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx
-        ax, ay, az = wy * vz - wz * vy, wz * vx - wx * vz, wx * vy - wy * vx
-        nv = nx * vx + ny * vy + nz * vz
-        c = nx * ax + ny * ay + nz * az + (vx * vx + vy * vy + vz * vz - nv * nv) / d
-        vx, vy, vz = dwy * rdz - dwz * rdy, dwz * rdx - dwx * rdz, dwx * rdy - dwy * rdx
-        ax, ay, az = dwy * vz - dwz * vy, dwz * vx - dwx * vz, dwx * vy - dwy * vx
-        nv = ndx * vx + ndy * vy + ndz * vz
-        cd = ndx * ax + ndy * ay + ndz * az + (vx * vx + vy * vy + vz * vz - nv * nv) / dd
-        speed = jx * wx + jy * wy + jz * wz
-        command = (
-            jdx * dax + jdy * day + jdz * daz + cd + kp * (dd - d)
-            + kv * (jdx * dwx + jdy * dwy + jdz * dwz - speed)
-        )  # fmt: skip
-        p, q = jx * uxx + jy * uxy + jz * uxz, jx * uyx + jy * uyy + jz * uyz  # row of J U
-        rest = command - (jx * bx + jy * by + jz * bz) - c
-        r0 += p * rest
-        r1 += q * rest
-        d_dot.append(speed)
-        ju.append((p, q))
-    g_a, g_b, g_d = _free_axis_gram(ju, (alpha, beta_m, gamma))
-    qc0, qc1 = solve2_floats(g_a, g_b, g_b, g_d, r0, r1)
-    acx = uxx * qc0 + uyx * qc1 + bx  # commanded omega_dot = U q_cmd + a_v
-    acy = uxy * qc0 + uyy * qc1 + by
-    acz = uxz * qc0 + uyz * qc1 + bz
-    # -- moving assembly's inertia about the pivot in body axes, once -----------------------
-    rot = pose.rotation
-    inertia = body_inertia_floats(model.body, rot)
-    ixx, iyy, izz, ixy, ixz, iyz = inertia
-    hx = ixx * wx + ixy * wy + ixz * wz  # I_P omega
-    hy = ixy * wx + iyy * wy + iyz * wz
-    hz = ixz * wx + iyz * wy + izz * wz
-    gx, gy, gz = wy * hz - wz * hy, wz * hx - wx * hz, wx * hy - wy * hx  # omega x I omega
-    # -- true fin load, affine in the fin's angular acceleration (added mass), one call -------
-    # load(omega_dot) = load(a_v) + K (omega_dot - a_v), K = (K_f, K_m) analytic (fin_load.py)
-    fin_axis = (rot[0][2], rot[1][2], rot[2][2])  # e_axis = z_M; n_plate = x_M = u_x
-    f_a, m_a, k_f, k_m = model.fin_load.affine(fin_axis, (uxx, uxy, uxz), omega, bias, nu, nu_dot)
-    (kf00, kf01, kf02), (kf10, kf11, kf12), (kf20, kf21, kf22) = k_f
-    (km00, km01, km02), (km10, km11, km12), (km20, km21, km22) = k_m
-    # the maps along the free axes: K_f u_x, K_f u_y, K_m u_x, K_m u_y
-    kfx0 = kf00 * uxx + kf01 * uxy + kf02 * uxz
-    kfx1 = kf10 * uxx + kf11 * uxy + kf12 * uxz
-    kfx2 = kf20 * uxx + kf21 * uxy + kf22 * uxz
-    kfy0 = kf00 * uyx + kf01 * uyy + kf02 * uyz
-    kfy1 = kf10 * uyx + kf11 * uyy + kf12 * uyz
-    kfy2 = kf20 * uyx + kf21 * uyy + kf22 * uyz
-    kmx0 = km00 * uxx + km01 * uxy + km02 * uxz
-    kmx1 = km10 * uxx + km11 * uxy + km12 * uxz
-    kmx2 = km20 * uxx + km21 * uxy + km22 * uxz
-    kmy0 = km00 * uyx + km01 * uyy + km02 * uyz
-    kmy1 = km10 * uyx + km11 * uyy + km12 * uyz
-    kmy2 = km20 * uyx + km21 * uyy + km22 * uyz
-    ma0, ma1, ma2 = m_a
-    # -- computed torque: M_P f' + H with the controller's model (Eqs. 30-31) ----------------
-    mm0 = ixx * acx + ixy * acy + ixz * acz + gx
-    mm1 = ixy * acx + iyy * acy + iyz * acz + gy
-    mm2 = ixz * acx + iyz * acy + izz * acz + gz
-    if model.feedforward_fin_load:
-        mm0 -= ma0 + kmx0 * qc0 + kmy0 * qc1
-        mm1 -= ma1 + kmx1 * qc0 + kmy1 * qc1
-        mm2 -= ma2 + kmx2 * qc0 + kmy2 * qc1
-    # minimum-norm limb forces for the free-axis components (limb_forces_cardan):
-    # F = (J U) y with G y = U^T moment
-    y0, y1 = solve2_floats(
-        g_a, g_b, g_b, g_d, uxx * mm0 + uxy * mm1 + uxz * mm2, uyx * mm0 + uyy * mm1 + uyz * mm2
-    )
-    forces = [p * y0 + q * y1 for p, q in ju]
-    # -- plant: U^T [I_P omega_dot + omega x I_P omega - M_fin - J^T F] = 0 ------------------
-    # with omega_dot = U q_ddot + a_v, M_fin = m_a + K_m U q_ddot and U^T J^T F = G y:
-    # U^T (I_P - K_m) U q_ddot = U^T (m_a - omega x I_P omega - I_P a_v) + G y
-    t0 = ma0 - gx - (ixx * bx + ixy * by + ixz * bz)
-    t1 = ma1 - gy - (ixy * bx + iyy * by + iyz * bz)
-    t2 = ma2 - gz - (ixz * bx + iyz * by + izz * bz)
-    iux0 = ixx * uxx + ixy * uxy + ixz * uxz  # I_P u_x, I_P u_y
-    iux1 = ixy * uxx + iyy * uxy + iyz * uxz
-    iux2 = ixz * uxx + iyz * uxy + izz * uxz
-    iuy0 = ixx * uyx + ixy * uyy + ixz * uyz
-    iuy1 = ixy * uyx + iyy * uyy + iyz * uyz
-    iuy2 = ixz * uyx + iyz * uyy + izz * uyz
-    qa, qb = solve2_floats(
-        (uxx * iux0 + uxy * iux1 + uxz * iux2) - (uxx * kmx0 + uxy * kmx1 + uxz * kmx2),
-        (uxx * iuy0 + uxy * iuy1 + uxz * iuy2) - (uxx * kmy0 + uxy * kmy1 + uxz * kmy2),
-        (uyx * iux0 + uyy * iux1 + uyz * iux2) - (uyx * kmx0 + uyy * kmx1 + uyz * kmx2),
-        (uyx * iuy0 + uyy * iuy1 + uyz * iuy2) - (uyx * kmy0 + uyy * kmy1 + uyz * kmy2),
-        uxx * t0 + uxy * t1 + uxz * t2 + (g_a * y0 + g_b * y1),
-        uyx * t0 + uyy * t1 + uyz * t2 + (g_b * y0 + g_d * y1),
-    )
-    omega_dot = (uxx * qa + uyx * qb + bx, uxy * qa + uyy * qb + by, uxz * qa + uyz * qb + bz)
-    fa0, fa1, fa2 = f_a
-    fin_force = (
-        fa0 + kfx0 * qa + kfy0 * qb,
-        fa1 + kfx1 * qa + kfy1 * qb,
-        fa2 + kfx2 * qa + kfy2 * qb,
-    )
-    fin_moment = (
-        ma0 + kmx0 * qa + kmy0 * qb,
-        ma1 + kmx1 * qa + kmy1 * qb,
-        ma2 + kmx2 * qa + kmy2 * qb,
-    )
-    restrictive, couple, wrench = loads_floats(
-        model.body, inertia, rot, pose.directions, jac, pose.joints, geometry.pivot_xyz, omega,
-        omega_dot, fin_force, fin_moment, forces,
-    )  # fmt: skip
-    return (
-        (alpha_dot, beta_m_dot, qa, qb), wrench, ref.beta_sign * beta_m, ref.beta, gamma,
-        pose.lengths,
-        des_pose.lengths, d_dot, forces, fin_force, fin_moment, restrictive, couple, fin_axis,
-    )  # fmt: skip
-
-
-def _ideal_step(
-    model: PropulsionModel,
-    ref: FlappingReference,
-    pose: PoseLists,
-    u_x: Vec,
-    u_y: Vec,
-    omega: Vec,
-    omega_dot: Vec,
-    nu: Sequence[float],
-    nu_dot: Sequence[float] | None,
-) -> tuple:
-    """Beta exact: the platform follows the reference; limb forces by inverse dynamics.
-
-    Returns the fields of :class:`PropulsionOutput` in their order, as floats and tuples.
-    """
-    rot, jac = pose.rotation, pose.jacobian
-    fin_axis = (rot[0][2], rot[1][2], rot[2][2])  # e_axis = z_M; n_plate = x_M
-    fin_force, fin_moment = model.fin_load.load(
-        fin_axis, (rot[0][0], rot[1][0], rot[2][0]), omega, omega_dot, nu, nu_dot
-    )
-    inertia = body_inertia_floats(model.body, rot)
-    ixx, iyy, izz, ixy, ixz, iyz = inertia
-    wx, wy, wz = omega
-    ax, ay, az = omega_dot
-    hx = ixx * wx + ixy * wy + ixz * wz  # I_P omega
-    hy = ixy * wx + iyy * wy + iyz * wz
-    hz = ixz * wx + iyz * wy + izz * wz
-    # Euler about the pivot: I_P omega_dot + omega x I_P omega - M_fin (required_joint_moment)
-    required = (
-        ixx * ax + ixy * ay + ixz * az + (wy * hz - wz * hy) - fin_moment[0],
-        ixy * ax + iyy * ay + iyz * az + (wz * hx - wx * hz) - fin_moment[1],
-        ixz * ax + iyz * ay + izz * az + (wx * hy - wy * hx) - fin_moment[2],
-    )
-    angles = (0.0, ref.beta_sign * ref.beta, ref.gamma)
-    if model.joint == CARDAN:
-        (uxx, uxy, uxz), (uyx, uyy, uyz) = u_x, u_y
-        ju = []
-        for jx, jy, jz in jac:
-            ju.append((jx * uxx + jy * uxy + jz * uxz, jx * uyx + jy * uyy + jz * uyz))
-        g_a, g_b, g_d = _free_axis_gram(ju, angles)
-        m0, m1, m2 = required
-        y0, y1 = solve2_floats(
-            g_a, g_b, g_b, g_d, uxx * m0 + uxy * m1 + uxz * m2, uyx * m0 + uyy * m1 + uyz * m2
-        )
-        forces = [p * y0 + q * y1 for p, q in ju]
-    else:
-        j_arr = np.array(jac)
-        cond = condition_number(j_arr)
-        if not cond <= SINGULARITY_CONDITION:
-            raise singular_pose_error(angles, "limb Jacobian of the spherical joint", cond)
-        forces = np.linalg.solve(j_arr.T, np.array(required)).tolist()
-    restrictive, couple, wrench = loads_floats(
-        model.body, inertia, rot, pose.directions, jac, pose.joints, model.geometry.pivot_xyz,
-        omega, omega_dot, fin_force, fin_moment, forces,
-    )  # fmt: skip
-    speeds = [jx * wx + jy * wy + jz * wz for jx, jy, jz in jac]
-    return (
-        (), wrench, ref.beta, ref.beta, ref.gamma, pose.lengths, pose.lengths, speeds, forces,
-        fin_force, fin_moment, restrictive, couple, fin_axis,
-    )  # fmt: skip
+    if compilable(model):
+        res = kernel_step(model, t, state, nu, generator, nu_dot).tolist()
+        return tuple(res[R_RATES : R_RATES + model.n_states]), tuple(res[R_WRENCH : R_WRENCH + 6])
+    out = reference_step(model, t, state, nu, generator, nu_dot)
+    return tuple(out["state_derivative"].tolist()), tuple(out["wrench"].tolist())
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,18 @@ from scipy.special import j0, j1
 
 from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.schema import Vehicle
+from bauv_cli.propulsion.kernels import (
+    F_DRAG,
+    F_LENGTH,
+    F_M0,
+    F_M1,
+    F_M2,
+    F_MV,
+    F_PIVOT,
+    F_ROOT,
+    FIN_SIZE,
+    fin_terms_kernel,
+)  # fmt: skip
 
 #: Tolerance on |e| = |n| = 1 and e . n = 0 of the fin's axes [-].
 AXIS_TOLERANCE = 1e-6
@@ -77,6 +89,7 @@ class FinLoadModel:
     m0: float = field(init=False, repr=False)
     m1: float = field(init=False, repr=False)
     m2: float = field(init=False, repr=False)
+    packed: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         checks = (
@@ -98,6 +111,12 @@ class FinLoadModel:
         object.__setattr__(self, "m0", m * (b - a))
         object.__setattr__(self, "m1", m * (b * b - a * a) / 2.0)
         object.__setattr__(self, "m2", m * (b**3 - a**3) / 3.0)
+        packed = np.zeros(FIN_SIZE)
+        packed[F_MV], packed[F_LENGTH], packed[F_ROOT], packed[F_DRAG] = m, b, a, self.drag_per_length
+        packed[F_M0], packed[F_M1], packed[F_M2] = self.m0, self.m1, self.m2
+        packed[F_PIVOT : F_PIVOT + 3] = self.pivot
+        packed.flags.writeable = False
+        object.__setattr__(self, "packed", packed)
 
 
 def fin_load_model(
@@ -241,91 +260,18 @@ def _terms_floats(
     nu: Sequence[float],
     nu_dot: Sequence[float] | None,
 ) -> tuple[float, ...]:
-    """:func:`_terms` on plain floats, unchecked (Eqs. F2-F8; hot path)."""
-    ex, ey, ez = e_axis
-    nx, ny, nz = n_plate
-    ofx, ofy, ofz = omega_fin
-    dofx, dofy, dofz = omega_fin_dot
-    vx, vy, vz, p, q, r = nu
-    if nu_dot is None:
-        dvx = dvy = dvz = dp = dq = dr = 0.0
-    else:
-        dvx, dvy, dvz, dp, dq, dr = nu_dot
-    px, py, pz = model.pivot
-    length = model.length
-    m = model.virtual_mass
-    m0, m1, m2 = model.m0, model.m1, model.m2
+    """:func:`_terms` unchecked, by the compiled kernel (Eqs. F2-F8).
 
-    # span direction s = e x n (fixed in the fin)
-    sx = ey * nz - ez * ny
-    sy = ez * nx - ex * nz
-    sz = ex * ny - ey * nx
-    # pivot velocity V_O = v + omega_b x r_P (F2)
-    Vx = vx + q * pz - r * py
-    Vy = vy + r * px - p * pz
-    Vz = vz + p * py - q * px
-    # fin angular velocity (inertial, body components) Omega = omega_b + omega_fin
-    Wx, Wy, Wz = p + ofx, q + ofy, r + ofz
-    # normal velocity w(sigma) = w0 + w1 sigma, tangential u (uniform) (F2)
-    w0 = Vx * nx + Vy * ny + Vz * nz
-    w1 = Wx * sx + Wy * sy + Wz * sz
-    u = Vx * ex + Vy * ey + Vz * ez
-    # pivot acceleration a_O = v_dot + omega_b_dot x r_P + omega_b x V_O (inertial, body comps)
-    ax = dvx + dq * pz - dr * py + q * Vz - r * Vy
-    ay = dvy + dr * px - dp * pz + r * Vx - p * Vz
-    az = dvz + dp * py - dq * px + p * Vy - q * Vx
-    # Omega_dot (inertial) = omega_b_dot + omega_fin_dot + omega_b x omega_fin
-    Ax = dp + dofx + q * ofz - r * ofy
-    Ay = dq + dofy + r * ofx - p * ofz
-    Az = dr + dofz + p * ofy - q * ofx
-    # Omega x n and Omega x s (rates of the fin-fixed unit vectors)
-    onx = Wy * nz - Wz * ny
-    ony = Wz * nx - Wx * nz
-    onz = Wx * ny - Wy * nx
-    osx = Wy * sz - Wz * sy
-    osy = Wz * sx - Wx * sz
-    osz = Wx * sy - Wy * sx
-    # rates of w0 and w1 (F6)
-    dw0 = ax * nx + ay * ny + az * nz + Vx * onx + Vy * ony + Vz * onz
-    dw1 = Ax * sx + Ay * sy + Az * sz
-
-    # water momentum P = (m0 w0 + m1 w1) n and angular momentum about the pivot
-    # H = (m1 w0 + m2 w1) s (F3)
-    cp = m0 * w0 + m1 * w1
-    ch = m1 * w0 + m2 * w1
-    Px, Py, Pz = cp * nx, cp * ny, cp * nz
-    Hx, Hy, Hz = ch * sx, ch * sy, ch * sz
-    # added-mass reaction -dP/dt (F4) and -dH/dt - V_O x P (F5)
-    cdp = m0 * dw0 + m1 * dw1
-    cdh = m1 * dw0 + m2 * dw1
-    fax = -(cdp * nx + cp * onx)
-    fay = -(cdp * ny + cp * ony)
-    faz = -(cdp * nz + cp * onz)
-    max_ = -(cdh * sx + ch * osx) - (Vy * Pz - Vz * Py)
-    may = -(cdh * sy + ch * osy) - (Vz * Px - Vx * Pz)
-    maz = -(cdh * sz + ch * osz) - (Vx * Py - Vy * Px)
-    # trailing-edge terms m w u n - (1/2) m w^2 e and their moment L e x (m w u n) (F4, F5)
-    wte = w0 + length * w1
-    cn = m * wte * u
-    ce = -0.5 * m * wte * wte
-    ftx = cn * nx + ce * ex
-    fty = cn * ny + ce * ey
-    ftz = cn * nz + ce * ez
-    cm = length * cn
-    mtx, mty, mtz = cm * sx, cm * sy, cm * sz
-    # optional resistive crossflow drag -k |w| w n per unit length (F8)
-    k = model.drag_per_length
-    if k > 0.0:
-        j0, j1_ = _drag_integrals(w0, w1, model.root, length)
-        frx, fry, frz = -k * j0 * nx, -k * j0 * ny, -k * j0 * nz
-        mrx, mry, mrz = -k * j1_ * sx, -k * j1_ * sy, -k * j1_ * sz
-    else:
-        frx = fry = frz = mrx = mry = mrz = 0.0
-    return (
-        fax, fay, faz, ftx, fty, ftz, frx, fry, frz,
-        max_, may, maz, mtx, mty, mtz, mrx, mry, mrz,
-        Px, Py, Pz, Hx, Hy, Hz,
+    :func:`~bauv_cli.propulsion.kernels.fin_terms_kernel`; its vector form is
+    :func:`~bauv_cli.propulsion.reference.reference_fin_load`.
+    """
+    out = np.empty(24)
+    rates = np.zeros(6) if nu_dot is None else np.asarray(nu_dot, dtype=float)
+    fin_terms_kernel(
+        model.packed, np.asarray(e_axis, float), np.asarray(n_plate, float), np.asarray(omega_fin, float),
+        np.asarray(omega_fin_dot, float), np.asarray(nu, float), rates, out,
     )  # fmt: skip
+    return tuple(out.tolist())
 
 
 def caudal_fin_load(

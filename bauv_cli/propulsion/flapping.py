@@ -19,8 +19,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 from typing import NamedTuple
+
+import numpy as np
 
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.nomenclature import (
@@ -364,6 +367,13 @@ class FlappingGenerator:
         if params.mode is None:
             params = replace(params, mode=SIDEWAYS)
         return cls((FlappingLaw(params, float(t0)),))
+
+    @cached_property
+    def packed(self) -> np.ndarray:
+        """The segments as the compiled kernels read them (``packing.pack_generator``)."""
+        from bauv_cli.propulsion.packing import pack_generator  # packing reads this module
+
+        return pack_generator(self)
 
     def segment_at(self, t: float) -> Segment:
         """Return the segment in force at time ``t`` [s]."""

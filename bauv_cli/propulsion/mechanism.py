@@ -15,8 +15,7 @@ per-run constants and :class:`MechanismPose` one evaluated configuration.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import NamedTuple
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -65,6 +64,23 @@ def solve2_floats(a: float, b: float, c: float, d: float, r0: float, r1: float) 
     if not (math.isfinite(det) and abs(det) > 1e-14 * scale):
         raise singular_system_error(det)
     return (d * r0 - b * r1) / det, (a * r1 - c * r0) / det
+
+
+#: Largest |alpha|, |beta_M| the platform may reach [rad]: twice the +-30 deg design range.
+#: Beyond it the limbs would have to pass the fin through the hull; a controller that lets the
+#: fin get there cannot hold it against its load, and the run stops (docs/model.md).
+WORKSPACE_LIMIT = math.radians(60.0)
+
+
+def workspace_error(t: float, alpha: float, beta_m: float) -> SimulationError:
+    """The platform left its workspace at time ``t`` [s], angles alpha, beta_M [rad]."""
+    return SimulationError(
+        f"limb controller: at t = {t:.4g} s the platform is at alpha = "
+        f"{math.degrees(alpha):.3g} deg, beta_M = {math.degrees(beta_m):.3g} deg, beyond "
+        f"the +-{math.degrees(WORKSPACE_LIMIT):.0f} deg workspace: the PD law (whose model "
+        "omits the water load) cannot hold the fin; use the ideal controller, "
+        "feedforward_fin_load, or a smaller fin virtual mass"
+    )
 
 
 def singular_system_error(det: float) -> SimulationError:
@@ -186,19 +202,6 @@ class MechanismGeometry:
     joints_fixed: np.ndarray
     joints_platform: np.ndarray
     joints_base: np.ndarray
-    # plain-float copies for the hot path (mechanism_pose)
-    platform_xy: tuple[tuple[float, float], ...] = field(init=False, repr=False, compare=False)
-    base_points: tuple[tuple[float, ...], ...] = field(init=False, repr=False, compare=False)
-    pivot_xyz: tuple[float, ...] = field(init=False, repr=False, compare=False)
-    rotation_rows: tuple[tuple[float, ...], ...] = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        xy = tuple((float(p[0]), float(p[1])) for p in self.joints_platform.tolist())
-        object.__setattr__(self, "platform_xy", xy)
-        object.__setattr__(self, "base_points", tuple(tuple(p) for p in self.joints_base.tolist()))
-        object.__setattr__(self, "pivot_xyz", tuple(self.pivot.tolist()))
-        rows = tuple(tuple(r) for r in self.rotation_fixed.tolist())
-        object.__setattr__(self, "rotation_rows", rows)
 
 
 def geometry_from_parameters(
@@ -291,81 +294,39 @@ class MechanismPose:
 Vec = tuple[float, float, float]
 
 
-class PoseLists(NamedTuple):
-    """:class:`MechanismPose` as plain floats (hot path): rows of 3-tuples, body frame."""
-
-    rotation: tuple[Vec, Vec, Vec]
-    levers: list[Vec]
-    joints: list[Vec]
-    limbs: list[Vec]
-    directions: list[Vec]
-    jacobian: list[Vec]
-    lengths: list[float]
-
-
-def pose_lists(geometry: MechanismGeometry, alpha: float, beta: float, gamma: float) -> PoseLists:
-    """Evaluate the mechanism in plain floats (Eqs. 8, 21-23; hot path).
-
-    See :func:`mechanism_pose`, which returns the same as arrays.
-    """
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    cb, sb = math.cos(beta), math.sin(beta)
-    cg, sg = math.cos(gamma), math.sin(gamma)
-    # R_F^M = Rz(gamma) Ry(beta) Rx(alpha) (Eq. 8 form), by columns
-    c00, c01, c02 = cg * cb, sg * cb, -sb
-    c10, c11, c12 = cg * sb * sa - sg * ca, sg * sb * sa + cg * ca, cb * sa
-    c20, c21, c22 = cg * sb * ca + sg * sa, sg * sb * ca - cg * sa, cb * ca
-    # R_B^M = R_B^F R_F^M, by rows; its columns x_M, y_M, z_M in body axes
-    (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = geometry.rotation_rows
-    x0, y0 = f00 * c00 + f01 * c01 + f02 * c02, f00 * c10 + f01 * c11 + f02 * c12
-    x1, y1 = f10 * c00 + f11 * c01 + f12 * c02, f10 * c10 + f11 * c11 + f12 * c12
-    x2, y2 = f20 * c00 + f21 * c01 + f22 * c02, f20 * c10 + f21 * c11 + f22 * c12
-    rotation = (
-        (x0, y0, f00 * c20 + f01 * c21 + f02 * c22),
-        (x1, y1, f10 * c20 + f11 * c21 + f12 * c22),
-        (x2, y2, f20 * c20 + f21 * c21 + f22 * c22),
-    )
-    px, py, pz = geometry.pivot_xyz
-    levers, joints, limbs, directions, jacobian, lengths = [], [], [], [], [], []
-    for (bx, by), (ax, ay, az) in zip(geometry.platform_xy, geometry.base_points, strict=True):
-        rx, ry, rz = bx * x0 + by * y0, bx * x1 + by * y1, bx * x2 + by * y2  # B_i^M has z = 0
-        jx, jy, jz = px + rx, py + ry, pz + rz  # B_i (Eq. 23)
-        lx, ly, lz = jx - ax, jy - ay, jz - az
-        d = math.sqrt(lx * lx + ly * ly + lz * lz)
-        if not (d > 1e-9 and math.isfinite(d)):
-            raise degenerate_limb_error(d, alpha, beta, gamma)
-        nx, ny, nz = lx / d, ly / d, lz / d
-        levers.append((rx, ry, rz))
-        joints.append((jx, jy, jz))
-        limbs.append((lx, ly, lz))
-        directions.append((nx, ny, nz))  # Eq. 21
-        jacobian.append((ry * nz - rz * ny, rz * nx - rx * nz, rx * ny - ry * nx))
-        lengths.append(d)
-    return PoseLists(rotation, levers, joints, limbs, directions, jacobian, lengths)
-
-
 def mechanism_pose(geometry: MechanismGeometry, alpha: float, beta: float, gamma: float) -> MechanismPose:
-    """Evaluate the mechanism at platform angles (alpha, beta_M, gamma) [rad].
+    """Evaluate the mechanism at platform angles (alpha, beta_M, gamma) [rad] (matrix form).
 
-    B_i = F_B T M_F T B_i^M (Eq. 23), limb vectors A_i B_i and unit vectors n_AB (Eq. 21),
-    lengths d_i, and the limb Jacobian J with rows r_i x n_i, r_i = B_i - O_M, because
-    d_dot_i = n_i . (omega x r_i) = (r_i x n_i) . omega.
+    B_i = F_B T M_F T B_i^M (Eq. 23) with M_F T of Eq. 19, limb vectors A_i B_i and unit
+    vectors n_AB (Eq. 21), lengths d_i, and the limb Jacobian J with rows r_i x n_i,
+    r_i = B_i - O_M, because d_dot_i = n_i . (omega x r_i) = (r_i x n_i) . omega. The
+    compiled :func:`~bauv_cli.propulsion.kernels.pose_kernel` is held to this.
 
     Raises
     ------
     SimulationError
         A limb has zero length or a non-finite value appears.
     """
-    p = pose_lists(geometry, alpha, beta, gamma)
+    transform = geometry.fixed_transform @ platform_transform(alpha, beta, gamma, geometry.ell)
+    rotation = transform[:3, :3]
+    points = np.column_stack((geometry.joints_platform, np.ones(3)))
+    joints = (points @ transform.T)[:, :3]
+    limbs = joints - geometry.joints_base
+    lengths = np.sqrt(np.sum(limbs * limbs, axis=1))
+    for d in lengths.tolist():
+        if not (d > 1e-9 and math.isfinite(d)):
+            raise degenerate_limb_error(d, alpha, beta, gamma)
+    directions = limbs / lengths[:, None]
+    levers = joints - geometry.pivot
     return MechanismPose(
         angles=(float(alpha), float(beta), float(gamma)),
-        rotation=np.array(p.rotation),
-        joints_platform=np.array(p.joints),
-        levers=np.array(p.levers),
-        limbs=np.array(p.limbs),
-        lengths=np.array(p.lengths),
-        directions=np.array(p.directions),
-        jacobian=np.array(p.jacobian),
+        rotation=rotation,
+        joints_platform=joints,
+        levers=levers,
+        limbs=limbs,
+        lengths=lengths,
+        directions=directions,
+        jacobian=np.cross(levers, directions),
     )
 
 

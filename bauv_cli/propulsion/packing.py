@@ -6,20 +6,16 @@ of the flapping generator (an event). Offsets: :mod:`bauv_cli.propulsion.kernels
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
-from bauv_cli.propulsion.fin_load import CaudalFinLoad, FinLoadModel
+from bauv_cli.config.errors import SimulationError
+from bauv_cli.propulsion.fin_load import NOT_FINITE_MESSAGE, CaudalFinLoad, FinLoadModel
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingLaw, beta_sign, mode_gamma
 from bauv_cli.propulsion.kernels import (
-    F_DRAG,
-    F_LENGTH,
-    F_M0,
-    F_M1,
-    F_M2,
-    F_MV,
-    F_PIVOT,
-    F_ROOT,
-    FIN_SIZE,
+    DEGENERATE_LIMB,
+    FIN_LOAD_NOT_FINITE,
     LAW,
     M_BASE,
     M_COM,
@@ -33,9 +29,20 @@ from bauv_cli.propulsion.kernels import (
     M_PLATFORM,
     M_ROT,
     MECH_SIZE,
+    RESULT_SIZE,
     SEGMENT_COLUMNS,
+    SINGULAR_POSE,
+    SINGULAR_SYSTEM,
     TRANSITION,
+    WORKSPACE,
 )  # fmt: skip
+from bauv_cli.propulsion.mechanism import (
+    degenerate_limb_error,
+    singular_pose_error,
+    singular_system_error,
+    workspace_error,
+)
+from bauv_cli.propulsion.step_kernels import WORK_SIZE, propulsion_kernel
 from bauv_cli.propulsion.transmission import CARDAN
 
 
@@ -46,14 +53,10 @@ def _frozen(array: np.ndarray) -> np.ndarray:
 
 def pack_fin(model: FinLoadModel) -> np.ndarray:
     """The fin-load constants (F1, F3, F8) as the kernels read them (FIN_SIZE,)."""
-    fin = np.zeros(FIN_SIZE)
-    fin[F_MV], fin[F_LENGTH], fin[F_ROOT] = model.virtual_mass, model.length, model.root
-    fin[F_DRAG], fin[F_M0], fin[F_M1], fin[F_M2] = model.drag_per_length, model.m0, model.m1, model.m2
-    fin[F_PIVOT : F_PIVOT + 3] = model.pivot
-    return _frozen(fin)
+    return model.packed
 
 
-def compilable(model: object) -> bool:
+def compilable(model: Any) -> bool:
     """Whether the compiled kernels can run this propulsion model.
 
     They carry the LAEBT fin load (:class:`CaudalFinLoad`) and the twist-locked pivot; a
@@ -62,7 +65,7 @@ def compilable(model: object) -> bool:
     return isinstance(model.fin_load, CaudalFinLoad) and model.joint == CARDAN
 
 
-def pack_mechanism(model: object) -> np.ndarray:
+def pack_mechanism(model: Any) -> np.ndarray:
     """Mechanism, moving assembly, gains and controller of a PropulsionModel (MECH_SIZE,)."""
     geometry, body = model.geometry, model.body
     mech = np.zeros(MECH_SIZE)
@@ -70,7 +73,8 @@ def pack_mechanism(model: object) -> np.ndarray:
     mech[M_PIVOT : M_PIVOT + 3] = geometry.pivot
     mech[M_PLATFORM : M_PLATFORM + 6] = geometry.joints_platform[:, :2].ravel()
     mech[M_BASE : M_BASE + 9] = geometry.joints_base.ravel()
-    mech[M_INERTIA : M_INERTIA + 6] = body.inertia_xyz
+    i = body.inertia_pivot
+    mech[M_INERTIA : M_INERTIA + 6] = (i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2])
     mech[M_COM : M_COM + 3] = body.com
     mech[M_MASS], mech[M_KP], mech[M_KV] = body.mass, model.kp, model.kv
     mech[M_IDEAL] = 0.0 if model.n_states else 1.0
@@ -91,3 +95,51 @@ def pack_generator(generator: FlappingGenerator) -> np.ndarray:
             row[0], row[6], row[8] = TRANSITION, mode_gamma(segment.mode_from), mode_gamma(segment.mode_to)
             row[7], row[9] = beta_sign(segment.mode_to), segment.duration
     return _frozen(table)
+
+
+def propulsion_kernel_error(status: np.ndarray, info: np.ndarray) -> SimulationError | None:
+    """The error of a propulsion kernel's status, worded as the reference path words it."""
+    code = int(status[0])
+    if code == WORKSPACE:
+        return workspace_error(float(info[0]), float(info[1]), float(info[2]))
+    if code == SINGULAR_POSE:
+        angles = (float(info[0]), float(info[1]), float(info[2]))
+        return singular_pose_error(angles, "twist-locked limb Jacobian J U", float(info[3]))
+    if code == SINGULAR_SYSTEM:
+        return singular_system_error(float(info[0]))
+    if code == DEGENERATE_LIMB:
+        return degenerate_limb_error(float(info[0]), float(info[1]), float(info[2]), float(info[3]))
+    if code == FIN_LOAD_NOT_FINITE:
+        return SimulationError(NOT_FINITE_MESSAGE)
+    return None
+
+
+def kernel_step(
+    model: Any,
+    t: float,
+    state: Any,
+    nu: Any,
+    generator: FlappingGenerator,
+    nu_dot: Any = None,
+) -> np.ndarray:
+    """One propulsion evaluation by the compiled kernel (RESULT_SIZE,), for Python callers.
+
+    Raises
+    ------
+    SimulationError
+        Singular pose, platform outside its workspace, or a non-finite fin load.
+    """
+    res, work = np.empty(RESULT_SIZE), np.zeros(WORK_SIZE)
+    status, info = np.zeros(2, np.int64), np.zeros(4)
+    xp = np.zeros(4)
+    if model.n_states:
+        xp[:] = state
+    rates = np.zeros(6) if nu_dot is None else np.asarray(nu_dot, dtype=float)
+    propulsion_kernel(
+        model.packed, model.fin_load.model.packed, generator.packed, float(t), xp,
+        np.asarray(nu, dtype=float), rates, res, work, status, info,
+    )  # fmt: skip
+    if status[0] != 0:
+        error = propulsion_kernel_error(status, info)
+        raise error if error is not None else SimulationError(f"propulsion kernel status {status[0]}")
+    return res

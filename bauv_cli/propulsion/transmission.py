@@ -31,8 +31,7 @@ propulsion wrench.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -40,7 +39,6 @@ from bauv_cli.config.schema import Vehicle
 from bauv_cli.propulsion.mechanism import (
     SINGULARITY_CONDITION,
     MechanismPose,
-    Vec,
     check_regular,
     cross,
     gram_condition,
@@ -76,15 +74,6 @@ class MovingBody:
     inertia_pivot: np.ndarray
     fin_mass: float
     rod_mass: float
-    # plain-float copies for the hot path: com, and (Ixx, Iyy, Izz, Ixy, Ixz, Iyz) in {O_M}
-    com_xyz: tuple[float, ...] = field(init=False, repr=False, compare=False)
-    inertia_xyz: tuple[float, ...] = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        i = self.inertia_pivot
-        flat = (i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2])
-        object.__setattr__(self, "com_xyz", tuple(self.com.tolist()))
-        object.__setattr__(self, "inertia_xyz", tuple(float(v) for v in flat))
 
 
 def moving_body_from_parameters(
@@ -366,107 +355,7 @@ def loads_from_limb_forces(
     The restrictive limb's force and couple follow from the moving assembly's Newton-Euler
     equations, then the vehicle wrench.
     """
-    rotation = pose.rotation.tolist()
-    restrictive, couple, wrench = loads_floats(
-        body, body_inertia_floats(body, rotation), rotation, pose.directions.tolist(),
-        pose.jacobian.tolist(), pose.joints_platform.tolist(), tuple(pivot.tolist()),
-        omega.tolist(), omega_dot.tolist(), fin_force.tolist(), fin_moment.tolist(),
-        limb_forces.tolist(),
-    )  # fmt: skip
-    return LimbLoads(limb_forces, np.array(restrictive), np.array(couple), np.array(wrench))
-
-
-def body_inertia_floats(
-    body: MovingBody, rotation: Sequence[Sequence[float]]
-) -> tuple[float, float, float, float, float, float]:
-    """(Ixx, Iyy, Izz, Ixy, Ixz, Iyz) of R I_P R^T in body axes, plain floats [kg m^2].
-
-    :func:`inertia_in_body` of the moving assembly's inertia about the pivot (Eqs. 30-31).
-    """
-    xx, yy, zz, xy, xz, yz = body.inertia_xyz
-    (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rotation
-    # T = R I, row by row
-    ta0 = a0 * xx + a1 * xy + a2 * xz
-    ta1 = a0 * xy + a1 * yy + a2 * yz
-    ta2 = a0 * xz + a1 * yz + a2 * zz
-    tb0 = b0 * xx + b1 * xy + b2 * xz
-    tb1 = b0 * xy + b1 * yy + b2 * yz
-    tb2 = b0 * xz + b1 * yz + b2 * zz
-    tc0 = c0 * xx + c1 * xy + c2 * xz
-    tc1 = c0 * xy + c1 * yy + c2 * yz
-    tc2 = c0 * xz + c1 * yz + c2 * zz
-    return (
-        ta0 * a0 + ta1 * a1 + ta2 * a2,
-        tb0 * b0 + tb1 * b1 + tb2 * b2,
-        tc0 * c0 + tc1 * c1 + tc2 * c2,
-        ta0 * b0 + ta1 * b1 + ta2 * b2,
-        ta0 * c0 + ta1 * c1 + ta2 * c2,
-        tb0 * c0 + tb1 * c1 + tb2 * c2,
-    )
-
-
-def loads_floats(
-    body: MovingBody,
-    inertia: Sequence[float],
-    rotation: Sequence[Sequence[float]],
-    directions: Sequence[Sequence[float]],
-    jacobian: Sequence[Sequence[float]],
-    joints: Sequence[Sequence[float]],
-    pivot: Sequence[float],
-    omega: Sequence[float],
-    omega_dot: Sequence[float],
-    fin_force: Sequence[float],
-    fin_moment: Sequence[float],
-    limb_forces: Sequence[float],
-) -> tuple[Vec, Vec, tuple[float, ...]]:
-    """:func:`loads_from_limb_forces` in plain floats (hot path): (F_R, C, wrench).
-
-    The same relations as :func:`restrictive_force`, :func:`joint_couple` and
-    :func:`vehicle_wrench` (Eqs. 24-27, 31), which the tests check against this one by one.
-    ``inertia`` is :func:`body_inertia_floats` of ``body`` at ``rotation``, which the caller
-    has already computed.
-    """
-    wx, wy, wz = omega
-    ax, ay, az = omega_dot
-    ixx, iyy, izz, ixy, ixz, iyz = inertia
-    hx = ixx * wx + ixy * wy + ixz * wz
-    hy = ixy * wx + iyy * wy + iyz * wz
-    hz = ixz * wx + iyz * wy + izz * wz
-    mfx, mfy, mfz = fin_moment
-    # C = I omega_dot + omega x I omega - M_fin - J^T F (joint_couple)
-    cx = ixx * ax + ixy * ay + ixz * az + wy * hz - wz * hy - mfx
-    cy = ixy * ax + iyy * ay + iyz * az + wz * hx - wx * hz - mfy
-    cz = ixz * ax + iyz * ay + izz * az + wx * hy - wy * hx - mfz
-    # a_com = omega_dot x r_c + omega x (omega x r_c), r_c = R com (com_acceleration)
-    q0, q1, q2 = body.com_xyz
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation
-    qx = r00 * q0 + r01 * q1 + r02 * q2
-    qy = r10 * q0 + r11 * q1 + r12 * q2
-    qz = r20 * q0 + r21 * q1 + r22 * q2
-    vx, vy, vz = wy * qz - wz * qy, wz * qx - wx * qz, wx * qy - wy * qx
-    acx = ay * qz - az * qy + wy * vz - wz * vy
-    acy = az * qx - ax * qz + wz * vx - wx * vz
-    acz = ax * qy - ay * qx + wx * vy - wy * vx
-    ffx, ffy, ffz = fin_force
-    m = body.mass
-    # F_R = M a_com - F_fin - sum F_i n_i (restrictive_force)
-    frx, fry, frz = m * acx - ffx, m * acy - ffy, m * acz - ffz
-    fx = fy = fz = mx = my = mz = 0.0
-    for f, (nx, ny, nz), (jx, jy, jz), (bx, by, bz) in zip(
-        limb_forces, directions, jacobian, joints, strict=True
-    ):
-        lx, ly, lz = f * nx, f * ny, f * nz  # actuator i on the platform
-        frx, fry, frz = frx - lx, fry - ly, frz - lz
-        cx, cy, cz = cx - f * jx, cy - f * jy, cz - f * jz
-        fx, fy, fz = fx - lx, fy - ly, fz - lz  # vehicle_wrench: -F n along the limb line
-        mx -= by * lz - bz * ly
-        my -= bz * lx - bx * lz
-        mz -= bx * ly - by * lx
-    px, py, pz = pivot
-    wrench = (
-        fx - frx, fy - fry, fz - frz,
-        mx - (py * frz - pz * fry) - cx,
-        my - (pz * frx - px * frz) - cy,
-        mz - (px * fry - py * frx) - cz,
-    )  # fmt: skip
-    return (frx, fry, frz), (cx, cy, cz), wrench
+    restrictive = restrictive_force(body, pose, omega, omega_dot, fin_force, limb_forces)
+    couple = joint_couple(body, pose, omega, omega_dot, fin_moment, limb_forces)
+    wrench = vehicle_wrench(pose, pivot, limb_forces, restrictive, couple)
+    return LimbLoads(np.asarray(limb_forces, dtype=float), restrictive, couple, wrench)

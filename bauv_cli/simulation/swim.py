@@ -26,7 +26,8 @@ import numpy as np
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import SimulationSettings
-from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES, PlantModel, build_plant, vehicle_derivatives
+from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES, PlantModel, build_plant
+from bauv_cli.dynamics.reference import reference_vehicle_derivatives
 from bauv_cli.propulsion.actuator import ActuatorReport, actuator_check
 from bauv_cli.propulsion.controller import (
     PD,
@@ -38,6 +39,7 @@ from bauv_cli.propulsion.controller import (
     initial_state,
     propulsion_rates,
     propulsion_step,
+    reference_step,
     tracking_report,
 )
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
@@ -134,29 +136,21 @@ def compiled_swim(
 
 
 def swim_rhs(model: SwimModel) -> Callable[[float, np.ndarray, FlappingGenerator], np.ndarray]:
-    """dx/dt of the swimming vehicle (hot path: one propulsion step, one plant evaluation).
+    """dx/dt of the swimming vehicle by the matrix-form reference (the reference path).
 
-    The state is read once into plain floats; the propulsion gives its rates and wrench as
-    floats (:func:`~bauv_cli.propulsion.controller.propulsion_rates`), the plant Eqs. 7-9, 50.
+    :func:`~bauv_cli.propulsion.controller.reference_step` gives the propulsion's rates and
+    wrench, :func:`~bauv_cli.dynamics.reference.reference_vehicle_derivatives` the plant
+    (Eqs. 7-9, 50). Slow and readable: runs take their steps in the compiled kernels
+    (:func:`compiled_swim`), which the tests hold to this.
     """
     plant, propulsion = model.plant, model.propulsion
-    if propulsion.n_states == 0:
-
-        def rhs_ideal(t: float, x: np.ndarray, generator: FlappingGenerator) -> np.ndarray:
-            values = x.tolist()
-            nu = values[6:12]
-            _, wrench = propulsion_rates(propulsion, t, (), nu, generator)
-            return vehicle_derivatives(plant, values[:6], nu, wrench)
-
-        return rhs_ideal
+    n_p = propulsion.n_states
 
     def rhs(t: float, x: np.ndarray, generator: FlappingGenerator) -> np.ndarray:
-        values = x.tolist()
-        nu = values[6:12]
-        rates, wrench = propulsion_rates(propulsion, t, values[12:], nu, generator)
-        x_dot = np.empty(len(values))
-        x_dot[:12] = vehicle_derivatives(plant, values[:6], nu, wrench)
-        x_dot[12:] = rates
+        step = reference_step(propulsion, t, x[12:], x[6:12], generator)
+        x_dot = np.empty(12 + n_p)
+        x_dot[:12] = reference_vehicle_derivatives(plant, x[:6], x[6:12], step["wrench"])
+        x_dot[12:] = step["state_derivative"]
         return x_dot
 
     return rhs
@@ -172,11 +166,11 @@ def output_row(propulsion: PropulsionModel, output: PropulsionOutput, nu: Sequen
 
 
 def swim_outputs(model: SwimModel) -> Callable[[float, np.ndarray, FlappingGenerator], list[float]]:
-    """Sampled outputs: fin angle, propulsion wrench and limb lengths, speeds and forces."""
+    """Sampled outputs by the reference: fin angle, wrench and limb lengths, speeds and forces."""
 
     def outputs(t: float, x: np.ndarray, generator: FlappingGenerator) -> list[float]:
-        output = propulsion_step(model.propulsion, t, x[12:], x[6:12], generator)
-        return output_row(model.propulsion, output, x[6:12])
+        step = reference_step(model.propulsion, t, x[12:], x[6:12], generator)
+        return output_row(model.propulsion, PropulsionOutput(**step), x[6:12])
 
     return outputs
 
