@@ -91,7 +91,7 @@ def test_signals_are_held_while_a_set_is_moved_into_place():
 
 SCENARIO = (
     "name: long\ninitial_state: {position: [0, 0, 0]}\n"
-    "schedule: [{t: 0.0, mode: sideways, case: full, frequency: 2.0}]\nsimulation: {duration: 120.0}\n"
+    "schedule: [{t: 0.0, mode: sideways, case: full, frequency: 2.0}]\nsimulation: {duration: 4000.0}\n"
 )
 
 
@@ -104,7 +104,7 @@ def test_a_signal_during_a_run_leaves_no_result_files(tmp_path, signum, code, wo
         [sys.executable, "-m", "bauv_cli", "openloop", "s.yaml", "--out", str(out)],
         cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    time.sleep(4.0)  # imports done, simulating (a 120 s run takes far longer than this)
+    time.sleep(4.0)  # imports done, simulating (a 4000 s run takes far longer than this)
     child.send_signal(signum)
     _, stderr = child.communicate(timeout=60)
     assert child.returncode == code, stderr
@@ -113,7 +113,7 @@ def test_a_signal_during_a_run_leaves_no_result_files(tmp_path, signum, code, wo
 
 
 def test_a_signal_keeps_the_previous_results(tmp_path):
-    (tmp_path / "s.yaml").write_text(SCENARIO.replace("120.0", "0.2"))
+    (tmp_path / "s.yaml").write_text(SCENARIO.replace("4000.0", "0.2"))
     out = tmp_path / "o"
     assert subprocess.run(
         [sys.executable, "-m", "bauv_cli", "openloop", "s.yaml", "--out", str(out)], cwd=tmp_path,
