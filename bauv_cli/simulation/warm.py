@@ -1,0 +1,51 @@
+"""Compiling the simulation core ahead of a run (numba's on-disk cache).
+
+The kernels are compiled on their first call and cached next to their modules (or in numba's
+user cache when the package is read-only), so only the first run on a machine pays for the
+compilation. :func:`warm_kernels` makes that first call on a tiny run of every kind (pd and
+ideal limbs, a mission's path length, the Python entry points), and :func:`kernels_cached`
+tells whether the cache is already there, so that the command line can say it is compiling.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+
+from bauv_cli.config.schema import Vehicle
+from bauv_cli.config.settings import SimulationSettings
+from bauv_cli.dynamics.plant import vehicle_derivatives
+from bauv_cli.propulsion.controller import IDEAL, PD, propulsion_step
+from bauv_cli.propulsion.fin_load import caudal_fin_load, fin_load_model
+from bauv_cli.propulsion.flapping import FlappingGenerator, flapping_case
+from bauv_cli.simulation import kernels
+from bauv_cli.simulation.swim import build_swim_model, initial_swim_state, run_swim
+
+
+def kernels_cached() -> bool:
+    """Whether the compiled core is in numba's on-disk cache (False when it cannot tell)."""
+    try:
+        index = kernels.advance_kernel._cache._cache_file._index_path
+    except AttributeError:  # pragma: no cover - numba internals changed
+        return False
+    return os.path.exists(index)
+
+
+def warm_kernels(vehicle: Vehicle) -> float:
+    """Compile (or load) every kernel by a short run of each kind; returns the wall time [s]."""
+    start = time.perf_counter()
+    law = flapping_case("sideways", "full", 2.0)
+    settings = SimulationSettings(duration=0.02)
+    for controller in (PD, IDEAL):
+        model = build_swim_model(vehicle, controller=controller)
+        run_swim(model, [0, 0, 0.1, 0, 0, 0], [0.5, 0, 0, 0, 0, 0], [(0.0, law)], settings)
+        generator = FlappingGenerator.start(law)
+        state = initial_swim_state(model, generator, np.zeros(6), np.zeros(6))
+        propulsion_step(model.propulsion, 0.01, state[12:], np.zeros(6), generator)
+    model = build_swim_model(vehicle)
+    vehicle_derivatives(model.plant, np.zeros(6), np.zeros(6), np.zeros(6))
+    e, n = np.array([-1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    caudal_fin_load(fin_load_model(vehicle), e, n, np.zeros(3), np.zeros(3), np.zeros(6))
+    return time.perf_counter() - start
