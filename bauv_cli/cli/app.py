@@ -16,9 +16,8 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from enum import StrEnum
-from importlib.metadata import version as package_version
 from pathlib import Path
-from typing import Annotated, Any, NoReturn
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
@@ -27,47 +26,17 @@ try:  # typer >= 0.22 vendors click; older releases use the click package itself
     from typer._click import exceptions as click_exceptions
 except ImportError:  # pragma: no cover - depends on the installed typer
     from click import exceptions as click_exceptions
-from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+# Only light modules here: ``bauv --help`` must not load the physics (numba, scipy, the
+# schemas). Each command imports what it needs when it runs.
 from bauv_cli.config.errors import InputError, SimulationError
-from bauv_cli.config.loading import (
-    builtin_vehicle_path,
-    load_mission,
-    load_scenario,
-    load_vehicle,
-    missing_mission_error,
-    missing_scenario_error,
-    read_yaml_mapping,
-    resolve_any_file,
-    resolve_mission_file,
-    resolve_scenario_file,
-    scenario_vehicle_path,
-)
-from bauv_cli.config.mission import Mission
-from bauv_cli.config.scenario import Scenario
-from bauv_cli.io.calibration import (
-    calibration_document,
-    calibration_markdown,
-    calibration_table,
-    write_calibration,
-)
-from bauv_cli.io.coeffs import coeffs_document, write_coeffs
-from bauv_cli.io.files import check_output_dir, read_json
-from bauv_cli.io.sweep import sweep_document, sweep_table, write_sweep
-from bauv_cli.io.tables import actuator_table, coefficients_table, geometry_table
+from bauv_cli.config.nomenclature import TARGET_CRUISE_SPEED
 from bauv_cli.io.text import literal, visible
-from bauv_cli.io.trajectory import final_state_table, openloop_document, write_openloop
-from bauv_cli.propulsion.fin_load import FinFlowReport
-from bauv_cli.simulation.calibration import (
-    TARGET_CRUISE_SPEED,
-    calibrate_span,
-    fin_landscape,
-    with_fin,
-)
-from bauv_cli.simulation.checks import check_runnable, vehicle_advisories
-from bauv_cli.simulation.openloop import run_open_loop
-from bauv_cli.simulation.stability import sway_yaw_stability
-from bauv_cli.simulation.sweep import run_sweep, sweep_plan
+
+if TYPE_CHECKING:
+    from bauv_cli.config.mission import Mission
+    from bauv_cli.config.scenario import Scenario
+    from bauv_cli.dynamics.plant import PlantModel
 
 #: Speeds at which ``bauv calibrate`` reports the sway-yaw stability criterion [m/s].
 STABILITY_SPEEDS = (0.3, 0.5, 0.75, 1.0)
@@ -181,7 +150,11 @@ def _about(file: Path | None) -> Iterator[None]:
         yield
     except InputError as exc:
         if exc.file is None:
-            raise InputError(file or builtin_vehicle_path(), exc.field, exc.message) from None
+            if file is None:
+                from bauv_cli.config.loading import builtin_vehicle_path
+
+                file = builtin_vehicle_path()
+            raise InputError(file, exc.field, exc.message) from None
         raise
 
 
@@ -217,6 +190,8 @@ def _guarded(ctx: typer.Context, action: Callable[[], Any]) -> Any:
 
 def _show_version(value: bool | None) -> None:
     if value:
+        from importlib.metadata import version as package_version
+
         console.print(f"bauv {package_version('bauv')}", markup=False, highlight=False)
         raise typer.Exit(code=0)
 
@@ -252,6 +227,11 @@ def coeffs(
     """
 
     def action() -> None:
+        from bauv_cli.config.loading import load_vehicle
+        from bauv_cli.io.coeffs import coeffs_document, write_coeffs
+        from bauv_cli.io.files import check_output_dir
+        from bauv_cli.io.tables import coefficients_table, geometry_table
+
         check_output_dir(out)
         model = load_vehicle(vehicle)
         document = coeffs_document(model)
@@ -283,6 +263,8 @@ class Controller(StrEnum):
 @contextmanager
 def _progress(total: float, label: str) -> Iterator[Callable[[float], None]]:
     """A progress bar over simulated time; yields the callback the simulation calls."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
     with Progress(
         TextColumn("[progress.description]{task.description}"),
         BarColumn(),
@@ -302,6 +284,8 @@ def _print_warning(warning: str | None) -> None:
 
 
 def _print_actuator(block: dict[str, Any]) -> None:
+    from bauv_cli.io.tables import actuator_table
+
     console.print(actuator_table(block))
     for warning in block["warnings"]:
         _print_warning(warning)
@@ -336,16 +320,28 @@ def calibrate(
     """
 
     def action() -> None:
+        from bauv_cli.config.loading import load_vehicle
+        from bauv_cli.io.calibration import (
+            calibration_document,
+            calibration_markdown,
+            calibration_table,
+            write_calibration,
+        )
+        from bauv_cli.io.files import check_output_dir
+        from bauv_cli.simulation.calibration import calibrate_span, fin_landscape, with_fin
+        from bauv_cli.simulation.checks import check_runnable
+        from bauv_cli.simulation.stability import sway_yaw_stability
+
         check_output_dir(out)
         model = load_vehicle(vehicle)
         with _about(vehicle):
-            check_runnable(model)
+            plant = check_runnable(model)  # the one plant: the fin variants share it
         with _progress(1.0, "landscape") as advance, _about(vehicle):
-            landscape = fin_landscape(model, progress=lambda k, n: advance(k / n))
+            landscape = fin_landscape(model, progress=lambda k, n: advance(k / n), plant=plant)
         with error_console.status("solving for the span..."), _about(vehicle):
-            result = calibrate_span(model, landscape, target_speed=speed)
+            result = calibrate_span(model, landscape, target_speed=speed, plant=plant)
             calibrated = with_fin(model, span=result.span)
-            stability = [sway_yaw_stability(calibrated, u) for u in STABILITY_SPEEDS]
+            stability = [sway_yaw_stability(calibrated, u, plant=plant) for u in STABILITY_SPEEDS]
         command = "bauv calibrate" + (f" --vehicle {vehicle}" if vehicle else "")
         command += f" --speed {speed:g}" if speed != TARGET_CRUISE_SPEED else ""
         document = calibration_document(model.name, landscape, result, stability)
@@ -389,6 +385,12 @@ def sweep(
     """
 
     def action() -> None:
+        from bauv_cli.config.loading import load_vehicle
+        from bauv_cli.io.files import check_output_dir
+        from bauv_cli.io.sweep import sweep_document, sweep_table, write_sweep
+        from bauv_cli.simulation.checks import check_runnable
+        from bauv_cli.simulation.sweep import run_sweep, sweep_plan
+
         target = check_output_dir(out or Path("outputs/sweep") / mode.value)
         model = load_vehicle(vehicle)
         with _about(vehicle):
@@ -411,12 +413,16 @@ def _plan_and_vehicle(
     resolve: Callable[[Path], Path],
     missing: Callable[[Path], InputError],
     load: Callable[[Path], Any],
-) -> tuple[Any, Any, Path | None]:
+) -> tuple[Any, Any, Path | None, PlantModel]:
     """Load a scenario or mission file (``load``) and its vehicle (--vehicle wins over its own).
 
     ``resolve`` maps a built-in name to its file, ``missing`` gives the error for a file that
-    is neither. The vehicle must be able to fly the plan (its step and limb controller).
+    is neither. The vehicle must be able to fly the plan (its step and limb controller); the
+    plant built for that check is returned, for the run to use (built once per command).
     """
+    from bauv_cli.config.loading import load_vehicle, scenario_vehicle_path
+    from bauv_cli.simulation.checks import check_runnable
+
     file = resolve(file)
     if not file.exists():
         raise missing(file)
@@ -424,17 +430,21 @@ def _plan_and_vehicle(
     path = vehicle if vehicle is not None else scenario_vehicle_path(plan, file)
     model = load_vehicle(path)
     with _about(path):
-        check_runnable(model, plan.simulation.dt, plan.simulation.limb_controller)
-    return plan, model, path
+        plant = check_runnable(model, plan.simulation.dt, plan.simulation.limb_controller)
+    return plan, model, path, plant
 
 
-def _scenario_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Scenario, Any, Path | None]:
+def _scenario_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Scenario, Any, Path | None, PlantModel]:
     """Load a scenario and its vehicle (:func:`_plan_and_vehicle`)."""
+    from bauv_cli.config.loading import load_scenario, missing_scenario_error, resolve_scenario_file
+
     return _plan_and_vehicle(file, vehicle, resolve_scenario_file, missing_scenario_error, load_scenario)
 
 
-def mission_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Mission, Any, Path | None]:
+def mission_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Mission, Any, Path | None, PlantModel]:
     """Load a mission and its vehicle (:func:`_plan_and_vehicle`)."""
+    from bauv_cli.config.loading import load_mission, missing_mission_error, resolve_mission_file
+
     return _plan_and_vehicle(file, vehicle, resolve_mission_file, missing_mission_error, load_mission)
 
 
@@ -463,11 +473,15 @@ def openloop(
     """
 
     def action() -> None:
+        from bauv_cli.io.files import check_output_dir
+        from bauv_cli.io.trajectory import final_state_table, openloop_document, write_openloop
+        from bauv_cli.simulation.openloop import run_open_loop
+
         target = check_output_dir(out or Path("outputs/openloop") / scenario_file.stem)
-        scenario, model, vehicle_path = _scenario_and_vehicle(scenario_file, vehicle)
+        scenario, model, vehicle_path, plant = _scenario_and_vehicle(scenario_file, vehicle)
         start = time.perf_counter()
         with _progress(scenario.simulation.duration, scenario.name) as advance, _about(vehicle_path):
-            run = run_open_loop(model, scenario, progress=advance)
+            run = run_open_loop(model, scenario, progress=advance, plant=plant)
         wall = time.perf_counter() - start
         document = openloop_document(run, wall, model.name)
         paths = write_openloop(target, run, document)
@@ -505,6 +519,9 @@ def validate(
     """
 
     def action() -> None:
+        from bauv_cli.config.loading import load_vehicle, read_yaml_mapping, resolve_any_file
+        from bauv_cli.simulation.checks import check_runnable, vehicle_advisories
+
         path = resolve_any_file(file)  # a built-in scenario or mission may be named
         data = read_yaml_mapping(path)
         kind = _file_kind(data)
@@ -517,7 +534,7 @@ def validate(
                 _print_warning(note)
             return
         if kind == "scenario":
-            scenario, model, _ = _scenario_and_vehicle(path, None)
+            scenario, model, _, _ = _scenario_and_vehicle(path, None)
             entries = len(scenario.schedule)
             _say(
                 f"{file}: valid scenario file ({scenario.name}, {entries} schedule "
@@ -525,7 +542,7 @@ def validate(
             )
             return
         if kind == "mission":
-            plan, model, _ = mission_and_vehicle(path, None)
+            plan, model, _, _ = mission_and_vehicle(path, None)
             count = len(plan.waypoints)
             _say(
                 f"{file}: valid mission file ({plan.name}, {count} waypoint"
@@ -547,7 +564,9 @@ def report(
     Example: bauv report outputs/coeffs
     """
 
-    def action() -> None:
+    def action() -> None:  # each kind of result imports only its own tables
+        from bauv_cli.io.files import read_json
+
         if not directory.is_dir():
             raise InputError(directory, "", "directory does not exist")
         summary, sweep_json, coeffs_json = (
@@ -563,6 +582,9 @@ def report(
                 return
             if document["schema"] != "bauv.openloop/1":
                 raise InputError(summary, "schema", f"{document['schema']} cannot be reported yet")
+            from bauv_cli.io.trajectory import final_state_table
+            from bauv_cli.propulsion.fin_load import FinFlowReport
+
             with _fields(summary):
                 console.print(final_state_table(document))
                 _print_actuator(document["actuator"])
@@ -571,12 +593,16 @@ def report(
             return
         if sweep_json.is_file():
             document = read_json(sweep_json, "bauv.sweep/")
+            from bauv_cli.io.sweep import sweep_table
+
             with _fields(sweep_json):
                 console.print(sweep_table(document))
                 _print_actuator(document["actuator"])
             return
         if coeffs_json.is_file():
             document = read_json(coeffs_json, "bauv.coeffs/")
+            from bauv_cli.io.tables import coefficients_table, geometry_table
+
             with _fields(coeffs_json):
                 console.print(coefficients_table(document))
                 console.print(geometry_table(document))
@@ -584,6 +610,8 @@ def report(
         calibration_json = directory / "calibration.json"
         if calibration_json.is_file():
             document = read_json(calibration_json, "bauv.calibration/2")
+            from bauv_cli.io.calibration import calibration_table
+
             with _fields(calibration_json):
                 console.print(calibration_table(document))
             return

@@ -21,14 +21,13 @@ from bauv_cli.cli.app import (
     mission_and_vehicle,
 )
 from bauv_cli.config.errors import InputError
-from bauv_cli.config.mission import GUIDANCE_LAWS
-from bauv_cli.guidance.mission import run_mission
-from bauv_cli.io.files import check_output_dir
-from bauv_cli.io.mission import leg_rich_table, mission_document, mission_notes, write_mission
+from bauv_cli.config.nomenclature import GUIDANCE_LAWS
 
 
 def print_mission(document: dict[str, Any]) -> None:
     """The leg table, the notes and the actuator block of a mission document."""
+    from bauv_cli.io.mission import leg_rich_table, mission_notes
+
     console.print(leg_rich_table(document))
     for note in mission_notes(document):
         _say(note)
@@ -74,8 +73,12 @@ def mission(
     """
 
     def action() -> None:
+        from bauv_cli.guidance.mission import run_mission
+        from bauv_cli.io.files import check_output_dir
+        from bauv_cli.io.mission import mission_document, write_mission
+
         target = check_output_dir(out or Path("outputs/mission") / mission_file.stem)
-        plan, model, vehicle_path = mission_and_vehicle(mission_file, vehicle)
+        plan, model, vehicle_path, plant = mission_and_vehicle(mission_file, vehicle)
         if law is not None:
             if law not in GUIDANCE_LAWS:
                 known = ", ".join(GUIDANCE_LAWS)
@@ -85,7 +88,7 @@ def mission(
         start = time.perf_counter()
         total = plan.simulation.max_time + plan.simulation.coast_time
         with _progress(total, plan.name) as advance, _about(vehicle_path):
-            run = run_mission(model, plan, progress=advance)
+            run = run_mission(model, plan, progress=advance, plant=plant)
         document = mission_document(run, time.perf_counter() - start, model.name)
         paths = write_mission(target, run, document)
         print_mission(document)

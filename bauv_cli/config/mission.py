@@ -25,14 +25,15 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from bauv_cli.config.base import FileModel, Real
-from bauv_cli.config.nomenclature import MAX_FREQUENCY, MIN_FREQUENCY
+from bauv_cli.config.nomenclature import (
+    GUIDANCE_LAWS,  # noqa: F401 - re-exported: the laws a mission may name
+    MAX_FREQUENCY,
+    MIN_FREQUENCY,
+)
 from bauv_cli.config.scenario import InitialState, RunSettings
 
 Vector3 = tuple[Real, Real, Real]
 
-#: Guidance laws a mission can name: the paper's if-then rules, and a proportional bias with
-#: yaw-rate damping (beyond the paper).
-GUIDANCE_LAWS = ("paper", "proportional")
 #: Most waypoints in one mission (a bound on the work a file can ask for).
 MAX_WAYPOINTS = 1000
 #: Largest |coordinate| of a waypoint or start [m] (inside the integrator's sane bound).

@@ -1,6 +1,10 @@
 """Names of the hydrodynamic coefficients of Appendix B, as the interface contract fixes them.
 
 ``X_uu`` is the paper's :math:`X_{u|u|}` and so on. Units follow Tables A2-A4 (SI).
+
+Also the plain names and constants that the command line offers as choices and defaults
+(swimming modes, guidance laws, the calibration's target speed): this module imports nothing,
+so ``bauv --help`` can define its options without loading the physics.
 """
 
 from __future__ import annotations
@@ -119,3 +123,11 @@ CASE_ALIASES: dict[str, dict[str, int]] = {
     SIDEWAYS: {"full": 1, "starboard": 2, "port": 3},
     DORSOVENTRAL: {"full": 1, "bottom": 2, "top": 3},
 }
+
+
+# -- guidance and calibration: choices and defaults of the command line ---------------------
+#: Guidance laws a mission can name: the paper's if-then rules, and a proportional bias with
+#: yaw-rate damping (beyond the paper).
+GUIDANCE_LAWS = ("paper", "proportional")
+#: Default cruise target of the fin calibration [m/s] (docs/calibration.md, "Target").
+TARGET_CRUISE_SPEED = 0.75

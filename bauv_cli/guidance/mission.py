@@ -28,6 +28,7 @@ import numpy as np
 
 from bauv_cli.config.mission import Mission
 from bauv_cli.config.schema import Vehicle
+from bauv_cli.dynamics.plant import PlantModel
 from bauv_cli.guidance.rules import (
     GuidanceSettings,
     decide,
@@ -330,14 +331,16 @@ def run_mission(
     progress: Callable[[float], None] | None = None,
     *,
     use_compiled: bool = True,
+    plant: PlantModel | None = None,
 ) -> MissionRun:
     """Fly ``mission`` with ``vehicle`` under its guidance (pure function of its inputs).
 
     ``use_compiled=False`` integrates the reference right-hand side in Python (tests,
-    benchmarks); the default takes the steps in the compiled kernels.
+    benchmarks); the default takes the steps in the compiled kernels. ``plant``: the vehicle's
+    plant if the caller has built it already (:func:`build_swim_model`).
     """
     sim = mission.simulation
-    model = build_swim_model(vehicle, controller=sim.limb_controller)
+    model = build_swim_model(vehicle, controller=sim.limb_controller, plant=plant)
     check_step(model.propulsion, sim.dt)
     settings = guidance_settings(vehicle, mission)
     waypoints = np.array(mission.waypoints, dtype=float)

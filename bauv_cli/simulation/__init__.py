@@ -1,15 +1,39 @@
-"""Fixed-step integration of the vehicle (and whatever states are appended), with events."""
+"""Fixed-step integration of the vehicle (and whatever states are appended), with events.
 
-from bauv_cli.simulation.events import (
-    UNCHANGED,
-    EventOutcome,
-    EventRecord,
-    PeriodicEvent,
-    StateEvent,
-)
-from bauv_cli.simulation.integrator import rk4_step, simulate, vehicle_state_bounds
-from bauv_cli.simulation.results import SimulationResult
-from bauv_cli.simulation.vehicle import open_loop_rhs
+The names below are imported from their modules when first asked for (PEP 562): importing one
+module of the package does not build the others.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from bauv_cli.simulation.events import (
+        UNCHANGED,
+        EventOutcome,
+        EventRecord,
+        PeriodicEvent,
+        StateEvent,
+    )
+    from bauv_cli.simulation.integrator import rk4_step, simulate, vehicle_state_bounds
+    from bauv_cli.simulation.results import SimulationResult
+    from bauv_cli.simulation.vehicle import open_loop_rhs
+
+#: The lazily imported names and the module of each.
+_LAZY = {
+    "UNCHANGED": "bauv_cli.simulation.events",
+    "EventOutcome": "bauv_cli.simulation.events",
+    "EventRecord": "bauv_cli.simulation.events",
+    "PeriodicEvent": "bauv_cli.simulation.events",
+    "StateEvent": "bauv_cli.simulation.events",
+    "rk4_step": "bauv_cli.simulation.integrator",
+    "simulate": "bauv_cli.simulation.integrator",
+    "vehicle_state_bounds": "bauv_cli.simulation.integrator",
+    "SimulationResult": "bauv_cli.simulation.results",
+    "open_loop_rhs": "bauv_cli.simulation.vehicle",
+}
 
 __all__ = [
     "UNCHANGED",
@@ -23,3 +47,16 @@ __all__ = [
     "simulate",
     "vehicle_state_bounds",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})

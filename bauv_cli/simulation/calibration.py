@@ -30,8 +30,10 @@ import numpy as np
 from scipy.optimize import brentq
 
 from bauv_cli.config.errors import SimulationError
+from bauv_cli.config.nomenclature import TARGET_CRUISE_SPEED
 from bauv_cli.config.schema import CaudalFin, Vehicle
 from bauv_cli.config.settings import DEFAULT_DT, SimulationSettings
+from bauv_cli.dynamics.plant import PlantModel, build_plant
 from bauv_cli.propulsion.flapping import flapping_case
 from bauv_cli.simulation.swim import build_swim_model, run_swim
 
@@ -40,8 +42,6 @@ STRAIGHT_TIME = 30.0
 TURN_TIME = 20.0
 #: Mean yaw rate below which a swim counts as straight [rad/s] (a circle of > 100 m at 1 m/s).
 STRAIGHT_YAW_RATE = 0.01
-#: Default cruise target of the calibration [m/s] (docs/calibration.md, "Target").
-TARGET_CRUISE_SPEED = 0.75
 #: Spans and fin lengths of the default landscape [m].
 LANDSCAPE_SPANS = (0.04, 0.05, 0.06, 0.07, 0.08, 0.10, 0.14)
 LANDSCAPE_LENGTHS = (0.12, 0.14, 0.16)
@@ -126,9 +126,15 @@ def stroke_wobble(time: np.ndarray, psi: np.ndarray, t_from: float, frequency: f
     return math.degrees(float(np.mean(swings))) if swings else 0.0
 
 
-def free_swim_metrics(vehicle: Vehicle, dt: float = DEFAULT_DT) -> SwimMetrics:
-    """Straight swim from rest, then a biased turn, of the vehicle's fin (see module doc)."""
-    model = build_swim_model(vehicle)
+def free_swim_metrics(
+    vehicle: Vehicle, dt: float = DEFAULT_DT, *, plant: PlantModel | None = None
+) -> SwimMetrics:
+    """Straight swim from rest, then a biased turn, of the vehicle's fin (see module doc).
+
+    ``plant``: the vehicle's plant if the caller has it already; the plant does not depend on
+    the caudal fin, so every fin of a landscape shares the one of the base vehicle.
+    """
+    model = build_swim_model(vehicle, plant=plant)
     rate = 50.0
     straight = run_swim(
         model, (0.0,) * 6, (0.0,) * 6, [(0.0, flapping_case("sideways", "full", 2.0))],
@@ -163,13 +169,20 @@ def fin_landscape(
     spans: Sequence[float] = LANDSCAPE_SPANS,
     lengths: Sequence[float] = LANDSCAPE_LENGTHS,
     progress: Callable[[int, int], None] | None = None,
+    *,
+    plant: PlantModel | None = None,
 ) -> tuple[SwimMetrics, ...]:
-    """:func:`free_swim_metrics` over spans x fin lengths (beta_c and the rest of the fin kept)."""
+    """:func:`free_swim_metrics` over spans x fin lengths (beta_c and the rest of the fin kept).
+
+    The fins share one plant (``plant``, else the vehicle's, built once): only the fin changes.
+    """
+    if plant is None:
+        plant = build_plant(vehicle)
     rows, total = [], len(spans) * len(lengths)
     for length in lengths:
         for span in spans:
             try:
-                rows.append(free_swim_metrics(with_fin(vehicle, span=span, length=length)))
+                rows.append(free_swim_metrics(with_fin(vehicle, span=span, length=length), plant=plant))
             except SimulationError:
                 rows.append(_failed(span, length))
             if progress is not None:
@@ -192,12 +205,17 @@ class SpanCalibration:
 
 
 def calibrate_span(
-    vehicle: Vehicle, landscape: Sequence[SwimMetrics], target_speed: float = TARGET_CRUISE_SPEED
+    vehicle: Vehicle,
+    landscape: Sequence[SwimMetrics],
+    target_speed: float = TARGET_CRUISE_SPEED,
+    *,
+    plant: PlantModel | None = None,
 ) -> SpanCalibration:
     """The span at the vehicle's fin length whose straight cruise is ``target_speed``.
 
     The bracket is two neighbouring spans of the landscape at that length, both swimming
-    straight, whose cruise speeds enclose the target.
+    straight, whose cruise speeds enclose the target. Every span tried shares one plant
+    (``plant``, else the vehicle's, built once).
 
     Raises
     ------
@@ -219,8 +237,11 @@ def calibrate_span(
             f"cruise {target_speed:g} m/s ({speeds or 'none swims straight'})"
         )
 
+    if plant is None:
+        plant = build_plant(vehicle)
+
     def residual(span: float) -> float:
-        return free_swim_metrics(with_fin(vehicle, span=span)).cruise_speed - target_speed
+        return free_swim_metrics(with_fin(vehicle, span=span), plant=plant).cruise_speed - target_speed
 
     span = float(brentq(residual, low.span, high.span, rtol=SPAN_RTOL))
-    return SpanCalibration(target_speed, span, free_swim_metrics(with_fin(vehicle, span=span)))
+    return SpanCalibration(target_speed, span, free_swim_metrics(with_fin(vehicle, span=span), plant=plant))

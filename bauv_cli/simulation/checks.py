@@ -12,18 +12,24 @@ from __future__ import annotations
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import DEFAULT_DT
-from bauv_cli.dynamics.plant import build_plant
+from bauv_cli.dynamics.plant import PlantModel, build_plant
 from bauv_cli.propulsion.controller import PD, build_propulsion_model, no_fin_load
 from bauv_cli.propulsion.mechanism import mechanism_geometry
 from bauv_cli.propulsion.workspace import flapping_workspace_problem
 from bauv_cli.simulation.swim import check_step
 
 
-def check_runnable(vehicle: Vehicle, dt: float | None = DEFAULT_DT, controller: str = PD) -> None:
+def check_runnable(vehicle: Vehicle, dt: float | None = DEFAULT_DT, controller: str = PD) -> PlantModel:
     """Refuse a vehicle that no run could fly at step ``dt`` with ``controller``.
 
     ``dt=None`` leaves out the step check (a vehicle file alone has no step: a scenario's
     ``simulation.dt`` may resolve faster limb gains).
+
+    Returns
+    -------
+    PlantModel
+        The vehicle's plant, built for the mass-matrix check: a run passes it on
+        (``plant=``) so that the plant is built once per command.
 
     Raises
     ------
@@ -32,12 +38,13 @@ def check_runnable(vehicle: Vehicle, dt: float | None = DEFAULT_DT, controller: 
         positive definite), ``mechanism`` (singular in the flapping range), ``mechanism.kp`` or
         ``mechanism.kv`` (too fast for ``dt``).
     """
-    build_plant(vehicle)
+    plant = build_plant(vehicle)
     problem = flapping_workspace_problem(mechanism_geometry(vehicle))
     if problem is not None:
         raise InputError(None, "mechanism", problem)
     if dt is not None:
         check_step(build_propulsion_model(vehicle, no_fin_load, controller=controller), dt)
+    return plant
 
 
 def vehicle_advisories(vehicle: Vehicle) -> list[str]:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from bauv_cli.config.scenario import Scenario, ScheduleEntry
 from bauv_cli.config.schema import Vehicle
+from bauv_cli.dynamics.plant import PlantModel
 from bauv_cli.propulsion.actuator import ActuatorReport
 from bauv_cli.propulsion.controller import TrackingReport
 from bauv_cli.propulsion.fin_load import FinFlowReport, fin_flow_report
@@ -43,11 +44,18 @@ def schedule_parameters(entry: ScheduleEntry) -> FlappingParameters:
 
 
 def run_open_loop(
-    vehicle: Vehicle, scenario: Scenario, progress: Callable[[float], None] | None = None
+    vehicle: Vehicle,
+    scenario: Scenario,
+    progress: Callable[[float], None] | None = None,
+    *,
+    plant: PlantModel | None = None,
 ) -> OpenLoopResult:
-    """Fly ``scenario`` with ``vehicle``: the schedule's flapping, no guidance."""
+    """Fly ``scenario`` with ``vehicle``: the schedule's flapping, no guidance.
+
+    ``plant``: the vehicle's plant if the caller has built it already (:func:`build_swim_model`).
+    """
     sim = scenario.simulation
-    model = build_swim_model(vehicle, controller=sim.limb_controller)
+    model = build_swim_model(vehicle, controller=sim.limb_controller, plant=plant)
     schedule = [(entry.t, schedule_parameters(entry)) for entry in scenario.schedule]
     result = run_swim(
         model, scenario.initial_state.eta, scenario.initial_state.velocity, schedule,

@@ -23,8 +23,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from bauv_cli.config.schema import Vehicle
-from bauv_cli.dynamics.plant import build_plant
-from bauv_cli.propulsion.controller import IDEAL, build_propulsion_model, propulsion_step
+from bauv_cli.dynamics.plant import PlantModel, build_plant
+from bauv_cli.propulsion.controller import IDEAL, PropulsionModel, build_propulsion_model, propulsion_step
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, flapping_case
 
@@ -52,8 +52,7 @@ class SwayYawStability:
         return asdict(self)
 
 
-def _mean_fin_wrench(vehicle: Vehicle, speed: float, v: float, r: float) -> np.ndarray:
-    model = build_propulsion_model(vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=IDEAL)
+def _mean_fin_wrench(model: PropulsionModel, speed: float, v: float, r: float) -> np.ndarray:
     params = flapping_case("sideways", "full", 2.0)
     generator = FlappingGenerator.start(params)
     nu = np.array([speed, v, 0.0, 0.0, 0.0, r])
@@ -67,13 +66,21 @@ def criterion(mass: float, x_g: float, speed: float, derivatives: tuple[float, f
     return y_v * (n_r - mass * x_g * speed) - n_v * (y_r - mass * speed)
 
 
-def sway_yaw_stability(vehicle: Vehicle, speed: float) -> SwayYawStability:
-    """The criterion C of the hull alone and of hull plus fin at cruise ``speed`` [m/s]."""
-    plant = build_plant(vehicle)
+def sway_yaw_stability(
+    vehicle: Vehicle, speed: float, *, plant: PlantModel | None = None
+) -> SwayYawStability:
+    """The criterion C of the hull alone and of hull plus fin at cruise ``speed`` [m/s].
+
+    ``plant``: the vehicle's :func:`~bauv_cli.dynamics.plant.build_plant` if the caller has it
+    already (it does not depend on the caudal fin, so one plant serves every speed and fin).
+    """
+    if plant is None:
+        plant = build_plant(vehicle)
     c = plant.coefficients
     hull = (c["Y_uv"] * speed, c["Y_ur"] * speed, c["N_uv"] * speed, c["N_ur"] * speed)
-    dv = _mean_fin_wrench(vehicle, speed, STEP, 0.0) - _mean_fin_wrench(vehicle, speed, -STEP, 0.0)
-    dr = _mean_fin_wrench(vehicle, speed, 0.0, STEP) - _mean_fin_wrench(vehicle, speed, 0.0, -STEP)
+    propulsion = build_propulsion_model(vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=IDEAL)
+    dv = _mean_fin_wrench(propulsion, speed, STEP, 0.0) - _mean_fin_wrench(propulsion, speed, -STEP, 0.0)
+    dr = _mean_fin_wrench(propulsion, speed, 0.0, STEP) - _mean_fin_wrench(propulsion, speed, 0.0, -STEP)
     fin = (dv[1] / (2 * STEP), dr[1] / (2 * STEP), dv[5] / (2 * STEP), dr[5] / (2 * STEP))
     total = tuple(h + f for h, f in zip(hull, fin, strict=True))
     m, x_g = plant.mass, plant.r_g[0]

@@ -97,10 +97,15 @@ def check_step(propulsion: PropulsionModel, dt: float) -> None:
             )  # fmt: skip
 
 
-def build_swim_model(vehicle: Vehicle, *, controller: str = PD) -> SwimModel:
-    """Precompute plant and propulsion of a vehicle (once per run)."""
+def build_swim_model(vehicle: Vehicle, *, controller: str = PD, plant: PlantModel | None = None) -> SwimModel:
+    """Precompute plant and propulsion of a vehicle (once per run).
+
+    ``plant`` is the vehicle's :func:`~bauv_cli.dynamics.plant.build_plant`, when the caller
+    has it already (e.g. from :func:`~bauv_cli.simulation.checks.check_runnable`); the plant
+    does not depend on the caudal fin (``vehicle.fin``), so fin variants may share it.
+    """
     return SwimModel(
-        plant=build_plant(vehicle),
+        plant=build_plant(vehicle) if plant is None else plant,
         propulsion=build_propulsion_model(
             vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=controller
         ),
