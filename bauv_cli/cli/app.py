@@ -143,6 +143,18 @@ def _say(text: str) -> None:
     console.print(visible(text), markup=False, highlight=False, soft_wrap=True)
 
 
+def _compile_notice() -> None:
+    """Say so when this run will compile the simulation core (no cache on this machine yet)."""
+    from bauv_cli.simulation.warm import kernels_cached
+
+    if not kernels_cached():
+        error_console.print(
+            "compiling the simulation core (first run on this machine, about 20 s; "
+            "`bauv warm` does it ahead of time)...",
+            markup=False, highlight=False,
+        )  # fmt: skip
+
+
 @contextmanager
 def _about(file: Path | None) -> Iterator[None]:
     """Attach ``file`` (default: the built-in vehicle) to input errors raised without one."""
@@ -262,8 +274,13 @@ class Controller(StrEnum):
 
 @contextmanager
 def _progress(total: float, label: str) -> Iterator[Callable[[float], None]]:
-    """A progress bar over simulated time; yields the callback the simulation calls."""
+    """A progress bar over simulated time; yields the callback the simulation calls.
+
+    Says first when the run will compile the simulation core.
+    """
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    _compile_notice()
 
     with Progress(
         TextColumn("[progress.description]{task.description}"),
@@ -274,7 +291,7 @@ def _progress(total: float, label: str) -> Iterator[Callable[[float], None]]:
         transient=True,
         disable=not error_console.is_terminal,
     ) as bar:
-        task = bar.add_task(label, total=total)
+        task = bar.add_task(literal(label), total=total)  # user text: printed as typed
         yield lambda t: bar.update(task, completed=t)
 
 
@@ -501,6 +518,32 @@ def _file_kind(data: dict[str, Any]) -> str:
     if "schedule" in data:
         return "scenario"
     return "unknown"
+
+
+@app.command()
+def warm(ctx: typer.Context, vehicle: VehicleOption = None) -> None:
+    """Compile the simulation core into numba's on-disk cache, once per machine.
+
+    The first run on a machine compiles the kernels (about 20 s) and says so; later starts
+    load them from the cache. This command does that ahead of time, e.g. after installing.
+
+    Example: bauv warm
+    """
+
+    def action() -> None:
+        from bauv_cli.config.loading import load_vehicle
+        from bauv_cli.simulation.warm import kernels_cached, warm_kernels
+
+        cached = kernels_cached()
+        model = load_vehicle(vehicle)
+        if not cached:
+            _compile_notice()
+        with _about(vehicle):
+            wall = warm_kernels(model)
+        word = "loaded from the cache" if cached else "compiled and cached"
+        _say(f"simulation core {word} in {wall:.1f} s")
+
+    _guarded(ctx, action)
 
 
 @app.command()

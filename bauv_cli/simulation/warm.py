@@ -16,7 +16,10 @@ import numpy as np
 
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import SimulationSettings
-from bauv_cli.dynamics.plant import vehicle_derivatives
+from bauv_cli.dynamics import kernels as dynamics_kernels
+from bauv_cli.dynamics.plant import vehicle_derivatives, vehicle_forces
+from bauv_cli.propulsion import kernels as propulsion_kernels
+from bauv_cli.propulsion import step_kernels
 from bauv_cli.propulsion.controller import IDEAL, PD, propulsion_step
 from bauv_cli.propulsion.fin_load import caudal_fin_load, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, flapping_case
@@ -24,13 +27,22 @@ from bauv_cli.simulation import kernels
 from bauv_cli.simulation.swim import build_swim_model, initial_swim_state, run_swim
 
 
+def entry_kernels() -> tuple:
+    """The kernels that Python calls (each compiled and cached on its own)."""
+    return (
+        kernels.advance_kernel, kernels.swim_outputs_kernel, step_kernels.propulsion_kernel,
+        dynamics_kernels.vehicle_rates_kernel, dynamics_kernels.vehicle_forces_kernel,
+        propulsion_kernels.fin_terms_kernel,
+    )  # fmt: skip
+
+
 def kernels_cached() -> bool:
-    """Whether the compiled core is in numba's on-disk cache (False when it cannot tell)."""
+    """Whether every entry kernel is in numba's on-disk cache (False when it cannot tell)."""
     try:
-        index = kernels.advance_kernel._cache._cache_file._index_path
+        indexes = [kernel._cache._cache_file._index_path for kernel in entry_kernels()]
     except AttributeError:  # pragma: no cover - numba internals changed
         return False
-    return os.path.exists(index)
+    return all(os.path.exists(index) for index in indexes)
 
 
 def warm_kernels(vehicle: Vehicle) -> float:
@@ -46,6 +58,7 @@ def warm_kernels(vehicle: Vehicle) -> float:
         propulsion_step(model.propulsion, 0.01, state[12:], np.zeros(6), generator)
     model = build_swim_model(vehicle)
     vehicle_derivatives(model.plant, np.zeros(6), np.zeros(6), np.zeros(6))
+    vehicle_forces(model.plant, np.zeros(6), np.zeros(6))
     e, n = np.array([-1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
     caudal_fin_load(fin_load_model(vehicle), e, n, np.zeros(3), np.zeros(3), np.zeros(6))
     return time.perf_counter() - start
