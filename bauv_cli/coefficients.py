@@ -43,7 +43,7 @@ def _breaks(vehicle: Vehicle) -> list[float]:
     return section_breaks(vehicle.hull, ends)
 
 
-def _body_x(vehicle: Vehicle, s: float) -> float:
+def _body_x(vehicle: Vehicle, s: np.ndarray) -> np.ndarray:
     """Body-frame x [m] (forward of the centre of buoyancy) of a point ``s`` aft of the nose."""
     return vehicle.mass.cb[0] - s
 
@@ -73,8 +73,8 @@ def crossflow_added_mass(vehicle: Vehicle) -> dict[str, float]:
     """
     breaks = _breaks(vehicle)
 
-    def a_m(s: float) -> float:
-        return float(crossflow_added_mass_2d(vehicle, s))
+    def a_m(s: np.ndarray) -> np.ndarray:
+        return crossflow_added_mass_2d(vehicle, s)
 
     zeroth = integrate_sections(a_m, breaks)
     first = integrate_sections(lambda s: _body_x(vehicle, s) * a_m(s), breaks)
@@ -170,11 +170,9 @@ def drag(vehicle: Vehicle) -> dict[str, float]:
     rho, hyd, hull = vehicle.environment.rho, vehicle.hydrodynamics, vehicle.hull
     breaks = _breaks(vehicle)
 
-    def r(s: float) -> float:
-        return float(hull.radius(s))
-
+    r = hull.radius
     planform = integrate_sections(lambda s: 2.0 * r(s), breaks)
-    cubic = integrate_sections(lambda s: 2.0 * abs(_body_x(vehicle, s)) ** 3 * r(s), breaks)
+    cubic = integrate_sections(lambda s: 2.0 * np.abs(_body_x(vehicle, s)) ** 3 * r(s), breaks)
     y_vv = -0.5 * rho * hyd.c_dc * planform - 0.5 * rho * hyd.c_df * 2.0 * hyd.delta_fin
     m_qq = -0.5 * rho * hyd.c_dc * cubic - 0.5 * rho * hyd.c_df * (2.0 * abs(hyd.x_fin) ** 3 * hyd.delta_fin)
     return {

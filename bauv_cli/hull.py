@@ -3,8 +3,9 @@
 Positions along the hull are ``s`` [m] aft of the nose tip (Table 1); the body frame's
 ``x = x_cb - s`` is forward of the centre of buoyancy. The profile itself is
 :meth:`bauv_cli.config.schema.Hull.radius` (one implementation, shared with the validators).
-All integrals are adaptive quadrature (``scipy.integrate.quad``) section by section, so the
-joints of the piecewise profile are break points and never fall inside an interval.
+All integrals are adaptive Gauss-Legendre quadrature section by section
+(:func:`adaptive_gauss_legendre`), so the joints of the piecewise profile are break points and
+never fall inside an interval.
 """
 
 from __future__ import annotations
@@ -14,16 +15,56 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import integrate
 
 from bauv_cli.config.schema import Hull, Vehicle
 
 #: Relative tolerance of the hull quadratures.
 QUAD_RTOL = 1e-10
+#: Nodes of the Gauss-Legendre rule that each quadrature interval uses.
+QUAD_NODES = 16
+#: Deepest bisection of a quadrature interval (2^-40 of a section: far below any feature).
+QUAD_MAX_DEPTH = 40
+_NODES, _WEIGHTS = np.polynomial.legendre.leggauss(QUAD_NODES)
 
 
-def integrate_sections(integrand: Callable[[float], float], breaks: list[float] | tuple[float, ...]) -> float:
+#: An integrand over positions s [m from the nose tip], evaluated on arrays of them.
+Integrand = Callable[[np.ndarray], np.ndarray]
+
+
+def _gauss_legendre(integrand: Integrand, start: float, end: float) -> float:
+    half, middle = 0.5 * (end - start), 0.5 * (end + start)
+    return half * float(np.dot(_WEIGHTS, integrand(middle + half * _NODES)))
+
+
+def adaptive_gauss_legendre(integrand: Integrand, start: float, end: float, rtol: float = QUAD_RTOL) -> float:
+    """Integral of ``integrand`` over [start, end] to the relative tolerance ``rtol``.
+
+    A 16-point Gauss-Legendre rule on the interval is compared with the same rule on its two
+    halves; where they differ by more than the interval's share of ``rtol`` times the whole
+    integral, the halves are refined in turn (exact for polynomials of degree 31 on each
+    piece; endpoint singularities of the slope, such as the nose tip's, take a few more
+    bisections). numpy only: the hull's integrals need no scipy at start-up.
+    """
+    whole = _gauss_legendre(integrand, start, end)
+    scale = max(abs(whole), 1e-300)
+    length = end - start
+    total = 0.0
+    pending = [(start, end, whole, 0)]
+    while pending:
+        a, b, coarse, depth = pending.pop()
+        middle = 0.5 * (a + b)
+        left, right = _gauss_legendre(integrand, a, middle), _gauss_legendre(integrand, middle, b)
+        if abs(left + right - coarse) <= rtol * scale * (b - a) / length or depth >= QUAD_MAX_DEPTH:
+            total += left + right
+        else:
+            pending.extend(((a, middle, left, depth + 1), (middle, b, right, depth + 1)))
+    return total
+
+
+def integrate_sections(integrand: Integrand, breaks: list[float] | tuple[float, ...]) -> float:
     """Integrate ``integrand(s)`` over consecutive intervals of ``breaks`` [m from the nose].
+
+    ``integrand`` takes and returns arrays (one call per 16 nodes).
 
     Each interval is integrated on its own, so discontinuities of the integrand (section
     joints, fin-section ends) must be among ``breaks``.
@@ -31,8 +72,7 @@ def integrate_sections(integrand: Callable[[float], float], breaks: list[float] 
     total = 0.0
     for start, end in itertools.pairwise(breaks):
         if end > start:
-            value, _ = integrate.quad(integrand, start, end, epsrel=QUAD_RTOL, limit=200)
-            total += value
+            total += adaptive_gauss_legendre(integrand, start, end)
     return total
 
 
@@ -45,22 +85,24 @@ def section_breaks(hull: Hull, extra: list[float] | tuple[float, ...] = ()) -> l
     return sorted(points)
 
 
-def radius_slope(hull: Hull, s: float) -> float:
-    """dr/ds of the profile [-], analytic within each section (used for the wetted area)."""
+def radius_slope(hull: Hull, s: np.ndarray | float) -> np.ndarray:
+    """dr/ds of the profile [-], analytic within each section (used for the wetted area).
+
+    Vectorised like :meth:`~bauv_cli.config.schema.Hull.radius`.
+    """
+    s = np.asarray(s, dtype=float)
     d2 = 0.5 * hull.d
-    if s < hull.nose_end:
-        xi = (s + hull.a_off - hull.a) / hull.a
-        base = max(1.0 - xi * xi, 1e-300)
-        return float(d2 * (1.0 / hull.n) * base ** (1.0 / hull.n - 1.0) * (-2.0 * xi / hull.a))
-    if s < hull.midbody_end:
-        return 0.0
-    if s < hull.tail_end:
-        xt = s - hull.midbody_end
-        k3, k2, k1 = hull.tail_cubic
-        return float((3.0 * k3 * xt + 2.0 * k2) * xt + k1)
+    xi = (s + hull.a_off - hull.a) / hull.a
+    base = np.maximum(1.0 - xi * xi, 1e-300)
+    nose = d2 * (1.0 / hull.n) * base ** (1.0 / hull.n - 1.0) * (-2.0 * xi / hull.a)
+    xt = s - hull.midbody_end
+    k3, k2, k1 = hull.tail_cubic
+    tail = (3.0 * k3 * xt + 2.0 * k2) * xt + k1
     xp = s - hull.tail_end
-    root = np.sqrt(max(hull.c_o**2 - xp * xp, 1e-12 * hull.c_o**2))
-    return float(-xp / root)
+    peduncle = -xp / np.sqrt(np.maximum(hull.c_o**2 - xp * xp, 1e-12 * hull.c_o**2))
+    return np.select(
+        [s < hull.nose_end, s < hull.midbody_end, s < hull.tail_end], [nose, 0.0, tail], peduncle
+    )
 
 
 def peduncle_wetted_area(hull: Hull) -> float:
@@ -108,10 +150,7 @@ class HullGeometry:
 def hull_geometry(hull: Hull) -> HullGeometry:
     """Compute the :class:`HullGeometry` of a hull (Eqs. 1-3 integrated section by section)."""
     breaks = section_breaks(hull)
-
-    def r(s: float) -> float:
-        return float(hull.radius(s))
-
+    r = hull.radius
     volume = integrate_sections(lambda s: np.pi * r(s) ** 2, breaks)
     first_moment = integrate_sections(lambda s: np.pi * r(s) ** 2 * s, breaks)
     projected = integrate_sections(lambda s: 2.0 * r(s), breaks)
@@ -167,10 +206,7 @@ def estimated_inertia_about_cg(hull: Hull, mass: float) -> tuple[float, float, f
     density = mass / geometry.volume
     s_c = geometry.volume_centroid
     breaks = section_breaks(hull)
-
-    def r(s: float) -> float:
-        return float(hull.radius(s))
-
+    r = hull.radius
     i_xx = density * integrate_sections(lambda s: 0.5 * np.pi * r(s) ** 4, breaks)
     i_yy = density * integrate_sections(
         lambda s: np.pi * r(s) ** 2 * (0.25 * r(s) ** 2 + (s - s_c) ** 2), breaks

@@ -19,8 +19,6 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from scipy.special import j0, j1
-
 from bauv_cli.coefficients import compute_coefficients
 from bauv_cli.config.schema import Vehicle
 
@@ -95,6 +93,8 @@ def calibrate_fin_virtual_mass(
     ValueError
         When the flapping cannot make thrust at that speed (the fin would need negative mass).
     """
+    from scipy.special import j0, j1  # Bessel functions of the closed forms only (start-up)
+
     if not (target_speed > 0.0 and frequency > 0.0 and 0.0 < amplitude < math.pi / 2):
         raise ValueError("target speed, frequency and amplitude must be positive")
     x_uu = compute_coefficients(vehicle).values["X_uu"]

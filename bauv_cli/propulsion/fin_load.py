@@ -29,7 +29,6 @@ from dataclasses import asdict, dataclass, field
 from typing import NamedTuple
 
 import numpy as np
-from scipy.special import j0, j1
 
 from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.schema import Vehicle
@@ -542,6 +541,8 @@ def mean_towed_force(
     speed
         U [m/s]; 0 (default) is the captive fin at rest.
     """
+    from scipy.special import j0, j1  # Bessel functions of the closed forms only (start-up)
+
     _check_flapping(amplitude, bias, frequency, speed)
     omega = 2.0 * math.pi * frequency
     flap = 0.5 * model.virtual_mass * model.length**2 * amplitude * omega**2 * float(j1(amplitude))
