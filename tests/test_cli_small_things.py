@@ -76,3 +76,29 @@ def test_report_says_a_hand_edited_nan_is_damage(tmp_path):
         result.stderr.strip()
         == f"{Path('c') / 'coeffs.json'}: damaged: NaN is not a finite number (bauv never writes it)"
     )
+
+
+def test_warm_fills_an_empty_cache_and_says_so(tmp_path):
+    """`bauv warm` compiles into an empty numba cache; a run afterwards says nothing about it."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "COLUMNS": "200"}
+
+    def bauv(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run(
+            [sys.executable, "-m", "bauv_cli", *args], cwd=tmp_path, capture_output=True, text=True,
+            env=env, timeout=600,
+        )  # fmt: skip
+
+    first = bauv("warm")
+    assert first.returncode == 0, first.stderr
+    assert "compiling the simulation core" in first.stderr
+    assert "compiled and cached" in first.stdout
+    assert any((tmp_path / "cache").rglob("*.nbi"))
+    again = bauv("warm")
+    assert again.returncode == 0 and "loaded from the cache" in again.stdout
+    assert "compiling" not in again.stderr
+    (tmp_path / "s.yaml").write_text(
+        "name: short\ninitial_state: {position: [0, 0, 0]}\n"
+        "schedule: [{t: 0.0, mode: sideways, case: full, frequency: 2.0}]\nsimulation: {duration: 0.2}\n"
+    )
+    run = bauv("openloop", "s.yaml", "--out", "o")
+    assert run.returncode == 0 and "compiling" not in run.stderr
