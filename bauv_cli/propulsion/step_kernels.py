@@ -297,6 +297,59 @@ def _limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, 
 
 
 @njit(**KERNEL_OPTIONS)
+def _dot3(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@njit(**KERNEL_OPTIONS)
+def _inertia_times(inertia, v):
+    """I_P v for the symmetric inertia (Ixx, Iyy, Izz, Ixy, Ixz, Iyz)."""
+    ixx, iyy, izz, ixy, ixz, iyz = inertia
+    return (
+        ixx * v[0] + ixy * v[1] + ixz * v[2],
+        ixy * v[0] + iyy * v[1] + iyz * v[2],
+        ixz * v[0] + iyz * v[1] + izz * v[2],
+    )
+
+
+@njit(**KERNEL_OPTIONS)
+def _cross3(a, b):
+    return a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
+
+
+@njit(**KERNEL_OPTIONS)
+def _fin_maps(fin, u_x, u_y, e):
+    """K_f u_x, K_f u_y, K_m u_x, K_m u_y: the fin load's maps along the free axes.
+
+    d force / d omega_dot = -m_v int sigma n s^T, d moment / d omega_dot = -m_v int sigma^2 s s^T
+    (n = u_x, s = e x n; fin_load.caudal_fin_load_affine).
+    """
+    s = _cross3(e, u_x)
+    s_ux, s_uy = _dot3(s, u_x), _dot3(s, u_y)
+    f1, m2 = -fin[5], -fin[6]
+    kfx = (f1 * u_x[0] * s_ux, f1 * u_x[1] * s_ux, f1 * u_x[2] * s_ux)
+    kfy = (f1 * u_x[0] * s_uy, f1 * u_x[1] * s_uy, f1 * u_x[2] * s_uy)
+    kmx = (m2 * s[0] * s_ux, m2 * s[1] * s_ux, m2 * s[2] * s_ux)
+    kmy = (m2 * s[0] * s_uy, m2 * s[1] * s_uy, m2 * s[2] * s_uy)
+    return kfx, kfy, kmx, kmy
+
+
+@njit(**KERNEL_OPTIONS)
+def _plant_accelerations(inertia, u_x, u_y, bias, gyro, m_a, kmx, kmy, gram, y, status, info):
+    """q_ddot of U^T (I_P - K_m) U q_ddot = U^T (m_a - omega x I_P omega - I_P a_v) + G y."""
+    g_a, g_b, g_d = gram
+    i_bias = _inertia_times(inertia, bias)
+    t = (m_a[0] - gyro[0] - i_bias[0], m_a[1] - gyro[1] - i_bias[1], m_a[2] - gyro[2] - i_bias[2])
+    iux, iuy = _inertia_times(inertia, u_x), _inertia_times(inertia, u_y)
+    return solve2_kernel(
+        _dot3(u_x, iux) - _dot3(u_x, kmx), _dot3(u_x, iuy) - _dot3(u_x, kmy),
+        _dot3(u_y, iux) - _dot3(u_y, kmx), _dot3(u_y, iuy) - _dot3(u_y, kmy),
+        _dot3(u_x, t) + (g_a * y[0] + g_b * y[1]), _dot3(u_y, t) + (g_b * y[0] + g_d * y[1]),
+        status, info,
+    )  # fmt: skip
+
+
+@njit(**KERNEL_OPTIONS)
 def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info):
     """Computed-torque pd limbs (Eqs. 28-31) driving the moving part's rotation (plant)."""
     alpha, beta_m, alpha_dot, beta_m_dot = xp[0], xp[1], xp[2], xp[3]
@@ -313,89 +366,57 @@ def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info
         mech, pose, beta_m, gamma, alpha_dot, beta_m_dot, ref[4], ref[5]
     )
     _, des_omega, des_accel = desired_motion_kernel(mech, ref)
-    uxx, uxy, uxz = pose[0], pose[3], pose[6]
-    uyx, uyy, uyz = u_y
-    wx, wy, wz = omega
-    bx, by, bz = bias
+    u_x, e = (pose[0], pose[3], pose[6]), (pose[2], pose[5], pose[8])
     ju = work[_JU : _JU + 6]
     r0, r1 = _limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, ju)
-    g_a, g_b, g_d = free_axis_gram_kernel(ju, alpha, beta_m, gamma, status, info)
+    gram = free_axis_gram_kernel(ju, alpha, beta_m, gamma, status, info)
     if status[0] != 0:
         return
-    qc0, qc1 = solve2_kernel(g_a, g_b, g_b, g_d, r0, r1, status, info)
-    acx = uxx * qc0 + uyx * qc1 + bx  # commanded omega_dot = U q_cmd + a_v
-    acy = uxy * qc0 + uyy * qc1 + by
-    acz = uxz * qc0 + uyz * qc1 + bz
+    g_a, g_b, g_d = gram
+    qc = solve2_kernel(g_a, g_b, g_b, g_d, r0, r1, status, info)
+    acc = _add3(_axpy3(u_x, qc[0], u_y, qc[1]), bias)  # omega_dot_cmd = U q_cmd + a_v
     inertia = body_inertia_kernel(mech, pose)
-    ixx, iyy, izz, ixy, ixz, iyz = inertia
-    hx = ixx * wx + ixy * wy + ixz * wz  # I_P omega
-    hy = ixy * wx + iyy * wy + iyz * wz
-    hz = ixz * wx + iyz * wy + izz * wz
-    gx, gy, gz = wy * hz - wz * hy, wz * hx - wx * hz, wx * hy - wy * hx  # omega x I omega
-    # true fin load at omega_dot = a_v, affine in the fin's angular acceleration:
-    # d force / d omega_dot = -m1 n s^T, d moment / d omega_dot = -m2 s s^T (fin_load.py)
-    (fa0, fa1, fa2), (ma0, ma1, ma2) = fin_load_kernel(fin, pose, omega, bias, nu, nu_dot, work, status)
+    gyro = _cross3(omega, _inertia_times(inertia, omega))  # omega x I_P omega
+    # the true fin load at omega_dot = a_v, affine in the fin's angular acceleration
+    f_a, m_a = fin_load_kernel(fin, pose, omega, bias, nu, nu_dot, work, status)
     if status[0] != 0:
         return
-    ex, ey, ez = pose[2], pose[5], pose[8]
-    sx, sy, sz = ey * uxz - ez * uxy, ez * uxx - ex * uxz, ex * uxy - ey * uxx  # s = e x n
-    s_ux, s_uy = sx * uxx + sy * uxy + sz * uxz, sx * uyx + sy * uyy + sz * uyz
-    f1, m2 = -fin[5], -fin[6]  # -m_v int sigma, -m_v int sigma^2
-    kfx0, kfx1, kfx2 = f1 * uxx * s_ux, f1 * uxy * s_ux, f1 * uxz * s_ux  # K_f u_x (n = u_x)
-    kfy0, kfy1, kfy2 = f1 * uxx * s_uy, f1 * uxy * s_uy, f1 * uxz * s_uy  # K_f u_y
-    kmx0, kmx1, kmx2 = m2 * sx * s_ux, m2 * sy * s_ux, m2 * sz * s_ux  # K_m u_x
-    kmy0, kmy1, kmy2 = m2 * sx * s_uy, m2 * sy * s_uy, m2 * sz * s_uy  # K_m u_y
-    # computed torque M_P f' + H with the controller's model (Eqs. 30-31)
-    mm0 = ixx * acx + ixy * acy + ixz * acz + gx
-    mm1 = ixy * acx + iyy * acy + iyz * acz + gy
-    mm2 = ixz * acx + iyz * acy + izz * acz + gz
+    kfx, kfy, kmx, kmy = _fin_maps(fin, u_x, u_y, e)
+    moment = _add3(_inertia_times(inertia, acc), gyro)  # M_P f' + H (Eqs. 30-31)
     if mech[M_FEEDFORWARD] != 0.0:
-        mm0 -= ma0 + kmx0 * qc0 + kmy0 * qc1
-        mm1 -= ma1 + kmx1 * qc0 + kmy1 * qc1
-        mm2 -= ma2 + kmx2 * qc0 + kmy2 * qc1
+        moment = _sub3(moment, _add3(m_a, _axpy3(kmx, qc[0], kmy, qc[1])))
     # minimum-norm limb forces for the free-axis components: F = (J U) y, G y = U^T moment
-    y0, y1 = solve2_kernel(
-        g_a, g_b, g_b, g_d, uxx * mm0 + uxy * mm1 + uxz * mm2, uyx * mm0 + uyy * mm1 + uyz * mm2,
-        status, info,
-    )  # fmt: skip
+    y = solve2_kernel(g_a, g_b, g_b, g_d, _dot3(u_x, moment), _dot3(u_y, moment), status, info)
     for i in range(3):
-        res[R_FORCES + i] = ju[2 * i] * y0 + ju[2 * i + 1] * y1
-    # plant: U^T (I_P - K_m) U q_ddot = U^T (m_a - omega x I_P omega - I_P a_v) + G y
-    t0 = ma0 - gx - (ixx * bx + ixy * by + ixz * bz)
-    t1 = ma1 - gy - (ixy * bx + iyy * by + iyz * bz)
-    t2 = ma2 - gz - (ixz * bx + iyz * by + izz * bz)
-    iux0, iux1, iux2 = (
-        ixx * uxx + ixy * uxy + ixz * uxz,
-        ixy * uxx + iyy * uxy + iyz * uxz,
-        ixz * uxx + iyz * uxy + izz * uxz,
-    )
-    iuy0, iuy1, iuy2 = (
-        ixx * uyx + ixy * uyy + ixz * uyz,
-        ixy * uyx + iyy * uyy + iyz * uyz,
-        ixz * uyx + iyz * uyy + izz * uyz,
-    )
-    qa, qb = solve2_kernel(
-        (uxx * iux0 + uxy * iux1 + uxz * iux2) - (uxx * kmx0 + uxy * kmx1 + uxz * kmx2),
-        (uxx * iuy0 + uxy * iuy1 + uxz * iuy2) - (uxx * kmy0 + uxy * kmy1 + uxz * kmy2),
-        (uyx * iux0 + uyy * iux1 + uyz * iux2) - (uyx * kmx0 + uyy * kmx1 + uyz * kmx2),
-        (uyx * iuy0 + uyy * iuy1 + uyz * iuy2) - (uyx * kmy0 + uyy * kmy1 + uyz * kmy2),
-        uxx * t0 + uxy * t1 + uxz * t2 + (g_a * y0 + g_b * y1),
-        uyx * t0 + uyy * t1 + uyz * t2 + (g_b * y0 + g_d * y1),
-        status, info,
-    )  # fmt: skip
+        res[R_FORCES + i] = ju[2 * i] * y[0] + ju[2 * i + 1] * y[1]
+    qa, qb = _plant_accelerations(inertia, u_x, u_y, bias, gyro, m_a, kmx, kmy, gram, y, status, info)
     if status[0] != 0:
         return
-    omega_dot = (uxx * qa + uyx * qb + bx, uxy * qa + uyy * qb + by, uxz * qa + uyz * qb + bz)
-    res[R_FIN_FORCE], res[R_FIN_FORCE + 1], res[R_FIN_FORCE + 2] = (
-        fa0 + kfx0 * qa + kfy0 * qb, fa1 + kfx1 * qa + kfy1 * qb, fa2 + kfx2 * qa + kfy2 * qb,
-    )  # fmt: skip
-    res[R_FIN_MOMENT], res[R_FIN_MOMENT + 1], res[R_FIN_MOMENT + 2] = (
-        ma0 + kmx0 * qa + kmy0 * qb, ma1 + kmx1 * qa + kmy1 * qb, ma2 + kmx2 * qa + kmy2 * qb,
-    )  # fmt: skip
+    omega_dot = _add3(_axpy3(u_x, qa, u_y, qb), bias)
+    fin_force = _add3(f_a, _axpy3(kfx, qa, kfy, qb))
+    fin_moment = _add3(m_a, _axpy3(kmx, qa, kmy, qb))
+    for i in range(3):
+        res[R_FIN_FORCE + i], res[R_FIN_MOMENT + i] = fin_force[i], fin_moment[i]
     loads_kernel(mech, inertia, pose, omega, omega_dot, res)
     res[R_RATES], res[R_RATES + 1], res[R_RATES + 2], res[R_RATES + 3] = alpha_dot, beta_m_dot, qa, qb
     res[R_BETA], res[R_BETA_D], res[R_GAMMA] = ref[6] * beta_m, ref[0], gamma
     _store_pose(pose, desired, res, omega)
+
+
+@njit(**KERNEL_OPTIONS)
+def _add3(a, b):
+    return a[0] + b[0], a[1] + b[1], a[2] + b[2]
+
+
+@njit(**KERNEL_OPTIONS)
+def _sub3(a, b):
+    return a[0] - b[0], a[1] - b[1], a[2] - b[2]
+
+
+@njit(**KERNEL_OPTIONS)
+def _axpy3(a, x, b, y):
+    """The 3-tuple a x + b y (a, b 3-tuples, x, y scalars)."""
+    return a[0] * x + b[0] * y, a[1] * x + b[1] * y, a[2] * x + b[2] * y
 
 
 @njit(**KERNEL_OPTIONS)
