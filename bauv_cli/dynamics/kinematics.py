@@ -2,8 +2,8 @@
 
 Earth frame north-east-down (z down), body frame x forward, y starboard, z down, Euler angles
 (phi, theta, psi) in the zyx convention, J1 = Rz(psi) Ry(theta) Rx(phi) (Fossen 2011, Ch. 2).
-These functions are the reference implementation (arrays in, arrays out); the plant's hot path
-(:func:`bauv_cli.dynamics.plant.vehicle_derivatives`) inlines the same formulas in float maths.
+These functions are the reference implementation (arrays in, arrays out); the compiled plant
+(:mod:`bauv_cli.dynamics.kernels`) inlines the same formulas.
 """
 
 from __future__ import annotations

@@ -17,7 +17,8 @@ The equations of motion are written with every force on the right-hand side
   slips in the x/y terms).
 
 These array functions are the readable reference used by tests and documentation; the plant
-(:mod:`bauv_cli.dynamics.plant`) evaluates the same expressions in plain float maths.
+(:mod:`bauv_cli.dynamics.plant`) evaluates the same expressions in a compiled kernel
+(:mod:`bauv_cli.dynamics.kernels`), which the tests hold to :mod:`bauv_cli.dynamics.reference`.
 """
 
 from __future__ import annotations

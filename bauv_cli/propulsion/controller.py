@@ -1,4 +1,4 @@
-"""Limb controller (Eqs. 28-31) and the assembled propulsion model (hot path).
+"""Limb controller (Eqs. 28-31) and the assembled propulsion model.
 
 The limb controller is computed-torque control in limb space (Eqs. 28-31):
 F = M_P (d_ddot_D + kp e + kv e_dot) + H, e = d_D - d. With an exact model the limb error obeys
@@ -19,9 +19,12 @@ algebraic loop. The ``ideal``
 controller makes beta exact: the platform follows the reference and the limb forces come from
 the inverse dynamics (no extra states).
 
-:func:`propulsion_rates` is called every integrator stage (plain floats: the state rates and the
-wrench), :func:`propulsion_step` at every output sample (all outputs, as arrays);
-:class:`PropulsionModel` holds every per-run constant.
+:func:`propulsion_step` (all outputs, as arrays) and :func:`propulsion_rates` (the state rates
+and the wrench) call the compiled kernels (:mod:`bauv_cli.propulsion.step_kernels`) for the
+LAEBT fin load and the twist-locked pivot, and the matrix-form reference
+(:mod:`bauv_cli.propulsion.reference`, :func:`reference_step`) for any other fin load or joint;
+runs take their steps inside the compiled core. :class:`PropulsionModel` holds every per-run
+constant, packed once for the kernels.
 """
 
 from __future__ import annotations

@@ -14,8 +14,10 @@ body frame (origin at the centre of buoyancy, x forward, y starboard, z down) an
 velocity is relative to still water, so the vehicle's surge, sway, heave and its rotation
 (the recoil) all enter the load.
 
-This module is called every integrator step: plain float arithmetic on 3-vectors, constants
-precomputed once per run in :class:`FinLoadModel`. The load is affine in the fin's angular
+The load is evaluated by the compiled kernel
+(:func:`~bauv_cli.propulsion.kernels.fin_terms_kernel`), constants precomputed once per run in
+:class:`FinLoadModel`; its vector form is :func:`~bauv_cli.propulsion.reference.reference_fin_load`.
+The load is affine in the fin's angular
 acceleration (its added mass); :func:`caudal_fin_load_affine` returns the load and that linear
 map in one evaluation, which is what the limb controller's plant needs (:class:`CaudalFinLoad`).
 """
@@ -391,8 +393,7 @@ def caudal_fin_load_affine(
     in the added-mass reaction -dP/dt (F4) and -dH_O/dt (F5), with P and H_O from (F3):
     d F / d omega_fin_dot = -m_v I_1 n s^T and d M_O / d omega_fin_dot = -m_v I_2 s s^T.
     The trailing-edge terms (F4, F5), the Munk moment -V_O x P and the drag (F8) depend on
-    velocities only. Plain floats in and out, arguments unchecked (the hot path of the
-    limb controller; :func:`caudal_fin_load` checks them).
+    velocities only. Arguments unchecked (:func:`caudal_fin_load` checks them).
 
     Parameters
     ----------
