@@ -140,6 +140,32 @@ def _write_staged(path: Path, data: bytes) -> None:
     os.chmod(path, 0o666 & ~_current_umask())
 
 
+def write_file_atomically(path: Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` through a temporary file in the same folder, then rename it.
+
+    A reader never sees a half-written file, and a failure leaves no temporary file behind.
+
+    Raises
+    ------
+    InputError
+        The file cannot be written (named, with the operating system's reason).
+    """
+    path = Path(path)
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        os.close(handle)
+    except OSError as exc:
+        raise InputError(path, "", f"cannot write ({exc.strerror or exc})") from None
+    try:
+        _write_staged(Path(temporary), data)
+        os.replace(temporary, path)
+    except OSError as exc:
+        raise InputError(path, "", f"cannot write ({exc.strerror or exc})") from None
+    finally:
+        Path(temporary).unlink(missing_ok=True)
+    return path
+
+
 def publish_result_set(
     out_dir: Path, summary_name: str, document: Mapping[str, Any], members: Mapping[str, str]
 ) -> list[Path]:
