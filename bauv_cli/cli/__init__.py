@@ -2,10 +2,12 @@
 
 One module per command family: :mod:`bauv_cli.cli.app` holds the application, the shared
 options and helpers and the coefficient, sweep, open-loop, calibration, validate and report
-commands; :mod:`bauv_cli.cli.mission` the waypoint missions.
+commands; :mod:`bauv_cli.cli.mission` the waypoint missions; :mod:`bauv_cli.cli.plot` the
+figures of a result directory.
 """
 
 from bauv_cli.cli import mission as _mission  # noqa: F401 - registers ``bauv mission``
+from bauv_cli.cli import plot as _plot  # noqa: F401 - registers ``bauv plot``
 from bauv_cli.cli.app import app, main
 
 __all__ = ["app", "main"]

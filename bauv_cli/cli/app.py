@@ -105,6 +105,20 @@ VehicleOption = Annotated[
 ]
 
 
+PlotOption = Annotated[
+    bool,
+    typer.Option("--plot", help="Then draw the run's figures into OUT/figures/ (PNG; see bauv plot)."),
+]
+
+
+def _plot_after(target: Path, plot: bool) -> None:
+    """Draw the figures of the result just written when ``--plot`` was given."""
+    if plot:
+        from bauv_cli.cli.plot import draw_figures
+
+        draw_figures(target)
+
+
 def _number_in(low: float, high: float) -> Callable[[float], float]:
     """Option callback: a finite number in [low, high].
 
@@ -391,6 +405,7 @@ def sweep(
         Path | None,
         typer.Option("--out", help="Output directory (default: outputs/sweep/MODE).", file_okay=False),
     ] = None,
+    plot: PlotOption = False,
 ) -> None:
     """The paper's Set 1 (Figures 11-13): thrust and moment staircases of the captive fin.
 
@@ -398,7 +413,7 @@ def sweep(
     held 4 s each, with the vehicle captive (or towed at --speed). Prints the mean wrench of
     each step and the limb demand against Table A1; writes sweep.json and sweep.csv.
 
-    Examples: bauv sweep;  bauv sweep --mode dorsoventral --speed 0.5
+    Examples: bauv sweep;  bauv sweep --mode dorsoventral --speed 0.5;  bauv sweep --plot
     """
 
     def action() -> None:
@@ -409,6 +424,8 @@ def sweep(
         from bauv_cli.simulation.sweep import run_sweep, sweep_plan
 
         target = check_output_dir(out or Path("outputs/sweep") / mode.value)
+        if plot:  # the figures' folder too, before a run that might take long
+            check_output_dir(target / "figures")
         model = load_vehicle(vehicle)
         with _about(vehicle):
             check_runnable(model, controller=controller.value)
@@ -420,6 +437,7 @@ def sweep(
         console.print(sweep_table(document))
         _print_actuator(document["actuator"])
         _say("wrote " + ", ".join(str(p) for p in paths))
+        _plot_after(target, plot)
 
     _guarded(ctx, action)
 
@@ -480,6 +498,7 @@ def openloop(
         Path | None,
         typer.Option("--out", help="Output directory (default: outputs/openloop/STEM).", file_okay=False),
     ] = None,
+    plot: PlotOption = False,
 ) -> None:
     """The paper's Set 2: fly a flapping schedule with no guidance (Figures 14-17).
 
@@ -487,6 +506,8 @@ def openloop(
     (final state, distance travelled, limb demand against Table A1, tracking error).
 
     Example: bauv openloop scenarios/sideways.yaml
+
+    Example: bauv openloop dorsoventral --plot (then the figures, into OUT/figures/)
     """
 
     def action() -> None:
@@ -495,6 +516,8 @@ def openloop(
         from bauv_cli.simulation.openloop import run_open_loop
 
         target = check_output_dir(out or Path("outputs/openloop") / scenario_file.stem)
+        if plot:  # the figures' folder too, before a run that might take long
+            check_output_dir(target / "figures")
         scenario, model, vehicle_path, plant = _scenario_and_vehicle(scenario_file, vehicle)
         start = time.perf_counter()
         with _progress(scenario.simulation.duration, scenario.name) as advance, _about(vehicle_path):
@@ -506,6 +529,7 @@ def openloop(
         _print_actuator(document["actuator"])
         _print_warning(run.fin_flow.warning())
         _say("wrote " + ", ".join(str(p) for p in paths))
+        _plot_after(target, plot)
 
     _guarded(ctx, action)
 

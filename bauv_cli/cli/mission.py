@@ -9,9 +9,11 @@ from typing import Annotated, Any
 import typer
 
 from bauv_cli.cli.app import (
+    PlotOption,
     VehicleOption,
     _about,
     _guarded,
+    _plot_after,
     _print_actuator,
     _print_warning,
     _progress,
@@ -57,6 +59,7 @@ def mission(
         Path | None,
         typer.Option("--out", help="Output directory (default: outputs/mission/STEM).", file_okay=False),
     ] = None,
+    plot: PlotOption = False,
 ) -> None:
     """The paper's Set 3: fly a waypoint mission and print its leg table (Tables 4-5).
 
@@ -70,6 +73,8 @@ def mission(
     Example: bauv mission paper-table5 (a built-in mission by name, from any directory)
 
     Example: bauv mission paper-table4 --law proportional --out results/t4
+
+    Example: bauv mission paper-table5 --plot (then the figures, into OUT/figures/)
     """
 
     def action() -> None:
@@ -78,6 +83,8 @@ def mission(
         from bauv_cli.io.mission import mission_document, write_mission
 
         target = check_output_dir(out or Path("outputs/mission") / mission_file.stem)
+        if plot:  # the figures' folder too, before a run that might take long
+            check_output_dir(target / "figures")
         plan, model, vehicle_path, plant = mission_and_vehicle(mission_file, vehicle)
         if law is not None:
             if law not in GUIDANCE_LAWS:
@@ -94,6 +101,7 @@ def mission(
         print_mission(document)
         _print_warning(run.fin_flow.warning())
         _say("wrote " + ", ".join(str(p) for p in paths))
+        _plot_after(target, plot)
         if not document["completed"]:
             raise typer.Exit(code=1)
 
