@@ -31,9 +31,11 @@ HEAVY = (
     "bauv_cli.simulation",
     "bauv_cli.guidance",
     "bauv_cli.metrics",
+    "matplotlib",
+    "bauv_cli.figures",
 )
 
-COMMANDS = ("coeffs", "calibrate", "sweep", "openloop", "mission", "validate", "report")
+COMMANDS = ("coeffs", "calibrate", "sweep", "openloop", "mission", "validate", "report", "plot")
 
 
 def _loaded_after(code: str) -> list[str]:
