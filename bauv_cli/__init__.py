@@ -2,7 +2,7 @@
 
 The package is layered, one direction only (checked by ``tests/test_architecture.py``):
 ``config`` -> ``hull`` -> ``coefficients`` -> ``dynamics`` -> ``propulsion`` -> ``simulation``
--> ``guidance`` -> ``metrics`` -> ``io`` -> ``cli``.
+-> ``guidance`` -> ``metrics`` -> ``io`` -> ``figures`` -> ``cli``.
 """
 
 __version__ = "0.1.0"

@@ -57,7 +57,8 @@ app = typer.Typer(
         "  bauv mission paper-table5    Table 5 of the paper, beside the paper's numbers\n"
         "  bauv calibrate --out docs    recalibrate the fin (docs/calibration.md)\n"
         "  bauv validate configs/bauv.yaml\n"
-        "  bauv report outputs/sweep/sideways"
+        "  bauv report outputs/sweep/sideways\n"
+        "  bauv plot outputs/mission/paper-table5   the paper-style figures of a result"
     ),
     no_args_is_help=True,
     add_completion=False,
