@@ -30,7 +30,7 @@ from bauv_cli.config.nomenclature import (
     MAX_FREQUENCY,
     MIN_FREQUENCY,
 )
-from bauv_cli.config.scenario import InitialState, RunSettings
+from bauv_cli.config.scenario import InitialState, RunEnvironment, RunSettings
 
 Vector3 = tuple[Real, Real, Real]
 
@@ -146,6 +146,7 @@ class Mission(FileModel):
     )
     guidance: Guidance = Field(default_factory=Guidance)
     simulation: MissionSimulation = Field(default_factory=MissionSimulation)
+    environment: RunEnvironment = Field(default_factory=RunEnvironment, description="Currents.")
 
     @model_validator(mode="after")
     def _reachable(self) -> Mission:

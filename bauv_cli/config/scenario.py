@@ -107,6 +107,41 @@ class ScheduleEntry(FileModel):
         return CASE_ALIASES[self.mode][self.case] if isinstance(self.case, str) else self.case
 
 
+class Current(FileModel):
+    """A horizontal ocean current, uniform or varying linearly with depth (earth frame).
+
+    At depth z [m, down] the water moves toward ``direction_deg`` (from north, the earth x axis,
+    clockwise toward east, y) at ``speed + shear * z`` [m/s] (docs/model.md, "Currents").
+    """
+
+    speed: Real = Field(0.0, ge=0.0, le=3.0, description="Current speed at the surface z = 0 [m/s].")
+    direction_deg: Real = Field(
+        0.0, ge=-360.0, le=360.0,
+        description="Direction the water flows toward, from north (x) clockwise toward east (y) [deg].",
+    )  # fmt: skip
+    shear: Real = Field(
+        0.0, ge=-1.0, le=1.0,
+        description="Change of the current speed with depth [(m/s) per m]; 0: uniform.",
+    )  # fmt: skip
+
+    @property
+    def is_still(self) -> bool:
+        """Whether the water does not move anywhere."""
+        return self.speed == 0.0 and self.shear == 0.0
+
+    def velocity(self, z: float = 0.0) -> tuple[float, float, float]:
+        """Earth-frame water velocity at depth ``z`` [m/s]."""
+        heading = math.radians(self.direction_deg)
+        speed = self.speed + self.shear * z
+        return (speed * math.cos(heading), speed * math.sin(heading), 0.0)
+
+
+class RunEnvironment(FileModel):
+    """The water a scenario or mission runs in (its vehicle's ``environment`` holds rho, g)."""
+
+    current: Current = Field(default_factory=Current, description="Ocean current (default: still water).")
+
+
 class RunSettings(FileModel):
     """Step, output rate and limb controller of a run (scenarios and missions)."""
 
@@ -154,6 +189,7 @@ class Scenario(FileModel):
     initial_state: InitialState
     schedule: tuple[ScheduleEntry, ...] = Field(min_length=1, description="Flapping requests.")
     simulation: ScenarioSimulation
+    environment: RunEnvironment = Field(default_factory=RunEnvironment, description="Currents.")
 
     @model_validator(mode="after")
     def _ordered(self) -> Scenario:

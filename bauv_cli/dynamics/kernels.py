@@ -39,7 +39,22 @@ P_HYDRO = 7  # 26 coefficients in plant.HYDRO_ORDER
 P_WEIGHT, P_BUOYANCY = 33, 34
 P_MINV = 35  # 36 entries, row-major
 P_XMIN, P_XMAX, P_RMAX, P_CENTROID, P_BPV, P_RADIATION = 71, 72, 73, 74, 75, 76
-PLANT_SIZE = 77
+P_MRB = 77  # M_RB, 36 entries, row-major (the rigid body that a sheared current's rate carries)
+PLANT_SIZE = 113
+#: The current as the kernels read it: earth-frame (v_x, v_y) at the surface and their rates
+#: with depth (d v_x/dz, d v_y/dz) [m/s, 1/s].
+CURRENT_SIZE = 4
+
+
+def pack_current(surface: tuple[float, float], shear: tuple[float, float]) -> np.ndarray:
+    """The current's kernel array from its surface velocity and depth gradient (earth x, y)."""
+    current = np.array([surface[0], surface[1], shear[0], shear[1]], dtype=float)
+    current.flags.writeable = False
+    return current
+
+
+#: Still water.
+STILL_WATER = pack_current((0.0, 0.0), (0.0, 0.0))
 
 
 def pack_plant(
@@ -48,6 +63,7 @@ def pack_plant(
     weight: float,
     buoyancy: float,
     mass_inverse: np.ndarray,
+    rigid_mass: np.ndarray,
     slices: object,
     buoyancy_per_volume: float,
     radiation_coefficient: float,
@@ -58,6 +74,7 @@ def pack_plant(
     plant[P_HYDRO : P_HYDRO + 26] = hydro
     plant[P_WEIGHT], plant[P_BUOYANCY] = weight, buoyancy
     plant[P_MINV : P_MINV + 36] = np.asarray(mass_inverse, dtype=float).ravel()
+    plant[P_MRB : P_MRB + 36] = np.asarray(rigid_mass, dtype=float).ravel()
     plant[P_XMIN], plant[P_XMAX] = slices.x_min, slices.x_max
     plant[P_RMAX], plant[P_CENTROID] = slices.radius_max, slices.centroid_x
     plant[P_BPV], plant[P_RADIATION] = buoyancy_per_volume, radiation_coefficient
@@ -100,7 +117,7 @@ def slice_sums_kernel(slices, z, st, ct):
 
 @njit(**KERNEL_OPTIONS)
 def _rigid_and_hydro(c, u, v, w, p, q, r):
-    """-C_RB(nu) nu (Eq. 33) plus tau_hydro(nu) (Tables A3-A4, Eq. 41)."""
+    """-C_RB(nu) nu (Eq. 33) plus tau_hydro(nu) (Tables A3-A4, Eq. 41); nu relative to the water."""
     m, x_g, y_g, z_g = c[P_MASS], c[P_XG], c[P_YG], c[P_ZG]
     i_xx, i_yy, i_zz = c[P_IXX], c[P_IYY], c[P_IZZ]
     a_u = -v * r + w * q
@@ -114,7 +131,10 @@ def _rigid_and_hydro(c, u, v, w, p, q, r):
     f5 = -((i_yy - i_xx) * p * q + m * (x_g * a_v - y_g * a_u))
     h = P_HYDRO
     f0 += c[h] * u * abs(u) + c[h + 1] * v * r + c[h + 2] * w * q + c[h + 3] * q * q + c[h + 4] * r * r
-    f1 += c[h + 5] * v * abs(v) + c[h + 6] * u * r + c[h + 7] * u * v + c[h + 8] * w * p + c[h + 9] * p * q
+    f1 += (
+        c[h + 5] * v * abs(v) + c[h + 6] * u * r + c[h + 7] * u * v + c[h + 8] * w * p
+        + c[h + 9] * p * q
+    )  # fmt: skip
     f2 += (
         c[h + 10] * w * abs(w) + c[h + 11] * u * q + c[h + 12] * u * w + c[h + 13] * v * p
         + c[h + 14] * r * p
@@ -176,6 +196,24 @@ def _restoring(c, slices, z, sf, cf, st, ct, u, v, w, q, r):
 
 
 @njit(**KERNEL_OPTIONS)
+def body_current_kernel(x, current):
+    """The water's velocity at the vehicle in body axes, R^T v_c(z) (3 floats) [m/s].
+
+    v_c(z) = (v_x + z dv_x/dz, v_y + z dv_y/dz, 0) in the earth frame, R = J1 (Eq. 8).
+    """
+    z, phi, theta, psi = x[2], x[3], x[4], x[5]
+    cx, cy = current[0] + current[2] * z, current[1] + current[3] * z
+    sf, cf = math.sin(phi), math.cos(phi)
+    st, ct = math.sin(theta), math.cos(theta)
+    sp, cp = math.sin(psi), math.cos(psi)
+    return (
+        ct * cp * cx + ct * sp * cy,
+        (sf * st * cp - cf * sp) * cx + (sf * st * sp + cf * cp) * cy,
+        (cf * st * cp + sf * sp) * cx + (cf * st * sp - sf * cp) * cy,
+    )
+
+
+@njit(**KERNEL_OPTIONS)
 def vehicle_forces_kernel(c, slices, x, out, status, info):
     """-C_RB nu + tau_hydro + g_restoring + surface terms into ``out[0:6]`` (Eq. 50 without tau).
 
@@ -196,10 +234,14 @@ def vehicle_forces_kernel(c, slices, x, out, status, info):
 
 
 @njit(**KERNEL_OPTIONS)
-def vehicle_rates_kernel(c, slices, x, tau, out, status, info):
+def vehicle_rates_kernel(c, slices, x, tau, current, out, status, info):
     """d/dt [eta, nu] into ``out[0:12]`` (Eqs. 7-9 and 50); ``x[0:12]`` the vehicle state.
 
-    ``tau``: the input wrench (6,) about the CB. Sets ``status[0] = PITCH_SINGULARITY`` and
+    ``tau``: the input wrench (6,) about the CB; ``current``: :data:`CURRENT_SIZE` values
+    (:func:`pack_current`). The state's nu is the velocity relative to the water, nu_r
+    (docs/model.md, "Currents"): the kinematics add the water's velocity nu_c, and a sheared
+    current adds -M_RB [R^T (dv_c/dz) z_dot, 0] to the forces (a uniform current adds nothing:
+    the water's frame is inertial). Sets ``status[0] = PITCH_SINGULARITY`` and
     ``info[0] = theta`` when |cos theta| < PITCH_SINGULARITY_COS (and leaves ``out``).
     """
     z, phi, theta, psi = x[2], x[3], x[4], x[5]
@@ -213,6 +255,9 @@ def vehicle_rates_kernel(c, slices, x, tau, out, status, info):
     sp, cp = math.sin(psi), math.cos(psi)
     a0, a1, a2, a3, a4, a5 = _rigid_and_hydro(c, u, v, w, p, q, r)
     b0, b1, b2, b3, b4, b5 = _restoring(c, slices, z, sf, cf, st, ct, u, v, w, q, r)
+    if current[0] != 0.0 or current[1] != 0.0 or current[2] != 0.0 or current[3] != 0.0:
+        water = body_current_kernel(x, current)  # nu = nu_r + nu_c over ground (Eq. 8)
+        u, v, w = u + water[0], v + water[1], w + water[2]
     # Eq. 8: J1 (u, v, w)
     out[0] = ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
     out[1] = ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
@@ -228,6 +273,14 @@ def vehicle_rates_kernel(c, slices, x, tau, out, status, info):
     g3 = a3 + b3 + tau[3]
     g4 = a4 + b4 + tau[4]
     g5 = a5 + b5 + tau[5]
+    if current[2] != 0.0 or current[3] != 0.0:  # the water accelerates along the path: shear
+        d0, d1, d2 = body_current_kernel(x, (current[2] * out[2], current[3] * out[2], 0.0, 0.0))
+        g0 -= c[P_MRB] * d0 + c[P_MRB + 1] * d1 + c[P_MRB + 2] * d2
+        g1 -= c[P_MRB + 6] * d0 + c[P_MRB + 7] * d1 + c[P_MRB + 8] * d2
+        g2 -= c[P_MRB + 12] * d0 + c[P_MRB + 13] * d1 + c[P_MRB + 14] * d2
+        g3 -= c[P_MRB + 18] * d0 + c[P_MRB + 19] * d1 + c[P_MRB + 20] * d2
+        g4 -= c[P_MRB + 24] * d0 + c[P_MRB + 25] * d1 + c[P_MRB + 26] * d2
+        g5 -= c[P_MRB + 30] * d0 + c[P_MRB + 31] * d1 + c[P_MRB + 32] * d2
     for i in range(6):
         row = P_MINV + 6 * i
         out[6 + i] = (

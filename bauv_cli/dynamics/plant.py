@@ -35,6 +35,7 @@ from bauv_cli.dynamics.hydrostatics import (
 )
 from bauv_cli.dynamics.kernels import (
     PITCH_SINGULARITY,
+    STILL_WATER,
     pack_plant,
     vehicle_forces_kernel,
     vehicle_rates_kernel,
@@ -136,8 +137,10 @@ class PlantModel:
 
     def __post_init__(self) -> None:
         packed = pack_plant(
-            self.rigid, self.hydro, self.weight, self.buoyancy, self.mass_inverse, self.slices,
-            self.buoyancy_per_volume, self.radiation_coefficient,
+            self.rigid, self.hydro, self.weight, self.buoyancy, self.mass_inverse,
+            rigid_body_mass_matrix(self.rigid[0], self.rigid[1:4], self.rigid[4:7]), self.slices,
+            self.buoyancy_per_volume,
+            self.radiation_coefficient,
         )  # fmt: skip
         object.__setattr__(self, "packed", packed)
 
@@ -274,6 +277,7 @@ def vehicle_derivatives(
     eta: Sequence[float] | np.ndarray,
     nu: Sequence[float] | np.ndarray,
     tau: Sequence[float] | np.ndarray,
+    current: np.ndarray | None = None,
 ) -> np.ndarray:
     """d/dt [eta, nu] of the vehicle, Eqs. 7-9 and 50 (12,), from the compiled kernel.
 
@@ -289,6 +293,9 @@ def vehicle_derivatives(
         Body velocities (u, v, w [m/s], p, q, r [rad/s]).
     tau
         Input wrench on the body about the CB (X, Y, Z [N], K, M, N [N m]).
+    current
+        The water's motion (:func:`~bauv_cli.dynamics.kernels.pack_current`); ``None``: still.
+        ``nu`` is then the velocity relative to the water, nu_r (docs/model.md, "Currents").
 
     Raises
     ------
@@ -298,7 +305,8 @@ def vehicle_derivatives(
     out, status, info = np.empty(12), np.zeros(2, np.int64), np.zeros(1)
     plant, slices = model.packed
     wrench = np.asarray(tau, dtype=float)
-    vehicle_rates_kernel(plant, slices, _kernel_state(eta, nu), wrench, out, status, info)
+    water = STILL_WATER if current is None else np.asarray(current, dtype=float)
+    vehicle_rates_kernel(plant, slices, _kernel_state(eta, nu), wrench, water, out, status, info)
     _raise_pitch(status, info)
     return out
 

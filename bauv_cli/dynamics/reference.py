@@ -22,7 +22,11 @@ import numpy as np
 
 from bauv_cli.dynamics.hydrostatics import submerged_part
 from bauv_cli.dynamics.kinematics import J1, J2, PITCH_SINGULARITY_COS, PitchSingularityError
-from bauv_cli.dynamics.matrices import hydrodynamic_force, rigid_body_coriolis_force
+from bauv_cli.dynamics.matrices import (
+    hydrodynamic_force,
+    rigid_body_coriolis_force,
+    rigid_body_mass_matrix,
+)
 from bauv_cli.dynamics.plant import PlantModel
 
 
@@ -84,10 +88,55 @@ def reference_radiation_force(model: PlantModel, eta: Sequence[float], nu: Seque
     return np.concatenate((forces.sum(axis=0), np.cross(levers, forces).sum(axis=0)))
 
 
+def water_velocity(eta: Sequence[float], current: Sequence[float] | None) -> np.ndarray:
+    """nu_c: the water's velocity at the vehicle in body axes, [J1^T v_c(z), 0] (6,) [m/s].
+
+    ``current``: (v_x, v_y, dv_x/dz, dv_y/dz) in the earth frame
+    (:func:`~bauv_cli.dynamics.kernels.pack_current`); ``None``: still water.
+    """
+    out = np.zeros(6)
+    if current is not None:
+        _, _, z, phi, theta, psi = (float(value) for value in eta)
+        v_x, v_y, shear_x, shear_y = (float(value) for value in current)
+        earth = np.array([v_x + shear_x * z, v_y + shear_y * z, 0.0])
+        out[:3] = J1(phi, theta, psi).T @ earth
+    return out
+
+
+def shear_acceleration(
+    eta: Sequence[float], nu: Sequence[float], current: Sequence[float] | None
+) -> np.ndarray:
+    """The water's acceleration along the path, [J1^T (dv_c/dz) z_dot, 0] (6,) [m/s^2].
+
+    How fast the water around the vehicle speeds up as it changes depth in a sheared current
+    (zero in a uniform one); ``nu`` relative to the water.
+    """
+    out = np.zeros(6)
+    if current is None:
+        return out
+    eta = np.asarray(eta, dtype=float)
+    rotation = J1(*eta[3:6].tolist())
+    ground = np.asarray(nu, dtype=float)[:3] + water_velocity(eta, current)[:3]
+    z_dot = float(rotation[2] @ ground)
+    out[:3] = rotation.T @ np.array([float(current[2]), float(current[3]), 0.0]) * z_dot
+    return out
+
+
 def reference_vehicle_derivatives(
-    model: PlantModel, eta: Sequence[float], nu: Sequence[float], tau: Sequence[float]
+    model: PlantModel,
+    eta: Sequence[float],
+    nu: Sequence[float],
+    tau: Sequence[float],
+    current: Sequence[float] | None = None,
 ) -> np.ndarray:
     """d/dt [eta, nu] of Eqs. 7-9 and 50 in matrix form (12,).
+
+    In a current ``nu`` is the velocity relative to the water, nu_r (docs/model.md,
+    "Currents"). Fossen's M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot = tau_hydro(nu_r) + g + tau,
+    with nu = nu_r + nu_c over ground, becomes, because M_RB nu_dot + C_RB(nu) nu =
+    M_RB nu_r_dot + C_RB(nu_r) nu_r + M_RB [J1^T dv_c/dt, 0],
+    M nu_r_dot = -C_RB(nu_r) nu_r + tau_hydro(nu_r) + g + tau - M_RB [J1^T (dv_c/dz) z_dot, 0];
+    the kinematics take nu_r + nu_c.
 
     Raises
     ------
@@ -99,12 +148,15 @@ def reference_vehicle_derivatives(
     phi, theta, psi = eta[3:6].tolist()
     if math.cos(theta) < PITCH_SINGULARITY_COS:
         raise PitchSingularityError(theta)
-    eta_dot = np.concatenate((J1(phi, theta, psi) @ nu[:3], J2(phi, theta) @ nu[3:]))
+    ground = nu + water_velocity(eta, current)
+    eta_dot = np.concatenate((J1(phi, theta, psi) @ ground[:3], J2(phi, theta) @ nu[3:]))
+    rigid_mass = rigid_body_mass_matrix(model.mass, model.r_g, model.inertia)
     forces = (
         rigid_body_coriolis_force(model.mass, model.r_g, model.inertia, nu)
         + hydrodynamic_force(model.coefficients, nu)
         + reference_restoring_force(model, eta)
         + reference_radiation_force(model, eta, nu)
         + np.asarray(tau, dtype=float)
+        - rigid_mass @ shear_acceleration(eta, nu, current)
     )
     return np.concatenate((eta_dot, np.linalg.solve(model.mass_matrix, forces)))

@@ -51,6 +51,7 @@ from bauv_cli.simulation.swim import (
     build_swim_model,
     check_step,
     compiled_swim,
+    current_array,
     initial_swim_state,
     limb_reports,
     swim_outputs,
@@ -128,7 +129,11 @@ class Arrival:
 
 @dataclass(frozen=True)
 class MissionRun:
-    """A finished mission: the trajectory, the arrivals and what the limbs needed."""
+    """A finished mission: the trajectory, the arrivals and what the limbs needed.
+
+    ``schedule`` holds the flapping requests the guidance made, (time [s], parameters) from
+    the start, which an open-loop run can fly again.
+    """
 
     name: str
     result: SimulationResult
@@ -143,6 +148,7 @@ class MissionRun:
     actuator: ActuatorReport
     tracking: TrackingReport
     fin_flow: FinFlowReport
+    schedule: tuple[tuple[float, FlappingParameters], ...] = ()
 
     @property
     def path_length(self) -> np.ndarray:
@@ -156,12 +162,32 @@ def guidance_settings(vehicle: Vehicle, mission: Mission) -> GuidanceSettings:
     return GuidanceSettings.from_file(mission.guidance, sign)
 
 
+def _requested(before: MissionState, after: MissionState) -> dict:
+    """What a decision asked of the fin, for the event log (the flapping schedule flown)."""
+    return {"requested": after.command} if after.command != before.command else {}
+
+
+def flown_schedule(
+    run_result: SimulationResult, first: FlappingParameters
+) -> list[tuple[float, FlappingParameters]]:
+    """The (time [s], flapping parameters) requests a mission made, its first command at t0.
+
+    Flying them open loop (:func:`~bauv_cli.simulation.swim.run_swim`) repeats the mission's
+    fin motion step for step (the tests' replay of a mission in a current).
+    """
+    requests = [(float(run_result.time[0]), first)]
+    for record in run_result.events:
+        if "requested" in record.info:
+            requests.append((record.time, record.info["requested"]))
+    return requests
+
+
 class _Mission:
     """The events and right-hand side of one mission (per-run constants, no mutable state)."""
 
     def __init__(
         self, model: SwimModel, settings: GuidanceSettings, waypoints: np.ndarray,
-        max_time: float, coast_time: float, dt: float,
+        max_time: float, coast_time: float, dt: float, current: np.ndarray,
     ) -> None:  # fmt: skip
         self.model = model
         self.settings = settings
@@ -170,7 +196,7 @@ class _Mission:
         self.max_time = max_time
         self.coast_time = coast_time
         self.n_vehicle = model.n_states  # the path length comes after these
-        self.swim = swim_rhs(model)
+        self.swim = swim_rhs(model, current)
         self.sampled = swim_outputs(model)
         # event times are step ends: compare them with the integrator's tolerance
         self.tolerance = TIME_TOLERANCE * dt
@@ -240,18 +266,24 @@ class _Mission:
         )  # fmt: skip
 
     # -- events ---------------------------------------------------------------------------
+    def update(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
+        """A scheduled decision (the ``update`` event)."""
+        new = self.apply(t, x, state, scheduled=True)
+        return EventOutcome(params=new, info=_requested(state, new))
+
     def arrive(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
         leg = state.leg + 1
         info = {"leg": state.leg}
         if leg < self.n_waypoints:
             new = self.apply(t, x, replace(state, leg=leg))
-            return EventOutcome(params=new, info=info)
+            return EventOutcome(params=new, info={**info, **_requested(state, new)})
         off = flapping_off()
         coast_until = t + self.coast_time if self.coast_time > 0.0 else math.inf
         new = replace(
             state, leg=leg, generator=state.generator.request(off, t), command=off,
             next_update=math.inf, next_check=math.inf, coast_until=coast_until,
         )  # fmt: skip
+        info = {**info, **_requested(state, new)}
         return EventOutcome(params=new, terminal=self.coast_time <= 0.0, info=info)
 
     def arrival_target(self, state: MissionState) -> tuple[float, float, float] | None:
@@ -278,7 +310,7 @@ class _Mission:
             StateEvent.clock(
                 "update",
                 lambda p: p.next_update - tolerance,
-                lambda t, x, p: EventOutcome(params=self.apply(t, x, p, scheduled=True)),
+                self.update,
             ),
             StateEvent.within("arrival", self.arrival_target, self.arrive),
             StateEvent.clock("arrival_check", lambda p: p.next_check - tolerance, self.check),
@@ -321,6 +353,18 @@ def arrivals_from_log(result: SimulationResult, n_vehicle: int) -> tuple[Arrival
     return tuple(found)
 
 
+def _current_note(mission: Mission) -> str:
+    """Why a mission in a current may not arrive: the water's speed beside the vehicle's own."""
+    current = mission.environment.current
+    if current.is_still:
+        return ""
+    return (
+        f", in a current of {current.speed:g} m/s toward {current.direction_deg:g} deg"
+        f"{f' (shear {current.shear:g} 1/s)' if current.shear else ''}: the heading guidance "
+        "steers at the waypoint and does not correct for the drift"
+    )
+
+
 def _generator(state: MissionState) -> FlappingGenerator:
     return state.generator
 
@@ -344,12 +388,15 @@ def run_mission(
     check_step(model.propulsion, sim.dt)
     settings = guidance_settings(vehicle, mission)
     waypoints = np.array(mission.waypoints, dtype=float)
-    flight = _Mission(model, settings, waypoints, sim.max_time, sim.coast_time, sim.dt)
-    eta0, nu0 = mission.initial_state.eta, mission.initial_state.velocity
+    current = current_array(mission.environment.current)
+    flight = _Mission(model, settings, waypoints, sim.max_time, sim.coast_time, sim.dt, current)
+    eta0, nu0 = mission.initial_state.eta, mission.initial_state.velocity  # nu: through the water
     probe_state = np.concatenate((np.asarray(eta0, float), np.asarray(nu0, float)))
     state0 = flight.initial(0.0, probe_state)
     x0 = np.append(initial_swim_state(model, state0.generator, eta0, nu0), 0.0)
-    compiled = compiled_swim(model, path_length=True, generator_of=_generator) if use_compiled else None
+    compiled = None
+    if use_compiled:
+        compiled = compiled_swim(model, path_length=True, generator_of=_generator, current=current)
     result = simulate(
         flight.rhs, x0, sim.settings(), params=state0,
         state_names=(*model.state_names, PATH_STATE), state_events=flight.events(),
@@ -368,7 +415,7 @@ def run_mission(
     reason = "" if reached else (
         f"max_time = {sim.max_time:g} s ran out with {len(arrivals)} of {len(waypoints)} "
         f"waypoints reached (E_d = {result.output('E_d')[-1]:.3g} m to waypoint "
-        f"{len(arrivals) + 1})"
+        f"{len(arrivals) + 1}){_current_note(mission)}"
     )  # fmt: skip
     actuator, tracking = limb_reports(vehicle, result.output)
     return MissionRun(
@@ -377,4 +424,5 @@ def run_mission(
         arrivals=arrivals, reached=reached, reason=reason, max_time=sim.max_time,
         coast_time=sim.coast_time, actuator=actuator, tracking=tracking,
         fin_flow=fin_flow_report(result.output("fin_axial_flow")),
+        schedule=tuple(flown_schedule(result, state0.command)),
     )  # fmt: skip

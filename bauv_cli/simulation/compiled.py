@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.config.errors import SimulationError
-from bauv_cli.dynamics.kernels import PITCH_SINGULARITY
+from bauv_cli.dynamics.kernels import PITCH_SINGULARITY, STILL_WATER
 from bauv_cli.dynamics.kinematics import PitchSingularityError
 from bauv_cli.propulsion.controller import workspace_error
 from bauv_cli.propulsion.fin_load import NOT_FINITE_MESSAGE
@@ -101,6 +101,8 @@ class CompiledSwim:
         A path-length state (Eq. 54) follows the propulsion states.
     generator_of
         The flapping generator in force for the integrator's ``params``.
+    current
+        The water's motion (:func:`~bauv_cli.dynamics.kernels.pack_current`).
     """
 
     plant: np.ndarray
@@ -110,6 +112,7 @@ class CompiledSwim:
     n_propulsion: int
     path_length: bool
     generator_of: Callable[[Any], FlappingGenerator]
+    current: np.ndarray = field(default_factory=lambda: STILL_WATER)
     _packed: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -131,9 +134,7 @@ class CompiledSwim:
         scratch = self._packed.get("scratch")
         if scratch is None:
             scratch = (
-                np.empty(RESULT_SIZE),
-                np.zeros(WORK_SIZE),
-                np.zeros(6),
+                (np.empty(RESULT_SIZE), np.zeros(WORK_SIZE), np.zeros(6)),
                 np.zeros(2, np.int64),
                 np.zeros(8),
             )
@@ -142,13 +143,11 @@ class CompiledSwim:
 
     def outputs(self, t: float, x: np.ndarray, params: Any) -> np.ndarray:
         """The swimming outputs (SWIM_OUTPUT_NAMES) at (t, x)."""
-        res, work, still, status, info = self.buffers()
+        scratch, status, info = self.buffers()
         status[:] = 0
         row = np.empty(N_OUTPUTS)
         gen = self.generator_table(params)
-        swim_outputs_kernel(
-            self.mech, self.fin, gen, self.n_propulsion, t, x, row, res, work, still, status, info
-        )
+        swim_outputs_kernel(self.mech, self.fin, gen, self.n_propulsion, t, x, row, scratch, status, info)
         if status[0] != 0:
             raise kernel_error(status, info, t, t, (), np.zeros(0))
         return row
@@ -165,11 +164,11 @@ class CompiledSwim:
         SimulationError
             As the reference path would, with the time of the failing step.
         """
-        _, _, _, status, info = self.buffers()
+        _, status, info = self.buffers()
         status[:] = 0
         times, samples, outputs = sampled
         done, count = advance_kernel(
-            self.plant, self.slices, self.mech, self.fin, self.generator_table(params),
+            self.plant, self.slices, self.mech, self.fin, self.generator_table(params), self.current,
             self.n_propulsion, self.path_length, x, x_prev, clock, watch, bounds, times, samples,
             outputs, count, status, info,
         )  # fmt: skip

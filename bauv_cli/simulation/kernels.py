@@ -47,16 +47,19 @@ WATCH_MARGIN = 1e-9
 
 
 @njit(**KERNEL_OPTIONS)
-def swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t, x, out, res, work, still, status, info):
+def swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, t, x, out, scratch, status, info):
     """dx/dt of the swimming vehicle into ``out`` (Eqs. 7-9, 50 with the propulsion wrench).
 
-    ``n_p``: propulsion states after the vehicle's 12 (4 pd, 0 ideal); ``path``: a path-length
-    state follows them. ``still``: six zeros (the fin load's vehicle acceleration, left out).
+    ``current``: the water's motion (the state's nu is relative to the water, as the fin load
+    needs it); ``n_p``: propulsion states after the vehicle's 12 (4 pd, 0 ideal); ``path``: a
+    path-length state follows them. ``scratch``: the propulsion's result and work buffers and
+    six zeros (the fin load's vehicle acceleration, left out).
     """
+    res, work, still = scratch
     propulsion_kernel(mech, fin, gen, t, x[12 : 12 + n_p], x[6:12], still, res, work, status, info)
     if status[0] != 0:
         return
-    vehicle_rates_kernel(plant, slices, x, res[R_WRENCH : R_WRENCH + 6], out, status, info)
+    vehicle_rates_kernel(plant, slices, x, res[R_WRENCH : R_WRENCH + 6], current, out, status, info)
     for i in range(n_p):
         out[12 + i] = res[i]
     if path:
@@ -64,8 +67,9 @@ def swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t, x, out, res, wo
 
 
 @njit(**KERNEL_OPTIONS)
-def swim_outputs_kernel(mech, fin, gen, n_p, t, x, row, res, work, still, status, info):
+def swim_outputs_kernel(mech, fin, gen, n_p, t, x, row, scratch, status, info):
     """The 21 sampled outputs at (t, x) into ``row`` (SWIM_OUTPUT_NAMES order)."""
+    res, work, still = scratch
     propulsion_kernel(mech, fin, gen, t, x[12 : 12 + n_p], x[6:12], still, res, work, status, info)
     if status[0] != 0:
         return
@@ -77,7 +81,7 @@ def swim_outputs_kernel(mech, fin, gen, n_p, t, x, row, res, work, still, status
         row[11 + i] = res[R_SPEEDS + i]
         row[14 + i] = res[R_FORCES + i]
         row[17 + i] = res[R_LENGTHS_D + i]
-    # axial flow at the fin: -(v + omega_b x r_P) . e (controller.fin_axial_flow)
+    # axial flow at the fin: -(v_r + omega_b x r_P) . e (controller.fin_axial_flow)
     px, py, pz = mech[M_PIVOT], mech[M_PIVOT + 1], mech[M_PIVOT + 2]
     vx, vy, vz, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
     ex, ey, ez = res[R_FIN_AXIS], res[R_FIN_AXIS + 1], res[R_FIN_AXIS + 2]
@@ -100,25 +104,26 @@ def _check_state(x, bounds, status, info):
 
 
 @njit(**KERNEL_OPTIONS)
-def rk4_step_kernel(plant, slices, mech, fin, gen, n_p, path, t, h, x, x_prev, stages, scratch, status, info):
+def rk4_step_kernel(
+    plant, slices, mech, fin, gen, current, n_p, path, t, h, x, x_prev, stages, scratch, status, info
+):
     """One classical RK4 step of size ``h`` from (t, x), in place (x_prev: the state before).
 
     The same stages and combination as :func:`~bauv_cli.simulation.integrator.rk4_step`;
-    ``stages`` (5, n) holds k1..k4 and the stage state, ``scratch`` the result, work and
-    still buffers of the propulsion step.
+    ``stages`` (5, n) holds k1..k4 and the stage state, ``scratch`` the buffers of
+    :func:`swim_rhs_kernel`.
     """
-    res, work, still = scratch
     k1, k2, k3, k4, stage = stages[0], stages[1], stages[2], stages[3], stages[4]
     n = x.shape[0]
     half = 0.5 * h
-    swim_rhs_kernel(plant, slices, mech, fin, gen, n_p, path, t, x, k1, res, work, still, status, info)
+    swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, t, x, k1, scratch, status, info)
     for k, previous, factor in ((k2, k1, half), (k3, k2, half), (k4, k3, h)):
         if status[0] != 0:
             return
         for i in range(n):
             stage[i] = x[i] + factor * previous[i]
         swim_rhs_kernel(
-            plant, slices, mech, fin, gen, n_p, path, t + factor, stage, k, res, work, still, status, info
+            plant, slices, mech, fin, gen, current, n_p, path, t + factor, stage, k, scratch, status, info
         )
     if status[0] != 0:
         return
@@ -139,7 +144,7 @@ def _watch_crossed(watch, x):
 
 @njit(**KERNEL_OPTIONS)
 def advance_kernel(
-    plant, slices, mech, fin, gen, n_p, path, x, x_prev, clock, watch, bounds,
+    plant, slices, mech, fin, gen, current, n_p, path, x, x_prev, clock, watch, bounds,
     times, samples, outputs, count, status, info,
 ):  # fmt: skip
     """Up to ``clock[3]`` RK4 steps from ``x`` (updated in place); returns (steps, count).
@@ -155,15 +160,14 @@ def advance_kernel(
     first, n_chunk, n_full = int(clock[2]), int(clock[3]), int(clock[4])
     remainder, duration, n_steps, every = clock[5], clock[6], int(clock[7]), int(clock[8])
     stages = np.empty((5, x.shape[0]))
-    res, work, still = np.empty(RESULT_SIZE), np.zeros(WORK_SIZE), np.zeros(6)
-    scratch = (res, work, still)
+    scratch = (np.empty(RESULT_SIZE), np.zeros(WORK_SIZE), np.zeros(6))
     for j in range(n_chunk):
         step = first + j
         h = dt if step < n_full else remainder
         t_end = t_start + (step + 1) * dt if step < n_full else t_start + duration
         rk4_step_kernel(
-            plant, slices, mech, fin, gen, n_p, path, t_start + step * dt, h, x, x_prev, stages,
-            scratch, status, info,
+            plant, slices, mech, fin, gen, current, n_p, path, t_start + step * dt, h, x, x_prev,
+            stages, scratch, status, info,
         )  # fmt: skip
         if status[0] != 0:
             return j, count
@@ -173,7 +177,7 @@ def advance_kernel(
         if (step + 1) % every == 0 or step + 1 == n_steps:
             times[count] = t_end
             samples[count, :] = x
-            swim_outputs_kernel(mech, fin, gen, n_p, t_end, x, outputs[count], res, work, still, status, info)
+            swim_outputs_kernel(mech, fin, gen, n_p, t_end, x, outputs[count], scratch, status, info)
             if status[0] != 0:
                 return j + 1, count
             count += 1

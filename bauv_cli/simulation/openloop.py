@@ -20,6 +20,7 @@ from bauv_cli.propulsion.flapping import FlappingParameters, flapping_parameters
 from bauv_cli.simulation.results import SimulationResult
 from bauv_cli.simulation.swim import (
     build_swim_model,
+    current_array,
     limb_reports,
     run_swim,
 )
@@ -57,9 +58,10 @@ def run_open_loop(
     sim = scenario.simulation
     model = build_swim_model(vehicle, controller=sim.limb_controller, plant=plant)
     schedule = [(entry.t, schedule_parameters(entry)) for entry in scenario.schedule]
+    current = current_array(scenario.environment.current)
+    eta0, nu0 = scenario.initial_state.eta, scenario.initial_state.velocity  # nu: through the water
     result = run_swim(
-        model, scenario.initial_state.eta, scenario.initial_state.velocity, schedule,
-        sim.settings(), progress=progress,
+        model, eta0, nu0, schedule, sim.settings(), progress=progress, current=current
     )  # fmt: skip
     actuator, tracking = limb_reports(vehicle, result.output)
     return OpenLoopResult(

@@ -24,8 +24,10 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.scenario import Current
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import SimulationSettings
+from bauv_cli.dynamics.kernels import STILL_WATER, pack_current
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES, PlantModel, build_plant
 from bauv_cli.dynamics.reference import reference_vehicle_derivatives
 from bauv_cli.propulsion.actuator import ActuatorReport, actuator_check
@@ -116,11 +118,23 @@ def _identity(params: Any) -> Any:
     return params
 
 
+def current_array(current: Current | None) -> np.ndarray:
+    """The kernels' current array of a file's ``environment.current`` (``None``: still water)."""
+    if current is None or current.is_still:
+        return STILL_WATER
+    heading = math.radians(current.direction_deg)
+    cos, sin = math.cos(heading), math.sin(heading)
+    return pack_current(
+        (current.speed * cos, current.speed * sin), (current.shear * cos, current.shear * sin)
+    )
+
+
 def compiled_swim(
     model: SwimModel,
     *,
     path_length: bool = False,
     generator_of: Callable[[Any], FlappingGenerator] = _identity,
+    current: np.ndarray = STILL_WATER,
 ) -> CompiledSwim | None:
     """The swimming vehicle packed for the compiled kernels, or ``None`` if they cannot run it.
 
@@ -136,11 +150,13 @@ def compiled_swim(
     return CompiledSwim(
         plant=plant, slices=slices, mech=pack_mechanism(propulsion),
         fin=pack_fin(propulsion.fin_load.model), n_propulsion=propulsion.n_states,
-        path_length=path_length, generator_of=generator_of,
+        path_length=path_length, generator_of=generator_of, current=current,
     )  # fmt: skip
 
 
-def swim_rhs(model: SwimModel) -> Callable[[float, np.ndarray, FlappingGenerator], np.ndarray]:
+def swim_rhs(
+    model: SwimModel, current: np.ndarray = STILL_WATER
+) -> Callable[[float, np.ndarray, FlappingGenerator], np.ndarray]:
     """dx/dt of the swimming vehicle by the matrix-form reference (the reference path).
 
     :func:`~bauv_cli.propulsion.controller.reference_step` gives the propulsion's rates and
@@ -154,7 +170,7 @@ def swim_rhs(model: SwimModel) -> Callable[[float, np.ndarray, FlappingGenerator
     def rhs(t: float, x: np.ndarray, generator: FlappingGenerator) -> np.ndarray:
         step = reference_step(propulsion, t, x[12:], x[6:12], generator)
         x_dot = np.empty(12 + n_p)
-        x_dot[:12] = reference_vehicle_derivatives(plant, x[:6], x[6:12], step["wrench"])
+        x_dot[:12] = reference_vehicle_derivatives(plant, x[:6], x[6:12], step["wrench"], current)
         x_dot[12:] = step["state_derivative"]
         return x_dot
 
@@ -216,6 +232,7 @@ def run_swim(
     state_events: Sequence[StateEvent] = (),
     progress: Callable[[float], None] | None = None,
     use_compiled: bool = True,
+    current: np.ndarray = STILL_WATER,
 ) -> SimulationResult:
     """Integrate the swimming vehicle from (eta0, nu0) under a flapping schedule.
 
@@ -238,15 +255,18 @@ def run_swim(
     use_compiled
         Take the steps in the compiled kernels (when they can run the model); ``False``
         integrates the reference right-hand side in Python (tests, benchmarks).
+    current
+        The water's motion (:func:`current_array`); ``nu0`` and the state's nu are then
+        relative to the water (docs/model.md, "Currents").
     """
     if not schedule:
         raise ValueError("a swimming run needs at least one schedule entry")
     check_step(model.propulsion, settings.dt)
     t0, first = schedule[0]
     generator = FlappingGenerator.start(first, t0)
-    compiled = compiled_swim(model) if use_compiled else None
+    compiled = compiled_swim(model, current=current) if use_compiled else None
     return simulate(
-        swim_rhs(model) if compiled is None else None,
+        swim_rhs(model, current) if compiled is None else None,
         initial_swim_state(model, generator, eta0, nu0),
         settings,
         params=generator,
