@@ -22,11 +22,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from bauv_cli.config.mission import Mission
+from bauv_cli.config.scenario import Current
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.dynamics.plant import PlantModel
 from bauv_cli.guidance.rules import (
@@ -149,6 +150,7 @@ class MissionRun:
     tracking: TrackingReport
     fin_flow: FinFlowReport
     schedule: tuple[tuple[float, FlappingParameters], ...] = ()
+    current: Current = field(default_factory=Current)
 
     @property
     def path_length(self) -> np.ndarray:
@@ -425,4 +427,5 @@ def run_mission(
         coast_time=sim.coast_time, actuator=actuator, tracking=tracking,
         fin_flow=fin_flow_report(result.output("fin_axial_flow")),
         schedule=tuple(flown_schedule(result, state0.command)),
+        current=mission.environment.current,
     )  # fmt: skip

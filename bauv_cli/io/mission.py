@@ -71,6 +71,7 @@ def mission_document(
         "guidance": guidance_block(run),
         "paper": paper_legs(run.start, run.waypoints),
         **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
+        "environment": {"current": run.current.model_dump()},
         "units": MISSION_UNITS,
     }
 

@@ -76,6 +76,7 @@ def openloop_document(run: OpenLoopResult, wall_time: float, vehicle_name: str) 
         "wall_time": wall_time,
         "distance_travelled": path_length(run),
         **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
+        "environment": {"current": run.current.model_dump()},
         "units": UNITS,
     }
 

@@ -8,9 +8,9 @@ position of the running law) and integrates from the scenario's initial state.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from bauv_cli.config.scenario import Scenario, ScheduleEntry
+from bauv_cli.config.scenario import Current, Scenario, ScheduleEntry
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.dynamics.plant import PlantModel
 from bauv_cli.propulsion.actuator import ActuatorReport
@@ -35,6 +35,7 @@ class OpenLoopResult:
     actuator: ActuatorReport
     tracking: TrackingReport
     fin_flow: FinFlowReport
+    current: Current = field(default_factory=Current)
 
 
 def schedule_parameters(entry: ScheduleEntry) -> FlappingParameters:
@@ -67,4 +68,5 @@ def run_open_loop(
     return OpenLoopResult(
         name=scenario.name, result=result, actuator=actuator, tracking=tracking,
         fin_flow=fin_flow_report(result.output("fin_axial_flow")),
+        current=scenario.environment.current,
     )  # fmt: skip
