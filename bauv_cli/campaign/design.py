@@ -1,0 +1,143 @@
+"""The runs of a campaign: grid and random designs, the draws from the seed, the run keys.
+
+A design is a numbered list of runs; run ``i`` is a tuple of (path, value) overrides. A grid
+enumerates every combination of the axes' points, the last axis fastest. A random design draws
+``runs`` samples: each distribution axis from its law (a normal law truncated to its bounds by
+inverting the CDF), each list or range axis one of its points with equal chances; the draws of
+axis ``k`` come from ``numpy.random.SeedSequence(seed, spawn_key=(k,))``, so they are the same on
+every machine and adding an axis leaves the others' draws alone.
+
+A run's key is a hash of its overrides (paths sorted, numbers as floats): the same parameters
+give the same key in any campaign, which is how a resumed campaign knows what it has.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import ndtr, ndtri
+
+from bauv_cli.campaign.overrides import Parts, parse_path
+from bauv_cli.config.campaign import Axis, Campaign
+
+#: One run's parameters: (dotted path, value) per axis, in the file's order.
+Overrides = tuple[tuple[str, object], ...]
+#: Hex digits of a run key.
+KEY_LENGTH = 20
+
+
+@dataclass(frozen=True)
+class AxisPlan:
+    """One axis, ready to draw from: its path (parsed) and its points or its law."""
+
+    path: str
+    parts: Parts
+    points: tuple[object, ...] | None
+    axis: Axis
+
+    @property
+    def kind(self) -> str:
+        """``values``, ``range`` or ``distribution``."""
+        if self.axis.values is not None:
+            return "values"
+        return "range" if self.axis.range is not None else "distribution"
+
+
+def axis_plans(campaign: Campaign) -> tuple[AxisPlan, ...]:
+    """The campaign's axes with parsed paths (the paths are checked elsewhere)."""
+    return tuple(AxisPlan(a.path, parse_path(a.path), a.points(), a) for a in campaign.axes)
+
+
+def _draw(plan: AxisPlan, seed: int, index: int, count: int) -> np.ndarray:
+    """``count`` draws of one axis: values (a distribution) or point indexes (a list or range)."""
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
+    if plan.points is not None:
+        return rng.integers(0, len(plan.points), size=count)
+    law = plan.axis.distribution
+    assert law is not None
+    u = rng.random(count)
+    if law.law == "uniform":
+        return np.minimum(law.low + (law.high - law.low) * u, law.high)
+    assert law.mean is not None and law.std is not None
+    a, b = ndtr((law.low - law.mean) / law.std), ndtr((law.high - law.mean) / law.std)
+    values = law.mean + law.std * ndtri(a + (b - a) * u)
+    return np.clip(values, law.low, law.high)
+
+
+class Design:
+    """The numbered runs of a campaign (a grid or the draws of a random design)."""
+
+    def __init__(self, campaign: Campaign) -> None:
+        self.plans = axis_plans(campaign)
+        self.kind = campaign.design
+        self.count = campaign.run_count
+        self._sizes = [len(p.points or ()) for p in self.plans]
+        self._draws: list[np.ndarray] = []
+        if self.kind == "random":
+            assert campaign.seed is not None
+            self._draws = [_draw(p, campaign.seed, k, self.count) for k, p in enumerate(self.plans)]
+
+    def __len__(self) -> int:
+        return self.count
+
+    def overrides(self, index: int) -> Overrides:
+        """The parameters of run ``index`` (0 <= index < len)."""
+        if not 0 <= index < self.count:
+            raise IndexError(index)
+        if self.kind == "grid":
+            picks: list[int] = []
+            rest = index
+            for size in reversed(self._sizes):
+                rest, pick = divmod(rest, size)
+                picks.append(pick)
+            picks.reverse()
+            return tuple((p.path, (p.points or ())[k]) for p, k in zip(self.plans, picks, strict=True))
+        values: list[tuple[str, object]] = []
+        for plan, draws in zip(self.plans, self._draws, strict=True):
+            draw = draws[index]
+            values.append((plan.path, plan.points[int(draw)] if plan.points is not None else float(draw)))
+        return tuple(values)
+
+    def __iter__(self) -> Iterator[Overrides]:
+        return (self.overrides(i) for i in range(self.count))
+
+
+def _canonical(value: object) -> object:
+    if isinstance(value, bool) or isinstance(value, str):
+        return value
+    if isinstance(value, int | float | np.floating | np.integer):
+        number = float(value)
+        return 0.0 if number == 0.0 else number  # -0.0 and 0.0: the same run
+    if isinstance(value, list | tuple):
+        return tuple(_canonical(v) for v in value)
+    raise TypeError(f"not an axis value: {value!r}")
+
+
+def run_key(overrides: Overrides) -> str:
+    """The key of a run: a hash of its parameters (the same for 2 and 2.0, for any axis order)."""
+    canonical = tuple(sorted((path, _canonical(value)) for path, value in overrides))
+    return hashlib.sha256(repr(canonical).encode("utf-8")).hexdigest()[:KEY_LENGTH]
+
+
+def distinct_runs(design: Design) -> Iterator[tuple[int, str, Overrides]]:
+    """(index, key, overrides) of every run, a repeated set of parameters only the first time.
+
+    A grid never repeats (its lists are refused with repeated values); a random design over
+    list axes alone can draw the same combination twice, which is one run.
+    """
+    seen: set[str] = set()
+    for index in range(len(design)):
+        overrides = design.overrides(index)
+        key = run_key(overrides)
+        if key not in seen:
+            seen.add(key)
+            yield index, key, overrides
+
+
+def finite_number(value: object) -> bool:
+    """Whether ``value`` is a real number (not a flag) that is finite."""
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)

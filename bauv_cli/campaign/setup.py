@@ -1,0 +1,136 @@
+"""From a campaign file to its runs, with every check done before the first run.
+
+:func:`prepare_campaign` loads the campaign file, its base mission or scenario and the vehicle,
+checks that the vehicle can fly the base, that every axis path names a field of the schemas
+and that the schemas accept every value of every list and range axis and the bounds (and mean)
+of every distribution, each applied alone to the base. Anything wrong is one
+:class:`~bauv_cli.config.errors.InputError` naming the campaign file and the axis. A combination
+of values that only fails together (or a vehicle that validates but cannot fly) is found by
+its run, which is recorded as failed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from bauv_cli.campaign.design import Design, distinct_runs
+from bauv_cli.campaign.overrides import PathError, check_path, parse_path, validated
+from bauv_cli.campaign.runner import BaseCase, split_overrides
+from bauv_cli.config.campaign import Axis, Campaign
+from bauv_cli.config.errors import InputError
+
+
+@dataclass(frozen=True)
+class PreparedCampaign:
+    """A checked campaign: the file, its definition, the base every run starts from, the design."""
+
+    file: Path
+    campaign: Campaign
+    base: BaseCase
+    design: Design
+    plan_path: Path
+    vehicle_path: Path | None
+
+    def runs(self) -> list[tuple[int, str, tuple[tuple[str, object], ...]]]:
+        """(index, key, overrides) of every distinct run, in order."""
+        return list(distinct_runs(self.design))
+
+
+def load_campaign(path: Path) -> Campaign:
+    """Read and validate a campaign file (raises :class:`InputError`)."""
+    from bauv_cli.config.loading import read_yaml_mapping, validate_mapping
+
+    return validate_mapping(Campaign, read_yaml_mapping(path), path)
+
+
+def _plan_file(file: Path, campaign: Campaign) -> Path:
+    """The base's file: relative to the campaign file, else a built-in name."""
+    from bauv_cli.config.loading import (
+        missing_mission_error,
+        missing_scenario_error,
+        resolve_mission_file,
+        resolve_scenario_file,
+    )
+
+    kind = campaign.base.kind
+    name = campaign.base.mission if kind == "mission" else campaign.base.scenario
+    assert name is not None
+    candidate = file.parent / name
+    if candidate.exists():
+        return candidate
+    resolved = (resolve_mission_file if kind == "mission" else resolve_scenario_file)(name)
+    if resolved.exists() and Path(name).parent == Path("."):
+        return resolved
+    missing = (missing_mission_error if kind == "mission" else missing_scenario_error)(candidate)
+    raise InputError(file, f"base.{kind}", f"{name}: {missing.message}")
+
+
+def _vehicle_file(file: Path, campaign: Campaign, plan: Any, plan_path: Path, vehicle: Path | None) -> Path | None:
+    """--vehicle, else base.vehicle (relative to the campaign), else the plan's own, else None."""
+    from bauv_cli.config.loading import scenario_vehicle_path
+
+    if vehicle is not None:
+        return vehicle
+    if campaign.base.vehicle is not None:
+        path = file.parent / campaign.base.vehicle
+        if not path.is_file():
+            raise InputError(file, "base.vehicle", f"vehicle file {path} does not exist")
+        return path
+    return scenario_vehicle_path(plan, plan_path)
+
+
+def _axis_values(axis: Axis, index: int) -> list[tuple[str, Any]]:
+    """(field of the campaign file, value) of every value to check for one axis."""
+    if axis.values is not None:
+        return [(f"axes.{index}.values.{k}", v) for k, v in enumerate(axis.values)]
+    if axis.range is not None:
+        return [(f"axes.{index}.range", v) for v in axis.range.points()]
+    law = axis.distribution
+    assert law is not None
+    named = [("low", law.low), ("high", law.high), ("mean", law.mean)]
+    return [(f"axes.{index}.distribution.{name}", v) for name, v in named if v is not None]
+
+
+def check_axes(file: Path, campaign: Campaign, base: BaseCase) -> None:
+    """Refuse an axis path that is not in the schemas, or a value the schemas refuse."""
+    schemas = base.schemas()
+    for index, axis in enumerate(campaign.axes):
+        try:
+            parts = parse_path(axis.path)
+            check_path(parts, schemas)
+        except PathError as exc:
+            raise InputError(file, f"axes.{index}.path", f"{axis.path}: {exc}") from None
+        root = str(parts[0])
+        data = base.vehicle.model_dump() if root == "vehicle" else base.plan.model_dump()
+        for field, value in _axis_values(axis, index):
+            by_root = split_overrides(((axis.path, value),))
+            try:
+                validated(schemas[root], data, by_root[root], None)
+            except InputError as exc:
+                where = f"{root}.{exc.field}" if exc.field else root
+                raise InputError(
+                    file, field, f"{axis.path} = {value!r} is refused: {where}: {exc.message}"
+                ) from None
+
+
+def prepare_campaign(file: Path, vehicle: Path | None = None) -> PreparedCampaign:
+    """Load and check a campaign (module docstring); ``vehicle`` overrides the file's."""
+    from bauv_cli.config.loading import builtin_vehicle_path, load_mission, load_scenario, load_vehicle
+    from bauv_cli.simulation.checks import check_runnable
+
+    file = Path(file)
+    campaign = load_campaign(file)
+    plan_path = _plan_file(file, campaign)
+    plan: Any = (load_mission if campaign.base.kind == "mission" else load_scenario)(plan_path)
+    vehicle_path = _vehicle_file(file, campaign, plan, plan_path, vehicle)
+    model = load_vehicle(vehicle_path)
+    vehicle_name = str(vehicle_path) if vehicle_path is not None else str(builtin_vehicle_path())
+    try:
+        check_runnable(model, plan.simulation.dt, plan.simulation.limb_controller)
+    except InputError as exc:
+        raise InputError(exc.file or vehicle_name, exc.field, exc.message) from None
+    base = BaseCase(model, plan, vehicle_name, str(plan_path))
+    check_axes(file, campaign, base)
+    return PreparedCampaign(file, campaign, base, Design(campaign), plan_path, vehicle_path)

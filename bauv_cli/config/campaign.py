@@ -1,0 +1,209 @@
+"""Schema of a campaign file: many runs of one mission or scenario over parameter axes.
+
+```yaml
+name: campaign-guidance
+base:
+  mission: paper-table4            # a mission file (relative to this file) or a built-in name
+  # scenario: sideways             # ... or a scenario (exactly one of the two)
+  # vehicle: ../configs/bauv.yaml  # optional; default: the base's own vehicle, else built-in
+design: grid                       # grid: every combination; random: `runs` samples
+runs: 270                          # grid: optional check of the count; random: required
+seed: 2022                         # random: required (every sample follows from it)
+axes:
+  - path: mission.guidance.deadband_deg            # dotted path into vehicle. / mission. / scenario.
+    values: [2.5, 5.0, 10.0]
+  - path: mission.guidance.update_period
+    range: {start: 0.25, stop: 2.25, step: 0.25}   # or {start, stop, num}; stop included
+  - path: vehicle.fin.span                         # random designs only
+    distribution: {law: normal, mean: 0.0593, std: 0.003, low: 0.05, high: 0.07}
+```
+
+The paths themselves and the values are checked against the vehicle, mission and scenario
+schemas by :mod:`bauv_cli.campaign.overrides`; this module checks the file's own shape.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import Field, StrictBool, StrictInt, StrictStr, model_validator
+
+from bauv_cli.config.base import FileModel, Real
+
+#: Most axes in one campaign.
+MAX_AXES = 16
+#: Most points of one list or range axis.
+MAX_POINTS = 10_000
+#: Most runs in one campaign (a bound on the work a file can ask for).
+MAX_RUNS = 10_000_000
+#: Digits kept of a range's points (0.1 + 0.2 is written 0.3).
+RANGE_DIGITS = 12
+
+#: One value of a list axis: a number, a flag, a word, or a vector of numbers.
+AxisValue = StrictBool | StrictInt | Real | StrictStr | tuple[Real, ...]
+
+
+class Range(FileModel):
+    """Evenly spaced points from ``start`` to ``stop`` (both included): by ``step`` or ``num``."""
+
+    start: Real = Field(description="First point.")
+    stop: Real = Field(description="Last point (included).")
+    step: Real | None = Field(None, gt=0.0, description="Spacing (stop >= start); or give num.")
+    num: StrictInt | None = Field(None, ge=2, le=MAX_POINTS, description="Number of points; or give step.")
+
+    @model_validator(mode="after")
+    def _one_spacing(self) -> Range:
+        if (self.step is None) == (self.num is None):
+            raise ValueError("step: give exactly one of step and num")
+        if self.step is not None:
+            if self.stop < self.start:
+                raise ValueError(f"stop: {self.stop:g} lies before start = {self.start:g} (step > 0)")
+            if (self.stop - self.start) / self.step + 1.0 > MAX_POINTS:
+                raise ValueError(f"step: more than {MAX_POINTS} points")
+        return self
+
+    def points(self) -> tuple[float, ...]:
+        """The points, rounded to :data:`RANGE_DIGITS` significant digits."""
+        if self.step is not None:
+            count = math.floor((self.stop - self.start) / self.step + 1e-9) + 1
+            raw = [self.start + i * self.step for i in range(count)]
+        else:
+            assert self.num is not None
+            width = (self.stop - self.start) / (self.num - 1)
+            raw = [self.start + i * width for i in range(self.num - 1)] + [self.stop]
+        return tuple(float(f"{v:.{RANGE_DIGITS}g}") for v in raw)
+
+
+class Distribution(FileModel):
+    """A law to sample an axis from (random designs): uniform, or normal truncated to the bounds."""
+
+    law: Literal["uniform", "normal"] = Field(description="uniform on [low, high], or normal.")
+    low: Real = Field(description="Smallest value drawn (both laws).")
+    high: Real = Field(description="Largest value drawn (both laws).")
+    mean: Real | None = Field(None, description="normal: the mean (within the bounds).")
+    std: Real | None = Field(None, gt=0.0, description="normal: the standard deviation.")
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Distribution:
+        if not self.low < self.high:
+            raise ValueError(f"high: {self.high:g} must exceed low = {self.low:g}")
+        if self.law == "uniform":
+            if self.mean is not None or self.std is not None:
+                raise ValueError("mean: a uniform law takes only low and high")
+            return self
+        if self.mean is None or self.std is None:
+            raise ValueError("mean: a normal law needs mean and std (and low, high)")
+        if not self.low <= self.mean <= self.high:
+            raise ValueError(f"mean: {self.mean:g} lies outside [low, high] = [{self.low:g}, {self.high:g}]")
+        return self
+
+
+class Axis(FileModel):
+    """One parameter varied: a dotted path and a list of values, a range or a distribution."""
+
+    path: StrictStr = Field(
+        min_length=3, max_length=300, description="vehicle.FIELD..., mission.FIELD... or scenario.FIELD..."
+    )
+    values: tuple[AxisValue, ...] | None = Field(
+        None, min_length=1, max_length=MAX_POINTS, description="The values, in order."
+    )
+    range: Range | None = Field(None, description="Evenly spaced numbers.")
+    distribution: Distribution | None = Field(None, description="A law to sample (random designs).")
+
+    @model_validator(mode="after")
+    def _one_source(self) -> Axis:
+        given = [name for name in ("values", "range", "distribution") if getattr(self, name) is not None]
+        if len(given) != 1:
+            raise ValueError("values: give exactly one of values, range and distribution")
+        if self.values is not None:
+            seen: list[object] = []
+            for index, value in enumerate(self.values):
+                if any(_same(value, other) for other in seen):
+                    raise ValueError(f"values.{index}: {value!r} is listed twice")
+                seen.append(value)
+        return self
+
+    def points(self) -> tuple[object, ...] | None:
+        """The axis's points (a list or a range), or None for a distribution."""
+        if self.values is not None:
+            return self.values
+        return self.range.points() if self.range is not None else None
+
+
+def _same(a: object, b: object) -> bool:
+    """Equal values of the same kind (1 and 1.0 are the same number; true is not 1)."""
+    return isinstance(a, bool) == isinstance(b, bool) and a == b
+
+
+class CampaignBase(FileModel):
+    """What every run starts from: one mission or one scenario, and optionally the vehicle."""
+
+    mission: StrictStr | None = Field(
+        None, min_length=1, description="Mission file (relative to this file) or built-in name."
+    )
+    scenario: StrictStr | None = Field(
+        None, min_length=1, description="Scenario file (relative to this file) or built-in name."
+    )
+    vehicle: StrictStr | None = Field(
+        None, min_length=1, description="Vehicle file, relative to this file (default: the base's own)."
+    )
+
+    @model_validator(mode="after")
+    def _one_plan(self) -> CampaignBase:
+        if (self.mission is None) == (self.scenario is None):
+            raise ValueError("mission: give exactly one of mission and scenario")
+        return self
+
+    @property
+    def kind(self) -> Literal["mission", "scenario"]:
+        """``mission`` or ``scenario``: the root of the plan's axis paths."""
+        return "mission" if self.mission is not None else "scenario"
+
+
+class Campaign(FileModel):
+    """A campaign file."""
+
+    name: StrictStr = Field(min_length=1, max_length=200, description="Campaign name.")
+    base: CampaignBase
+    design: Literal["grid", "random"] = Field(
+        "grid", description="grid: every combination of the axes' points; random: `runs` samples."
+    )
+    runs: StrictInt | None = Field(
+        None, ge=1, le=MAX_RUNS, description="random: number of samples; grid: the expected count (a check)."
+    )
+    seed: StrictInt | None = Field(None, ge=0, le=2**63 - 1, description="random: the seed of every draw.")
+    axes: tuple[Axis, ...] = Field(min_length=1, max_length=MAX_AXES, description="The parameters varied.")
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Campaign:
+        paths = [axis.path for axis in self.axes]
+        for index, path in enumerate(paths):
+            if path in paths[:index]:
+                raise ValueError(f"axes.{index}.path: {path} is varied twice")
+        if self.design == "random":
+            if self.runs is None:
+                raise ValueError("runs: a random design needs a run count")
+            if self.seed is None:
+                raise ValueError("seed: a random design needs a seed (every draw follows from it)")
+            return self
+        for index, axis in enumerate(self.axes):
+            if axis.distribution is not None:
+                raise ValueError(f"axes.{index}.distribution: a distribution needs design: random")
+        count = self.grid_count()
+        if count > MAX_RUNS:
+            raise ValueError(f"axes: the grid has {count} runs, more than {MAX_RUNS}")
+        if self.runs is not None and self.runs != count:
+            raise ValueError(f"runs: the grid has {count} runs, not {self.runs}")
+        if self.seed is not None:
+            raise ValueError("seed: a grid design draws nothing (leave the seed out)")
+        return self
+
+    def grid_count(self) -> int:
+        """Number of combinations of the axes' points (list and range axes)."""
+        return math.prod(len(axis.points() or ()) for axis in self.axes)
+
+    @property
+    def run_count(self) -> int:
+        """Runs the design asks for (before identical runs are merged)."""
+        return self.runs if self.design == "random" and self.runs is not None else self.grid_count()
