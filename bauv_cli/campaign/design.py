@@ -107,7 +107,7 @@ class Design:
 
 
 def _canonical(value: object) -> object:
-    if isinstance(value, bool) or isinstance(value, str):
+    if isinstance(value, bool | str):
         return value
     if isinstance(value, int | float | np.floating | np.integer):
         number = float(value)

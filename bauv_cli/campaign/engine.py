@@ -78,7 +78,9 @@ def remote_client(address: str) -> Iterator[Client]:
     try:
         client = Client(address, timeout=CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise InputError(None, "--scheduler", f"cannot reach a Dask scheduler at {address!r} ({exc})") from None
+        raise InputError(
+            None, "--scheduler", f"cannot reach a Dask scheduler at {address!r} ({exc})"
+        ) from None
     try:
         yield client
     finally:

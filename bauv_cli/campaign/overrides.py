@@ -84,7 +84,7 @@ def _known(annotation: Any) -> str:
             return "fields: " + ", ".join(model.model_fields)
         if get_origin(member) in (tuple, list):
             args = get_args(member)
-            if len(args) == 2 and args[1] is Ellipsis or get_origin(member) is list:
+            if (len(args) == 2 and args[1] is Ellipsis) or get_origin(member) is list:
                 return "a list: an index 0, 1, ..."
             return f"a list of {len(args)}: an index 0 to {len(args) - 1}"
     return "a value: nothing below it"
@@ -139,10 +139,9 @@ def apply_overrides(data: Mapping[str, Any], overrides: Sequence[tuple[Parts, An
         node: Any = result
         for depth, part in enumerate(parts):
             last = depth == len(parts) - 1
-            if isinstance(node, list):
-                if not isinstance(part, int) or part >= len(node):
-                    where = ".".join(str(p) for p in parts[:depth])
-                    raise PathError(f"{where} has {len(node)} items: no index {part}")
+            if isinstance(node, list) and (not isinstance(part, int) or part >= len(node)):
+                where = ".".join(str(p) for p in parts[:depth])
+                raise PathError(f"{where} has {len(node)} items: no index {part}")
             if last:
                 node[part] = list(value) if isinstance(value, tuple) else value
             else:

@@ -67,7 +67,9 @@ def _plan_file(file: Path, campaign: Campaign) -> Path:
     raise InputError(file, f"base.{kind}", f"{name}: {missing.message}")
 
 
-def _vehicle_file(file: Path, campaign: Campaign, plan: Any, plan_path: Path, vehicle: Path | None) -> Path | None:
+def _vehicle_file(
+    file: Path, campaign: Campaign, plan: Any, plan_path: Path, vehicle: Path | None
+) -> Path | None:
     """--vehicle, else base.vehicle (relative to the campaign), else the plan's own, else None."""
     from bauv_cli.config.loading import scenario_vehicle_path
 

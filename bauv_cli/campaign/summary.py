@@ -69,7 +69,10 @@ def _groups(plan: AxisPlan, values: Sequence[Any]) -> list[tuple[dict[str, Any],
     data = np.array([np.nan if v is None else float(v) for v in values], dtype=float)
     index = np.clip(np.searchsorted(edges, data, side="right") - 1, 0, BINS - 1)
     return [
-        ({"value": float(0.5 * (lo + hi)), "low": float(lo), "high": float(hi)}, (index == k) & ~np.isnan(data))
+        (
+            {"value": float(0.5 * (lo + hi)), "low": float(lo), "high": float(hi)},
+            (index == k) & ~np.isnan(data),
+        )
         for k, (lo, hi) in enumerate(itertools.pairwise(edges))
     ]
 
@@ -77,7 +80,7 @@ def _groups(plan: AxisPlan, values: Sequence[Any]) -> list[tuple[dict[str, Any],
 def group_summary(kind: str, columns: Mapping[str, Sequence[Any]], mask: np.ndarray) -> dict[str, Any]:
     """Counts, success rate and mean metric of the runs selected by ``mask``."""
     status = np.asarray(columns["status"], dtype=object)[mask]
-    runs, failed = int(len(status)), int(np.sum(status == FAILED))
+    runs, failed = len(status), int(np.sum(status == FAILED))
     completed = runs - failed
     good = status == (REACHED if kind == "mission" else COMPLETED)
     successes = int(np.sum(good))
@@ -93,7 +96,9 @@ def group_summary(kind: str, columns: Mapping[str, Sequence[Any]], mask: np.ndar
     if kind == "mission":
         summary["reached"] = successes
         summary["unreached"] = int(np.sum(status == UNREACHED))
-        accuracy = [float(v) for v in np.asarray(columns["mean_accuracy"], dtype=object)[mask][good] if v is not None]
+        accuracy = [
+            float(v) for v in np.asarray(columns["mean_accuracy"], dtype=object)[mask][good] if v is not None
+        ]
         summary["mean_accuracy"] = float(np.mean(accuracy)) if accuracy else None
     return summary
 
@@ -106,7 +111,8 @@ def axis_summaries(
         plan.path: {
             "kind": plan.kind,
             "points": [
-                {**label, **group_summary(kind, columns, mask)} for label, mask in _groups(plan, columns[plan.path])
+                {**label, **group_summary(kind, columns, mask)}
+                for label, mask in _groups(plan, columns[plan.path])
             ],
         }
         for plan in plans
@@ -133,7 +139,7 @@ def two_axis_maps(
 
 
 def counts(kind: str, status: Sequence[str], total: int) -> dict[str, int]:
-    """total (runs in the design), stored, completed, failed, unreached, reached, missing."""
+    """Counts: total (runs in the design), stored, completed, failed, unreached, reached, missing."""
     values = list(status)
     failed = values.count(FAILED)
     found = {

@@ -2,9 +2,11 @@
 
 One module per command family: :mod:`bauv_cli.cli.app` holds the application, the shared
 options and helpers and the coefficient, sweep, open-loop, calibration, validate and report
-commands; :mod:`bauv_cli.cli.mission` the waypoint missions.
+commands; :mod:`bauv_cli.cli.mission` the waypoint missions; :mod:`bauv_cli.cli.campaign` the
+campaigns.
 """
 
+from bauv_cli.cli import campaign as _campaign  # noqa: F401 - registers ``bauv campaign``
 from bauv_cli.cli import mission as _mission  # noqa: F401 - registers ``bauv mission``
 from bauv_cli.cli.app import app, main
 

@@ -141,7 +141,7 @@ def _write_staged(path: Path, data: bytes) -> None:
 
 
 def publish_result_set(
-    out_dir: Path, summary_name: str, document: Mapping[str, Any], members: Mapping[str, str]
+    out_dir: Path, summary_name: str, document: Mapping[str, Any], members: Mapping[str, str | bytes]
 ) -> list[Path]:
     """Write a summary and its member files into ``out_dir`` as one set (module docstring).
 
@@ -154,7 +154,7 @@ def publish_result_set(
     document
         The summary; a ``files`` block (name -> bytes, sha256) of the members is added.
     members
-        File name -> text of every other file of the set.
+        File name -> text (or bytes, e.g. a Parquet table) of every other file of the set.
 
     Returns
     -------
@@ -168,7 +168,9 @@ def publish_result_set(
         new set is left in ``out_dir``.
     """
     out_dir = Path(out_dir)
-    encoded = {name: text.encode("utf-8") for name, text in members.items()}
+    encoded = {
+        name: text.encode("utf-8") if isinstance(text, str) else text for name, text in members.items()
+    }
     summary = json_text({**document, "files": {n: _digest(d) for n, d in encoded.items()}})
     encoded[summary_name] = summary.encode("utf-8")  # the summary last, after its members
     target = out_dir / summary_name

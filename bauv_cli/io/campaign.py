@@ -1,0 +1,339 @@
+"""Campaign results: rows appended in Parquet parts as runs finish, then one published set.
+
+Layout of a campaign's directory (``outputs/campaign/<stem>/`` by default)::
+
+    parts/part-000001.parquet ...   rows stored while the campaign runs (one file per batch)
+    campaign.parquet                every run's row, one per run key, in design order
+    campaign.json                   bauv.campaign/1: definition, counts, per-axis summaries
+    trajectories/<key>.parquet      only with --keep-trajectories: each run's samples
+
+A batch part is written to a hidden temporary file and renamed into place, so a part is whole
+or absent. Each part (and campaign.json) carries the campaign's *fingerprint* (a hash of the
+campaign definition, the base plan and the vehicle): a directory holding another campaign's
+rows is refused. At the end the stored rows are merged (one row per key, the last stored
+wins) into ``campaign.parquet`` and ``campaign.json``, published as one result set
+(:func:`~bauv_cli.io.files.publish_result_set`); then the parts are removed. A later run reads
+``campaign.parquet`` and any parts back, so a campaign stopped at any point resumes with what
+it had.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+from rich.table import Table
+
+from bauv_cli.campaign.design import AxisPlan
+from bauv_cli.campaign.runner import FAILED
+from bauv_cli.campaign.setup import PreparedCampaign
+from bauv_cli.campaign.summary import axis_summaries, counts, two_axis_maps
+from bauv_cli.config.errors import InputError
+from bauv_cli.io.files import publish_result_set, read_json
+from bauv_cli.io.text import literal
+
+CAMPAIGN_SCHEMA = "bauv.campaign/1"
+#: Schema metadata key of a part's fingerprint.
+FINGERPRINT_KEY = b"bauv.campaign.fingerprint"
+#: More parts than this are merged into one while the campaign runs.
+MAX_PARTS = 200
+#: Longest time a finished run waits in memory before its batch is written [s].
+BATCH_SECONDS = 5.0
+
+_FLOAT, _LIST = pa.float64(), pa.list_(pa.float64())
+#: Columns of every row, after the key and the axes (None cells where they do not apply).
+ROW_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
+    ("status", pa.string()), ("error", pa.string()), ("reached", pa.bool_()),
+    ("legs_reached", pa.int64()), ("legs_total", pa.int64()), ("mean_efficiency", _FLOAT),
+    ("mean_accuracy", _FLOAT), ("final_accuracy", _FLOAT), ("arrival_time", _FLOAT),
+    ("leg_efficiency", _LIST), ("leg_accuracy", _LIST), ("leg_arrival_time", _LIST),
+    ("leg_real_distance", _LIST), ("leg_ideal_distance", _LIST), ("sim_time", _FLOAT),
+    ("distance_travelled", _FLOAT), ("peak_limb_speed", _FLOAT), ("peak_limb_force", _FLOAT),
+    ("speed_ratio", _FLOAT), ("force_ratio", _FLOAT), ("stroke_ratio", _FLOAT),
+    ("actuator_feasible", pa.bool_()), ("beta_peak_deg", _FLOAT), ("beta_rms_deg", _FLOAT),
+    ("final_x", _FLOAT), ("final_y", _FLOAT), ("final_z", _FLOAT), ("final_psi_deg", _FLOAT),
+    ("wall_time", _FLOAT), ("worker", pa.string()),
+)  # fmt: skip
+UNITS = {
+    "mean_efficiency": "%", "leg_efficiency": "%", "mean_accuracy": "m", "final_accuracy": "m",
+    "leg_accuracy": "m", "arrival_time": "s", "leg_arrival_time": "s", "leg_real_distance": "m",
+    "leg_ideal_distance": "m", "sim_time": "s", "distance_travelled": "m", "peak_limb_speed": "m/s",
+    "peak_limb_force": "N", "beta_peak_deg": "deg", "beta_rms_deg": "deg", "final_x": "m",
+    "final_y": "m", "final_z": "m", "final_psi_deg": "deg", "wall_time": "s",
+}  # fmt: skip
+
+
+def _value_kind(value: object) -> str:
+    if isinstance(value, bool):
+        return "bool"
+    if isinstance(value, int):
+        return "int"
+    if isinstance(value, float):
+        return "float"
+    return "str" if isinstance(value, str) else "list"
+
+
+def axis_type(plan: AxisPlan) -> pa.DataType:
+    """Column type of an axis: its values' common type; JSON text for a mixed list."""
+    if plan.points is None or plan.axis.values is None:
+        return _FLOAT
+    kinds = {_value_kind(v) for v in plan.points}
+    if kinds <= {"int", "float"}:
+        return pa.int64() if kinds == {"int"} else _FLOAT
+    if len(kinds) == 1:
+        return {"bool": pa.bool_(), "str": pa.string(), "list": _LIST}[kinds.pop()]
+    return pa.string()
+
+
+def row_schema(prepared: PreparedCampaign, fingerprint: str) -> pa.Schema:
+    """The Parquet schema of a campaign's rows (run, key, one column per axis path, metrics)."""
+    fields = [pa.field("run", pa.int64()), pa.field("key", pa.string())]
+    fields += [pa.field(plan.path, axis_type(plan)) for plan in prepared.design.plans]
+    fields += [pa.field(name, kind) for name, kind in ROW_COLUMNS]
+    return pa.schema(fields, metadata={FINGERPRINT_KEY: fingerprint.encode()})
+
+
+def fingerprint(prepared: PreparedCampaign) -> str:
+    """A hash of what the rows depend on: the definition, the base plan and the vehicle."""
+    content = {
+        "schema": CAMPAIGN_SCHEMA, "campaign": prepared.campaign.model_dump(mode="json"),
+        "plan": prepared.base.plan.model_dump(mode="json"),
+        "vehicle": prepared.base.vehicle.model_dump(mode="json"),
+    }  # fmt: skip
+    return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:32]
+
+
+def _parquet_bytes(table: pa.Table) -> bytes:
+    sink = io.BytesIO()
+    pq.write_table(table, sink, compression="zstd")
+    return sink.getvalue()
+
+
+def _write_atomic(path: Path, data: bytes) -> None:
+    """Write ``data`` to a hidden temporary file beside ``path``, then rename it into place."""
+    temp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with open(temp, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(temp, path)
+    except OSError as exc:
+        temp.unlink(missing_ok=True)
+        raise InputError(path, "", f"cannot write ({exc.strerror or exc})") from None
+
+
+class CampaignStore:
+    """The rows of one campaign in its directory (module docstring): read back, appended, merged."""
+
+    def __init__(self, out_dir: Path, prepared: PreparedCampaign, total: int, batch_rows: int) -> None:
+        self.out_dir = Path(out_dir)
+        self.total = total
+        self.parts_dir = self.out_dir / "parts"
+        self.prepared = prepared
+        self.fingerprint = fingerprint(prepared)
+        self.schema = row_schema(prepared, self.fingerprint)
+        self.batch_rows = max(1, batch_rows)
+        self._buffer: list[dict[str, Any]] = []
+        self._last_flush = time.monotonic()
+        self._encoders = {p.path: p for p in prepared.design.plans if axis_type(p) == pa.string()}
+
+    # -- reading --------------------------------------------------------------------------
+    def _published(self) -> pa.Table | None:
+        summary = self.out_dir / "campaign.json"
+        if not summary.is_file():
+            return None
+        document = read_json(summary, CAMPAIGN_SCHEMA)
+        if document.get("fingerprint") != self.fingerprint:
+            raise self._foreign(summary)
+        return pq.read_table(self.out_dir / "campaign.parquet")
+
+    def _foreign(self, path: Path) -> InputError:
+        return InputError(
+            path, "", "holds the results of another campaign (a different campaign file, base or "
+            "vehicle): use another --out, or remove the directory",
+        )  # fmt: skip
+
+    def _parts(self) -> list[Path]:
+        if not self.parts_dir.is_dir():
+            return []
+        return sorted(p for p in self.parts_dir.glob("part-*.parquet"))
+
+    def stored(self) -> pa.Table:
+        """Every stored row, one per key (the last stored wins), in design order."""
+        tables = [] if (published := self._published()) is None else [published]
+        for part in self._parts():
+            table = pq.read_table(part)
+            if (table.schema.metadata or {}).get(FINGERPRINT_KEY) != self.fingerprint.encode():
+                raise self._foreign(part)
+            tables.append(table)
+        if not tables:
+            return self.schema.empty_table()
+        merged = pa.concat_tables([t.select(self.schema.names).cast(self.schema) for t in tables])
+        keys, runs = merged.column("key").to_pylist(), merged.column("run").to_pylist()
+        last = {key: i for i, key in enumerate(keys)}
+        order = sorted(last.values(), key=runs.__getitem__)
+        return merged.take(pa.array(order, type=pa.int64())).replace_schema_metadata(self.schema.metadata)
+
+    # -- appending ------------------------------------------------------------------------
+    def clean(self) -> None:
+        """Remove temporary files a killed campaign left behind."""
+        for folder in (self.parts_dir, self.out_dir / "trajectories"):
+            if folder.is_dir():
+                for temp in folder.glob(".*.tmp"):
+                    temp.unlink(missing_ok=True)
+
+    def _cell(self, path: str, value: Any) -> Any:
+        return json.dumps(value) if path in self._encoders and value is not None else value
+
+    def add(self, row: Mapping[str, Any]) -> None:
+        """Keep a finished run's row; write a batch when enough rows (or seconds) have gathered."""
+        trajectory = row.get("trajectory")
+        if trajectory is not None:
+            folder = self.out_dir / "trajectories"
+            folder.mkdir(parents=True, exist_ok=True)
+            _write_atomic(folder / f"{row['key']}.parquet", _parquet_bytes(pa.table(dict(trajectory))))
+        self._buffer.append({name: self._cell(name, row.get(name)) for name in self.schema.names})
+        due = time.monotonic() - self._last_flush >= BATCH_SECONDS
+        if len(self._buffer) >= self.batch_rows or due:
+            self.flush()
+
+    def flush(self) -> None:
+        """Write the rows gathered so far as the next part (nothing when there are none)."""
+        self._last_flush = time.monotonic()
+        if not self._buffer:
+            return
+        self.parts_dir.mkdir(parents=True, exist_ok=True)
+        parts = self._parts()
+        number = int(parts[-1].stem.split("-")[1]) + 1 if parts else 1
+        table = pa.Table.from_pylist(self._buffer, schema=self.schema)
+        _write_atomic(self.parts_dir / f"part-{number:06d}.parquet", _parquet_bytes(table))
+        self._buffer = []
+        if len(parts) + 1 > MAX_PARTS:
+            self._compact()
+
+    def _compact(self) -> None:
+        """Merge every part into one (written before the others are removed)."""
+        parts = self._parts()
+        merged = pa.concat_tables([pq.read_table(p) for p in parts])
+        number = int(parts[-1].stem.split("-")[1]) + 1
+        _write_atomic(self.parts_dir / f"part-{number:06d}.parquet", _parquet_bytes(merged))
+        for part in parts:
+            part.unlink(missing_ok=True)
+
+    # -- publishing -----------------------------------------------------------------------
+    def decoded(self, table: pa.Table) -> dict[str, list[Any]]:
+        """The table as columns of Python values (mixed-type axes decoded from their JSON)."""
+        columns = {name: table.column(name).to_pylist() for name in table.schema.names}
+        for path in self._encoders:
+            columns[path] = [None if v is None else json.loads(v) for v in columns[path]]
+        return columns
+
+    def publish(self, table: pa.Table, document: Mapping[str, Any]) -> list[Path]:
+        """Publish campaign.parquet and campaign.json as one set, then remove the parts."""
+        members = {"campaign.parquet": _parquet_bytes(table)}
+        paths = publish_result_set(self.out_dir, "campaign.json", document, members)
+        for part in self._parts():
+            part.unlink(missing_ok=True)
+        if self.parts_dir.is_dir() and not any(self.parts_dir.iterdir()):
+            self.parts_dir.rmdir()
+        return paths
+
+
+def campaign_document(
+    store: CampaignStore, columns: Mapping[str, Sequence[Any]], throughput: Mapping[str, Any]
+) -> dict[str, Any]:
+    """The ``campaign.json`` document (``bauv.campaign/1``) of the stored rows."""
+    prepared = store.prepared
+    kind, plans = prepared.base.kind, prepared.design.plans
+    definition = {
+        **prepared.campaign.model_dump(mode="json"), "file": str(prepared.file),
+        "base_file": str(prepared.plan_path), "vehicle_file": prepared.base.vehicle_file,
+        "vehicle": prepared.base.vehicle.name, "design_runs": len(prepared.design),
+    }  # fmt: skip
+    return {
+        "schema": CAMPAIGN_SCHEMA,
+        "name": prepared.campaign.name,
+        "kind": kind,
+        "fingerprint": store.fingerprint,
+        "definition": definition,
+        "counts": counts(kind, columns["status"], store.total),
+        "axes": axis_summaries(kind, plans, columns),
+        "maps": two_axis_maps(kind, plans, columns),
+        "throughput": dict(throughput),
+        "trajectories": (store.out_dir / "trajectories").is_dir(),
+        "units": UNITS,
+    }
+
+
+def failed_examples(columns: Mapping[str, Sequence[Any]], limit: int = 3) -> list[str]:
+    """The error text of the first few failed runs (``run N: error``)."""
+    found = [
+        f"run {run}: {error}"
+        for run, status, error in zip(columns["run"], columns["status"], columns["error"], strict=True)
+        if status == FAILED
+    ]
+    return found[:limit]
+
+
+def _interval(value: float | None, ci: Sequence[float] | None, scale: float = 1.0, digits: int = 1) -> str:
+    if value is None:
+        return "–"
+    text = f"{value * scale:.{digits}f}"
+    return text if ci is None else f"{text} [{ci[0] * scale:.{digits}f}, {ci[1] * scale:.{digits}f}]"
+
+
+def counts_table(document: Mapping[str, Any]) -> Table:
+    """The campaign's counts and throughput."""
+    found, speed = document["counts"], document.get("throughput", {})
+    table = Table(title=f"campaign {literal(document['name'])} ({document['kind']})")
+    for column in ("runs", "stored", "completed", "failed", "reached", "unreached", "runs/s", "sim s/wall s"):
+        table.add_column(column, justify="right")
+    rate, sim = speed.get("runs_per_second"), speed.get("sim_seconds_per_wall_second")
+    table.add_row(
+        str(found["total"]), str(found["stored"]), str(found["completed"]), str(found["failed"]),
+        str(found.get("reached", "–")), str(found.get("unreached", "–")),
+        "–" if rate is None else f"{rate:.2f}", "–" if sim is None else f"{sim:.0f}",
+    )  # fmt: skip
+    return table
+
+
+def _label(point: Mapping[str, Any]) -> str:
+    if "low" in point:
+        return f"{point['low']:.4g}–{point['high']:.4g}"
+    return literal(point["value"])
+
+
+def axis_table(document: Mapping[str, Any], path: str) -> Table:
+    """One axis: per point, the runs, the success rate and the mean metric with 95 % intervals."""
+    mission = document["kind"] == "mission"
+    metric = "mean E_rel % [95 % CI]" if mission else "mean distance m [95 % CI]"
+    table = Table(title=literal(path))
+    for column in ("value", "runs", "failed", "reached % [95 % CI]" if mission else "completed %", metric):
+        table.add_column(column, justify="right")
+    if mission:
+        table.add_column("mean E_d m", justify="right")
+    for point in document["axes"][path]["points"]:
+        cells = [
+            _label(point), str(point["runs"]), str(point["failed"]),
+            _interval(point["success_rate"], point["success_ci"], 100.0, 0),
+            _interval(point["mean"], point["mean_ci"], 1.0, 1 if mission else 2),
+        ]  # fmt: skip
+        if mission:
+            accuracy = point.get("mean_accuracy")
+            cells.append("–" if accuracy is None else f"{accuracy:.3f}")
+        table.add_row(*cells)
+    return table
+
+
+def campaign_tables(document: Mapping[str, Any]) -> list[Table]:
+    """The summary table, then one table per axis."""
+    return [counts_table(document), *(axis_table(document, path) for path in document["axes"])]
