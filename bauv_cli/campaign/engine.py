@@ -60,7 +60,7 @@ def local_client(workers: int) -> Iterator[Client]:
     """An embedded LocalCluster of ``workers`` processes, one thread each, and its client."""
     cluster = LocalCluster(
         n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-        silence_logs=logging.ERROR,
+        silence_logs=logging.CRITICAL,
     )  # fmt: skip
     try:
         client = Client(cluster)

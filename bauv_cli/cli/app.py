@@ -56,6 +56,7 @@ app = typer.Typer(
         "  bauv mission missions/square.yaml   Set 3: waypoint guidance, the leg table\n"
         "  bauv mission paper-table5    Table 5 of the paper, beside the paper's numbers\n"
         "  bauv calibrate --out docs    recalibrate the fin (docs/calibration.md)\n"
+        "  bauv campaign missions/campaign-guidance.yaml   many missions over parameter axes, on Dask\n"
         "  bauv validate configs/bauv.yaml\n"
         "  bauv report outputs/sweep/sideways"
     ),
@@ -511,6 +512,8 @@ def openloop(
 
 
 def _file_kind(data: dict[str, Any]) -> str:
+    if "axes" in data or "base" in data:
+        return "campaign"
     if "hull" in data:
         return "vehicle"
     if "waypoints" in data:
@@ -549,9 +552,11 @@ def warm(ctx: typer.Context, vehicle: VehicleOption = None) -> None:
 @app.command()
 def validate(
     ctx: typer.Context,
-    file: Annotated[Path, typer.Argument(help="Vehicle, scenario or mission file (YAML).", metavar="FILE")],
+    file: Annotated[
+        Path, typer.Argument(help="Vehicle, scenario, mission or campaign file (YAML).", metavar="FILE")
+    ],
 ) -> None:
-    """Check a vehicle, scenario or mission file and say what is wrong.
+    """Check a vehicle, scenario, mission or campaign file and say what is wrong.
 
     Prints one line naming the file, the field and the problem, and exits with 2, when the file
     is invalid; exits with 0 and says what the file is otherwise. Besides every field, it checks
@@ -592,7 +597,14 @@ def validate(
                 f"{'s' if count != 1 else ''}, {plan.guidance.law} guidance, vehicle {model.name})"
             )
             return
-        raise InputError(file, "", "not a vehicle file (no 'hull' section), scenario or mission file")
+        if kind == "campaign":
+            from bauv_cli.cli.campaign import describe_campaign
+
+            _say(f"{file}: valid campaign file ({describe_campaign(path)})")
+            return
+        raise InputError(
+            file, "", "not a vehicle file (no 'hull' section), scenario, mission or campaign file"
+        )
 
     _guarded(ctx, action)
 
@@ -650,6 +662,14 @@ def report(
                 console.print(coefficients_table(document))
                 console.print(geometry_table(document))
             return
+        campaign_json = directory / "campaign.json"
+        if campaign_json.is_file():
+            document = read_json(campaign_json, "bauv.campaign/")
+            from bauv_cli.cli.campaign import print_campaign
+
+            with _fields(campaign_json):
+                print_campaign(document)
+            return
         calibration_json = directory / "calibration.json"
         if calibration_json.is_file():
             document = read_json(calibration_json, "bauv.calibration/2")
@@ -661,7 +681,8 @@ def report(
         raise InputError(
             directory,
             "",
-            "no bauv result file here (summary.json, sweep.json, coeffs.json or calibration.json)",
+            "no bauv result file here (summary.json, sweep.json, coeffs.json, calibration.json or "
+            "campaign.json)",
         )
 
     _guarded(ctx, action)

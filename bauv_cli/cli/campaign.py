@@ -36,6 +36,23 @@ if TYPE_CHECKING:
     from bauv_cli.io.campaign import CampaignStore
 
 
+def describe_campaign(path: Path) -> str:
+    """What ``bauv validate`` says of a valid campaign file (every check of a run's start done)."""
+    from bauv_cli.campaign.setup import prepare_campaign
+
+    prepared = prepare_campaign(path)
+    definition = prepared.campaign
+    runs = len(prepared.runs())
+    repeated = len(prepared.design) - runs
+    axes = len(definition.axes)
+    return (
+        f"{definition.name}, {definition.design} design, {runs} runs"
+        + (f" ({repeated} repeated draws merged)" if repeated else "")
+        + f" over {axes} ax{'is' if axes == 1 else 'es'}, base {prepared.base.kind} "
+        f"{prepared.base.plan.name}, vehicle {prepared.base.vehicle.name}"
+    )
+
+
 def print_campaign(document: dict[str, Any], examples: list[str] | None = None) -> None:
     """The summary table, one table per axis, and the first failures."""
     from bauv_cli.io.campaign import campaign_tables
@@ -180,7 +197,7 @@ def campaign(
         _say(
             f"{prepared.campaign.name}: {len(runs)} runs, {len(runs) - len(todo)} already stored in {target}"
         )
-        throughput: dict[str, Any] = {"runs": 0}
+        throughput: dict[str, Any] = (store.previous or {}).get("throughput", {"runs": 0})
         if todo:
             store.clean()
             _compile_notice()

@@ -142,6 +142,7 @@ class CampaignStore:
         self.fingerprint = fingerprint(prepared)
         self.schema = row_schema(prepared, self.fingerprint)
         self.batch_rows = max(1, batch_rows)
+        self.previous: dict[str, Any] | None = None  # the campaign.json found, if any
         self._buffer: list[dict[str, Any]] = []
         self._last_flush = time.monotonic()
         self._encoders = {p.path: p for p in prepared.design.plans if axis_type(p) == pa.string()}
@@ -154,6 +155,7 @@ class CampaignStore:
         document = read_json(summary, CAMPAIGN_SCHEMA)
         if document.get("fingerprint") != self.fingerprint:
             raise self._foreign(summary)
+        self.previous = document
         return pq.read_table(self.out_dir / "campaign.parquet")
 
     def _foreign(self, path: Path) -> InputError:
@@ -284,11 +286,18 @@ def failed_examples(columns: Mapping[str, Sequence[Any]], limit: int = 3) -> lis
     return found[:limit]
 
 
-def _interval(value: float | None, ci: Sequence[float] | None, scale: float = 1.0, digits: int = 1) -> str:
+def _rate(value: float | None, ci: Sequence[float] | None) -> str:
     if value is None:
         return "–"
-    text = f"{value * scale:.{digits}f}"
-    return text if ci is None else f"{text} [{ci[0] * scale:.{digits}f}, {ci[1] * scale:.{digits}f}]"
+    text = f"{100.0 * value:.0f}"
+    return text if ci is None else f"{text} ({100.0 * ci[0]:.0f}–{100.0 * ci[1]:.0f})"
+
+
+def _mean(value: float | None, ci: Sequence[float] | None, digits: int) -> str:
+    if value is None:
+        return "–"
+    text = f"{value:.{digits}f}"
+    return text if ci is None else f"{text} ± {0.5 * (ci[1] - ci[0]):.{digits}f}"
 
 
 def counts_table(document: Mapping[str, Any]) -> Table:
@@ -309,23 +318,24 @@ def counts_table(document: Mapping[str, Any]) -> Table:
 def _label(point: Mapping[str, Any]) -> str:
     if "low" in point:
         return f"{point['low']:.4g}–{point['high']:.4g}"
-    return literal(point["value"])
+    value = point["value"]
+    return f"{value:.6g}" if isinstance(value, float) else literal(value)
 
 
 def axis_table(document: Mapping[str, Any], path: str) -> Table:
     """One axis: per point, the runs, the success rate and the mean metric with 95 % intervals."""
     mission = document["kind"] == "mission"
-    metric = "mean E_rel % [95 % CI]" if mission else "mean distance m [95 % CI]"
-    table = Table(title=literal(path))
-    for column in ("value", "runs", "failed", "reached % [95 % CI]" if mission else "completed %", metric):
+    metric = "E_rel % ± 95 %" if mission else "distance m ± 95 %"
+    table = Table(title=literal(path) + " (95 % intervals)")
+    for column in ("value", "runs", "failed", "reached %" if mission else "completed %", metric):
         table.add_column(column, justify="right")
     if mission:
-        table.add_column("mean E_d m", justify="right")
+        table.add_column("E_d m", justify="right")
     for point in document["axes"][path]["points"]:
         cells = [
             _label(point), str(point["runs"]), str(point["failed"]),
-            _interval(point["success_rate"], point["success_ci"], 100.0, 0),
-            _interval(point["mean"], point["mean_ci"], 1.0, 1 if mission else 2),
+            _rate(point["success_rate"], point["success_ci"]),
+            _mean(point["mean"], point["mean_ci"], 1 if mission else 2),
         ]  # fmt: skip
         if mission:
             accuracy = point.get("mean_accuracy")
