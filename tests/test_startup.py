@@ -31,9 +31,13 @@ HEAVY = (
     "bauv_cli.simulation",
     "bauv_cli.guidance",
     "bauv_cli.metrics",
+    "bauv_cli.campaign",
+    "dask",
+    "distributed",
+    "pyarrow",
 )
 
-COMMANDS = ("coeffs", "calibrate", "sweep", "openloop", "mission", "validate", "report")
+COMMANDS = ("coeffs", "calibrate", "sweep", "openloop", "mission", "campaign", "validate", "report")
 
 
 def _loaded_after(code: str) -> list[str]:

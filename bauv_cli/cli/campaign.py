@@ -133,7 +133,7 @@ def _fly(store: CampaignStore, todo: list, scheduler: str | None, workers: int, 
 def campaign(
     ctx: typer.Context,
     campaign_file: Annotated[
-        Path, typer.Argument(help="Campaign file (YAML).", metavar="CAMPAIGN.yaml", dir_okay=False)
+        Path, typer.Argument(help="Campaign file (YAML).", metavar="CAMPAIGN.yaml")
     ],
     scheduler: Annotated[
         str | None,
