@@ -132,9 +132,7 @@ def _fly(store: CampaignStore, todo: list, scheduler: str | None, workers: int, 
 @app.command()
 def campaign(
     ctx: typer.Context,
-    campaign_file: Annotated[
-        Path, typer.Argument(help="Campaign file (YAML).", metavar="CAMPAIGN.yaml")
-    ],
+    campaign_file: Annotated[Path, typer.Argument(help="Campaign file (YAML).", metavar="CAMPAIGN.yaml")],
     scheduler: Annotated[
         str | None,
         typer.Option(
