@@ -242,3 +242,37 @@ def test_a_group_counts_success_over_the_runs_that_finished():
     summary = group_summary("mission", columns, np.array([True, True, True, True]))
     assert (summary["runs"], summary["failed"], summary["completed"], summary["reached"]) == (4, 1, 3, 2)
     assert summary["success_rate"] == pytest.approx(2 / 3) and summary["mean"] == 85.0
+
+
+# -- the row store ------------------------------------------------------------------------------
+
+
+def test_the_store_keeps_one_row_per_key_and_refuses_another_campaigns_directory(tmp_path):
+    from bauv_cli.campaign.runner import failed_row
+    from bauv_cli.io.campaign import CampaignStore
+
+    axis = "{path: mission.guidance.radius, values: [0.2, 0.3, 0.4]}"
+    prepared = prepare_campaign(
+        _write(tmp_path, f"name: s\nbase: {{mission: paper-table4}}\naxes:\n  - {axis}\n")
+    )
+    runs = prepared.runs()
+    out = tmp_path / "out"
+    store = CampaignStore(out, prepared, len(runs), batch_rows=2)
+    for index, key, overrides in runs:
+        store.add(failed_row(index, key, overrides, "first"))
+    store.flush()
+    assert len(list((out / "parts").glob("part-*.parquet"))) == 2  # a batch of 2, then the rest
+    index, key, overrides = runs[1]
+    store.add(failed_row(index, key, overrides, "again"))  # a retried run: the last row wins
+    store.flush()
+    table = store.stored()
+    assert table.column("key").to_pylist() == [key for _, key, _ in runs]
+    assert table.column("error").to_pylist() == ["first", "again", "first"]
+    assert table.column("mission.guidance.radius").to_pylist() == [0.2, 0.3, 0.4]
+
+    axis = "{path: mission.guidance.radius, values: [0.2, 0.5]}"
+    other = prepare_campaign(
+        _write(tmp_path, f"name: s\nbase: {{mission: paper-table4}}\naxes:\n  - {axis}\n")
+    )
+    with pytest.raises(InputError, match="holds the results of another campaign"):
+        CampaignStore(out, other, 2, batch_rows=2).stored()
