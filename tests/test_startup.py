@@ -33,9 +33,13 @@ HEAVY = (
     "bauv_cli.metrics",
     "matplotlib",
     "bauv_cli.figures",
+    "bauv_cli.campaign",
+    "dask",
+    "distributed",
+    "pyarrow",
 )
 
-COMMANDS = ("coeffs", "calibrate", "sweep", "openloop", "mission", "validate", "report", "plot")
+COMMANDS = ("coeffs", "calibrate", "sweep", "openloop", "mission", "campaign", "validate", "report", "plot")
 
 
 def _loaded_after(code: str) -> list[str]:
