@@ -214,3 +214,35 @@ def test_decimation_keeps_the_envelope_and_leaves_short_series_alone():
     assert envelope(short, short)[1] is short
     index = stride(100_001)
     assert len(index) <= MAX_POINTS + 1 and index[-1] == 100_000
+
+
+CAMPAIGN = """name: "tiny $campaign$"
+base: {mission: plan.yaml}
+design: grid
+axes:
+  - path: mission.guidance.deadband_deg
+    values: [5.0, 20.0]
+  - path: mission.guidance.law
+    values: [paper, proportional]
+"""
+
+
+@pytest.mark.slow
+def test_a_campaign_gets_its_axis_figure_and_its_map(tmp_path, capsys):
+    """A real 4-run campaign on a local cluster, then ``bauv plot`` on its directory."""
+    (tmp_path / "plan.yaml").write_text(MISSION)
+    (tmp_path / "c.yaml").write_text(CAMPAIGN)
+    out = tmp_path / "out"
+    assert bauv("campaign", str(tmp_path / "c.yaml"), "--out", str(out), "--workers", "1") == 0
+    data = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    capsys.readouterr()
+    assert bauv("plot", str(out)) == 0
+    assert "wrote 2 figures" in capsys.readouterr().out
+    for name in ("campaign_axes", "campaign_map"):
+        _check_png(out / "figures" / f"{name}.png")
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == data
+    altered = json.loads((out / "campaign.json").read_text())
+    altered["axes"]["mission.guidance.law"]["points"][0].pop("runs")
+    (out / "campaign.json").write_text(json.dumps(altered))
+    assert bauv("plot", str(out)) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1

@@ -29,7 +29,7 @@ def draw_figures(directory: Path, fmt: str = "png") -> list[Path]:
     Raises
     ------
     InputError
-        The directory cannot be read as a mission, open-loop or sweep result.
+        The directory cannot be read as a mission, open-loop, sweep or campaign result.
     """
     from bauv_cli.figures import render_directory
 
@@ -44,7 +44,9 @@ def plot(
     ctx: typer.Context,
     directory: Annotated[
         Path,
-        typer.Argument(help="A mission, open-loop or sweep result directory written by bauv.", metavar="DIR"),
+        typer.Argument(
+            help="A mission, open-loop, sweep or campaign result directory written by bauv.", metavar="DIR"
+        ),
     ],
     fmt: Annotated[
         FigureFormat, typer.Option("--format", help="File format of the figures.")
@@ -52,8 +54,8 @@ def plot(
 ) -> None:
     """Draw the paper-style figures of a result directory into DIR/figures/.
 
-    Reads only the result files (summary.json and trajectory.csv, or sweep.json and
-    sweep.csv), checked against the summary's checksums; a directory it cannot read is
+    Reads only the result files (summary.json and trajectory.csv, sweep.json and sweep.csv,
+    or campaign.json), checked against the summary's checksums; a directory it cannot read is
     refused with one line and exit 2, and gets no figures. Every figure is 1200 x 780 px in
     PNG; long series are decimated for drawing only.
 
@@ -63,6 +65,8 @@ def plot(
     open loop (Figures 14-17): openloop_3d, openloop_top_view, openloop_position,
       openloop_attitude, openloop_beta, openloop_wrench
     sweep (Figures 11-13): sweep_beta, sweep_thrust, sweep_moment, sweep_means
+    campaign: campaign_axes (mean E_rel and arrivals against each axis), campaign_map
+      (both over the first two axes; campaigns of two axes or more)
 
     Example: bauv plot outputs/mission/paper-table5
 

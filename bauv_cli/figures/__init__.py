@@ -14,7 +14,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from bauv_cli.config.errors import InputError
-from bauv_cli.figures import mission, openloop, sweep
+from bauv_cli.figures import campaign, mission, openloop, sweep
 from bauv_cli.figures.style import FORMATS, PIXELS, render
 from bauv_cli.io.files import check_output_dir, write_file_atomically
 from bauv_cli.io.results import ResultSet, read_result_directory
@@ -24,6 +24,7 @@ FIGURES: dict[str, dict[str, Callable[[ResultSet], Figure]]] = {
     "mission": mission.FIGURES,
     "openloop": openloop.FIGURES,
     "sweep": sweep.FIGURES,
+    "campaign": {"campaign_axes": campaign.axes_figure, "campaign_map": campaign.map_figure},
 }
 
 __all__ = ["FIGURES", "FORMATS", "PIXELS", "draw_result", "render_directory"]
@@ -33,9 +34,9 @@ def draw_result(result: ResultSet, fmt: str = "png") -> dict[str, bytes]:
     """Every figure of a result read back, as file name -> contents in ``fmt``."""
     if fmt not in FORMATS:
         raise ValueError(f"{fmt!r} is not a figure format: {', '.join(FORMATS)}")
+    builders = campaign.figures_of(result) if result.kind == "campaign" else FIGURES[result.kind]
     return {
-        f"{name}.{fmt}": render(lambda build=build: build(result), fmt)
-        for name, build in FIGURES[result.kind].items()
+        f"{name}.{fmt}": render(lambda build=build: build(result), fmt) for name, build in builders.items()
     }
 
 
@@ -53,7 +54,7 @@ def render_directory(directory: Path, fmt: str = "png") -> list[Path]:
     Raises
     ------
     InputError
-        The directory is not a readable mission, open-loop or sweep result, or its figures
+        The directory is not a readable mission, open-loop, sweep or campaign result, or its figures
         folder cannot be written.
     """
     result = read_result_directory(Path(directory))

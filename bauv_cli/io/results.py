@@ -85,6 +85,42 @@ class SweepFields:
 
 
 @dataclass(frozen=True)
+class CampaignPoint:
+    """One point (or bin) of a campaign axis: its value, runs, success rate, mean metric."""
+
+    label: str
+    value: float | None
+    runs: int
+    success_rate: float | None
+    success_ci: tuple[float, float] | None
+    mean: float | None
+    mean_ci: tuple[float, float] | None
+
+
+@dataclass(frozen=True)
+class CampaignMap:
+    """Success rate and mean metric over the grid of two axes (rows: y, columns: x)."""
+
+    x: str
+    y: str
+    x_labels: tuple[str, ...]
+    y_labels: tuple[str, ...]
+    success_rate: np.ndarray
+    mean: np.ndarray
+
+
+@dataclass(frozen=True)
+class CampaignFields:
+    """What a campaign's figures need of ``campaign.json``: its kind, metric, axes and maps."""
+
+    run_kind: str
+    metric: str
+    axes: dict[str, tuple[CampaignPoint, ...]]
+    maps: tuple[CampaignMap, ...]
+    counts: dict[str, int]
+
+
+@dataclass(frozen=True)
 class ResultSet:
     """A result directory read back for drawing.
 
@@ -99,6 +135,7 @@ class ResultSet:
     series: dict[str, np.ndarray]
     mission: MissionFields | None = None
     sweep: SweepFields | None = None
+    campaign: CampaignFields | None = None
 
 
 def _lookup(document: Mapping[str, Any], path: str) -> Any:
@@ -248,6 +285,62 @@ def _sweep_fields(fields: _Fields) -> SweepFields:
     )
 
 
+def _label(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, list):
+        return "(" + ", ".join(_label(v) for v in value) + ")"
+    return str(value)
+
+
+def _pair(value: Any) -> tuple[float, float] | None:
+    if value is None:
+        return None
+    low, high = value
+    return (float(low), float(high))
+
+
+def _optional(value: Any) -> float | None:
+    return None if value is None else float(value)
+
+
+def _campaign_point(point: Mapping[str, Any]) -> CampaignPoint:
+    value = point["value"]
+    number = float(value) if isinstance(value, int | float) and not isinstance(value, bool) else None
+    return CampaignPoint(
+        label=_label(value), value=number, runs=int(point["runs"]),
+        success_rate=_optional(point["success_rate"]), success_ci=_pair(point["success_ci"]),
+        mean=_optional(point["mean"]), mean_ci=_pair(point["mean_ci"]),
+    )  # fmt: skip
+
+
+def _campaign_map(entry: Mapping[str, Any]) -> CampaignMap:
+    def grid(key: str) -> np.ndarray:
+        return np.array([[np.nan if v is None else float(v) for v in row] for row in entry[key]], dtype=float)
+
+    return CampaignMap(
+        x=str(entry["x"]), y=str(entry["y"]), x_labels=tuple(_label(v) for v in entry["x_values"]),
+        y_labels=tuple(_label(v) for v in entry["y_values"]), success_rate=grid("success_rate"),
+        mean=grid("mean"),
+    )  # fmt: skip
+
+
+def _campaign_fields(fields: _Fields) -> CampaignFields:
+    """The axes and maps of ``campaign.json`` (``bauv.campaign/1``), every entry checked."""
+    axes = {}
+    try:
+        for path, axis in fields.document["axes"].items():
+            axes[str(path)] = tuple(_campaign_point(point) for point in axis["points"])
+        maps = tuple(_campaign_map(entry) for entry in fields.document["maps"])
+        metric = next(
+            (str(p["metric"]) for axis in fields.document["axes"].values() for p in axis["points"]), "mean"
+        )
+        counts = {str(k): int(v) for k, v in fields.document["counts"].items()}
+    except (KeyError, TypeError, ValueError) as exc:
+        raise InputError(fields.file, "axes", f"incomplete or altered campaign summary ({exc!r})") from None
+    return CampaignFields(fields.text("kind"), metric, axes, maps, counts)
+
+
 def read_result_directory(directory: Path) -> ResultSet:
     """Read a mission, open-loop or sweep result directory for drawing (module docstring).
 
@@ -278,7 +371,16 @@ def read_result_directory(directory: Path) -> ResultSet:
         sweep_fields = _sweep_fields(fields)
         series = read_series(directory / "sweep.csv", SWEEP_COLUMNS)
         return ResultSet("sweep", directory.resolve().name, directory, series, sweep=sweep_fields)
+    if (directory / "campaign.json").is_file():
+        path = directory / "campaign.json"
+        document = read_json(path, "bauv.campaign/")
+        fields = _Fields(path, document)
+        return ResultSet("campaign", fields.text("name"), directory, {}, campaign=_campaign_fields(fields))
     others = [name for name in ("coeffs.json", "calibration.json") if (directory / name).is_file()]
     if others:
         raise InputError(directory / others[0], "", "this result has no figures (only tables: bauv report)")
-    raise InputError(directory, "", "no mission, open-loop or sweep result here (summary.json or sweep.json)")
+    raise InputError(
+        directory,
+        "",
+        "no mission, open-loop, sweep or campaign result here (summary.json, sweep.json or campaign.json)",
+    )
