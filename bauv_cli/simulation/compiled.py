@@ -21,19 +21,9 @@ import numpy as np
 from bauv_cli.config.errors import SimulationError
 from bauv_cli.dynamics.kernels import PITCH_SINGULARITY, STILL_WATER
 from bauv_cli.dynamics.kinematics import PitchSingularityError
-from bauv_cli.propulsion.controller import workspace_error
-from bauv_cli.propulsion.fin_load import NOT_FINITE_MESSAGE
 from bauv_cli.propulsion.flapping import FlappingGenerator
-from bauv_cli.propulsion.kernels import (
-    DEGENERATE_LIMB,
-    FIN_LOAD_NOT_FINITE,
-    RESULT_SIZE,
-    SINGULAR_POSE,
-    SINGULAR_SYSTEM,
-    WORKSPACE,
-)  # fmt: skip
-from bauv_cli.propulsion.mechanism import degenerate_limb_error, singular_pose_error, singular_system_error
-from bauv_cli.propulsion.packing import pack_generator
+from bauv_cli.propulsion.kernels import RESULT_SIZE
+from bauv_cli.propulsion.packing import pack_generator, propulsion_kernel_error
 from bauv_cli.propulsion.step_kernels import WORK_SIZE
 from bauv_cli.simulation.kernels import (
     N_OUTPUTS,
@@ -61,28 +51,21 @@ def kernel_error(
     if code == PITCH_SINGULARITY:
         return PitchSingularityError(float(info[0]), t)
     if code in (NOT_FINITE, OUT_OF_BOUNDS):
-        index, value = int(status[1]), float(info[0])
-        name = names[index]
-        if code == NOT_FINITE:
-            return SimulationError(f"t = {t_end:.4f} s: state {name!r} = {value} is not finite")
-        return SimulationError(
-            f"t = {t_end:.4f} s: state {name!r} = {value:.6g} leaves its sane bound "
-            f"|{name}| <= {bounds[index]:g}"
-        )
-    if code == WORKSPACE:
-        cause: Exception = workspace_error(float(info[0]), float(info[1]), float(info[2]))
-    elif code == SINGULAR_POSE:
-        angles = (float(info[0]), float(info[1]), float(info[2]))
-        cause = singular_pose_error(angles, "twist-locked limb Jacobian J U", float(info[3]))
-    elif code == SINGULAR_SYSTEM:
-        cause = singular_system_error(float(info[0]))
-    elif code == DEGENERATE_LIMB:
-        cause = degenerate_limb_error(float(info[0]), float(info[1]), float(info[2]), float(info[3]))
-    elif code == FIN_LOAD_NOT_FINITE:
-        cause = SimulationError(NOT_FINITE_MESSAGE)
-    else:  # pragma: no cover - every code is mapped above
+        index = int(status[1])
+        return state_error(t_end, names[index], float(info[0]), float(bounds[index]))
+    cause = propulsion_kernel_error(status, info)
+    if cause is None:  # pragma: no cover - every code is mapped
         cause = SimulationError(f"compiled kernel failed with status {code}")
     return SimulationError(f"t = {t:.4f} s: {cause}")
+
+
+def state_error(t: float, name: str, value: float, bound: float) -> SimulationError:
+    """A state that is not finite or left its sane bound at time ``t`` [s] (both paths)."""
+    if not math.isfinite(value):
+        return SimulationError(f"t = {t:.4f} s: state {name!r} = {value} is not finite")
+    return SimulationError(
+        f"t = {t:.4f} s: state {name!r} = {value:.6g} leaves its sane bound |{name}| <= {bound:g}"
+    )
 
 
 @dataclass(frozen=True)
@@ -175,10 +158,8 @@ class CompiledSwim:
         if status[0] != 0:
             t_start, dt, first = clock[0], clock[1], int(clock[2])
             step = first + done - (1 if status[0] in (NOT_FINITE, OUT_OF_BOUNDS) else 0)
-            t = t_start + step * dt
-            n_full = int(clock[4])
-            t_end = t_start + (step + 1) * dt if step < n_full else t_start + clock[6]
-            raise kernel_error(status, info, t, t_end, names, bounds)
+            t_end = step_end(t_start, step, dt, int(clock[4]), clock[6])
+            raise kernel_error(status, info, t_start + step * dt, t_end, names, bounds)
         return int(done), int(count)
 
 

@@ -29,6 +29,7 @@ from bauv_cli.simulation.compiled import (
     CompiledSwim,
     finite_bounds,
     first_step_at,
+    state_error,
     step_end,
 )
 from bauv_cli.simulation.events import (
@@ -75,14 +76,8 @@ def rk4_step(rhs: Rhs, t: float, x: np.ndarray, h: float, params: Any) -> np.nda
 
 def _bound_violation(t: float, x: np.ndarray, bounds: np.ndarray, names: Sequence[str]) -> SimulationError:
     for index, value in enumerate(x.tolist()):
-        name = names[index]
-        if not math.isfinite(value):
-            return SimulationError(f"t = {t:.4f} s: state {name!r} = {value} is not finite")
-        if abs(value) > bounds[index]:
-            return SimulationError(
-                f"t = {t:.4f} s: state {name!r} = {value:.6g} leaves its sane bound "
-                f"|{name}| <= {bounds[index]:g}"
-            )
+        if not math.isfinite(value) or abs(value) > bounds[index]:
+            return state_error(t, names[index], value, float(bounds[index]))
     return SimulationError(f"t = {t:.4f} s: the state left its sane bounds")  # pragma: no cover
 
 
