@@ -129,12 +129,6 @@ class Current(FileModel):
         """Whether the water does not move anywhere."""
         return self.speed == 0.0 and self.shear == 0.0
 
-    def velocity(self, z: float = 0.0) -> tuple[float, float, float]:
-        """Earth-frame water velocity at depth ``z`` [m/s]."""
-        heading = math.radians(self.direction_deg)
-        speed = self.speed + self.shear * z
-        return (speed * math.cos(heading), speed * math.sin(heading), 0.0)
-
 
 class RunEnvironment(FileModel):
     """The water a scenario or mission runs in (its vehicle's ``environment`` holds rho, g)."""
