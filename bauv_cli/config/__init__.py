@@ -7,10 +7,10 @@ YAML) only when first asked for (PEP 562), so that ``bauv --help`` and the light
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from bauv_cli.config.errors import InputError, SimulationError
+from bauv_cli.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from bauv_cli.config.loading import builtin_vehicle_path, load_vehicle
@@ -26,14 +26,4 @@ _LAZY = {
 __all__ = ["InputError", "SimulationError", "Vehicle", "builtin_vehicle_path", "load_vehicle"]
 
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *_LAZY})
+__getattr__, __dir__ = lazy_exports(globals(), _LAZY)

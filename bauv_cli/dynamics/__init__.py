@@ -6,8 +6,9 @@ module of the package does not build the others.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from bauv_cli.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from bauv_cli.dynamics.kinematics import J1, J2, eta_dot
@@ -26,14 +27,4 @@ _LAZY = {
 __all__ = ["J1", "J2", "PlantModel", "build_plant", "eta_dot", "vehicle_derivatives"]
 
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *_LAZY})
+__getattr__, __dir__ = lazy_exports(globals(), _LAZY)
