@@ -20,7 +20,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from bauv_cli.dynamics.hydrostatics import submerged_part
+from bauv_cli.dynamics.hydrostatics import fully_submerged, submerged_part
 from bauv_cli.dynamics.kinematics import J1, J2, PITCH_SINGULARITY_COS, PitchSingularityError
 from bauv_cli.dynamics.matrices import (
     hydrodynamic_force,
@@ -60,9 +60,7 @@ def reference_restoring_force(model: PlantModel, eta: Sequence[float]) -> np.nda
 
 def _fully_submerged(model: PlantModel, z: float, theta: float) -> bool:
     """Every slice under water (the plant's own test, so both take the same branch)."""
-    slices = model.slices
-    st, ct = math.sin(theta), math.cos(theta)
-    return z - max(slices.x_min * st, slices.x_max * st) >= slices.radius_max * ct
+    return fully_submerged(model.slices, z, math.sin(theta), math.cos(theta))
 
 
 def reference_radiation_force(model: PlantModel, eta: Sequence[float], nu: Sequence[float]) -> np.ndarray:

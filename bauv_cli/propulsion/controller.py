@@ -159,14 +159,6 @@ class EvaluatedFinLoad:
         return FinLoadAffine(force, moment, force_map, moment_map)
 
 
-def _floats(values: Sequence[float] | np.ndarray) -> Sequence[float]:
-    """An array as plain Python floats, any other sequence as it is.
-
-    numpy scalars would make the float arithmetic several times slower.
-    """
-    return values.tolist() if isinstance(values, np.ndarray) else values
-
-
 def _vec(values: object) -> Vec:
     x, y, z = np.asarray(values, dtype=float).tolist()
     return (x, y, z)
