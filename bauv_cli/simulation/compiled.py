@@ -2,11 +2,12 @@
 
 :class:`CompiledSwim` is what :func:`bauv_cli.simulation.integrator.simulate` drives instead
 of a Python right-hand side. It holds the constants packed once per run from the validated
-model objects (:func:`compiled_swim`), packs the flapping generator again only when an event
-replaces it, calls :func:`~bauv_cli.simulation.kernels.advance_kernel` for each chunk of steps
+model objects (:func:`compiled_swim`), reads the flapping generator in force (each generator
+packs itself once, ``FlappingGenerator.packed``, so a new one is packed only when an event
+replaces it), calls :func:`~bauv_cli.simulation.kernels.advance_kernel` for each chunk of steps
 and turns a kernel's status into the same :class:`~bauv_cli.config.errors.SimulationError`
 as the reference path (:func:`kernel_error`). Nothing here is global: a run is still a pure
-function of its inputs; the generator cache belongs to the run's own object.
+function of its inputs; the scratch buffers belong to the run's own object.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from bauv_cli.dynamics.kernels import PITCH_SINGULARITY, STILL_WATER
 from bauv_cli.dynamics.kinematics import PitchSingularityError
 from bauv_cli.propulsion.flapping import FlappingGenerator
 from bauv_cli.propulsion.kernels import RESULT_SIZE
-from bauv_cli.propulsion.packing import pack_generator, propulsion_kernel_error
+from bauv_cli.propulsion.packing import propulsion_kernel_error
 from bauv_cli.propulsion.step_kernels import WORK_SIZE
 from bauv_cli.simulation.kernels import (
     N_OUTPUTS,
@@ -104,13 +105,8 @@ class CompiledSwim:
         return 12 + self.n_propulsion + (1 if self.path_length else 0)
 
     def generator_table(self, params: Any) -> np.ndarray:
-        """The packed generator of ``params`` (packed again only when it changes)."""
-        generator = self.generator_of(params)
-        cached = self._packed.get("generator")
-        if cached is None or cached[0] is not generator:
-            cached = (generator, pack_generator(generator))
-            self._packed["generator"] = cached
-        return cached[1]
+        """The packed generator of ``params`` (each generator packs itself once, ``.packed``)."""
+        return self.generator_of(params).packed
 
     def buffers(self) -> tuple[np.ndarray, ...]:
         """Per-call scratch of :meth:`outputs` (one set per run)."""
