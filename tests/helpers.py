@@ -17,3 +17,33 @@ def vehicle_with(base: Vehicle, **sections: dict) -> Vehicle:
         else:
             data[section] = changes
     return Vehicle.model_validate(data)
+
+
+def run_bauv(
+    args: list[str],
+    cwd=None,
+    *,
+    timeout: float = 300,
+    columns: int = 200,
+    env: dict | None = None,
+    input: str | None = None,
+):
+    """Run ``python -m bauv_cli ARGS`` in a subprocess; returns the CompletedProcess (text mode).
+
+    The one CLI runner of the suite: ``COLUMNS`` is fixed so that tables do not wrap by the
+    terminal of whoever runs the tests, and ``env`` adds to (never replaces) the environment.
+    """
+    import os
+    import subprocess
+    import sys
+
+    full_env = {**os.environ, "COLUMNS": str(columns), **(env or {})}
+    return subprocess.run(
+        [sys.executable, "-m", "bauv_cli", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        env=full_env,
+        timeout=timeout,
+        input=input,
+    )
