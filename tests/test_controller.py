@@ -191,7 +191,8 @@ def test_step_wrench_balances_fin_load_and_inertia(vehicle, controller, joint, m
 @pytest.mark.parametrize(("controller", "feedforward"), [(PD, False), (PD, True), (IDEAL, False)])
 def test_analytic_fin_load_split_matches_evaluating_the_load(vehicle, controller, feedforward):
     """The step with the LAEBT load's analytic linear part equals the step that finds it by
-    evaluating the load (EvaluatedFinLoad, a finite evaluation of the same affine load)."""
+    evaluating the load (EvaluatedFinLoad: the matrix-form reference, which finds the linear part by
+    evaluation)."""
     fin = fin_load_model(vehicle_with(vehicle, fin={"crossflow_drag_coefficient": 1.0}))
     options = {"controller": controller, "feedforward_fin_load": feedforward}
     analytic = build_propulsion_model(vehicle, CaudalFinLoad(fin), **options)

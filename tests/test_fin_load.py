@@ -22,7 +22,6 @@ from bauv_cli.propulsion.fin_load import (
     CaudalFinLoad,
     FinLoadModel,
     caudal_fin_load,
-    caudal_fin_load_affine,
     fin_added_mass_matrix,
     fin_load_model,
     fin_load_terms,
@@ -620,48 +619,42 @@ def test_plate_normal_sign_does_not_matter(values):
 
 @settings(max_examples=60, deadline=None)
 @given(VALUES)
-def test_affine_split_matches_three_evaluations(values):
-    # The load is affine in omega_fin_dot: the analytic split (load at a, linear maps K_f, K_m)
-    # must give what the three-call evaluation at a, a + u_x, a + u_y gives.
+def test_load_is_affine_in_the_fins_angular_acceleration(values):
+    # omega_fin_dot enters only the added-mass reaction (F3-F6): the load at a + delta is the
+    # load at a plus -m1 (s . delta) n (force) and -m2 (s . delta) s (moment), s = e x n; the
+    # compiled step's plant uses these maps (step_kernels._fin_maps), the reference finds them
+    # by evaluation (reference._fin_load_maps).
     e, n, wf, wfd, nu, nud, pivot = random_problem(values[:27])
     fm = model(pivot=pivot, drag_per_length=abs(values[27]) * 4.0, root=abs(values[28]) * 0.2)
     nud = nud if values[29] > 0.0 else None
-    u_x = values[28:31] + np.array([0.0, 1.5, 0.0])
-    u_x /= np.linalg.norm(u_x)
-    u_y = np.cross(u_x, e + 0.3 * n)
-    u_y /= np.linalg.norm(u_y)
-    plain = (e.tolist(), n.tolist(), wf.tolist(), wfd.tolist(), nu.tolist())
-    rates = None if nud is None else nud.tolist()
-    split = caudal_fin_load_affine(fm, *plain, rates)
+    s_axis = np.cross(e, n)
     force, moment = caudal_fin_load(fm, e, n, wf, wfd, nu, nud)
-    f_x, m_x = caudal_fin_load(fm, e, n, wf, wfd + u_x, nu, nud)
-    f_y, m_y = caudal_fin_load(fm, e, n, wf, wfd + u_y, nu, nud)
-    scale = 1.0 + np.abs(force).max() + np.abs(moment).max() + np.abs(f_x).max()
-    np.testing.assert_allclose(split.force, force, rtol=0, atol=1e-14 * scale)
-    np.testing.assert_allclose(split.moment, moment, rtol=0, atol=1e-14 * scale)
-    k_f, k_m = np.array(split.force_map), np.array(split.moment_map)
-    np.testing.assert_allclose(k_f @ u_x, f_x - force, rtol=0, atol=1e-12 * scale)
-    np.testing.assert_allclose(k_f @ u_y, f_y - force, rtol=0, atol=1e-12 * scale)
-    np.testing.assert_allclose(k_m @ u_x, m_x - moment, rtol=0, atol=1e-12 * scale)
-    np.testing.assert_allclose(k_m @ u_y, m_y - moment, rtol=0, atol=1e-12 * scale)
-    # the added inertia about the pivot, -K_m, is symmetric and positive semi-definite
-    np.testing.assert_allclose(k_m, k_m.T, rtol=0, atol=1e-15 * np.abs(k_m).max())
-    assert np.linalg.eigvalsh(-k_m).min() > -1e-12 * np.abs(k_m).max()
-    assert CaudalFinLoad(fm).affine(*plain, rates) == split
-    assert CaudalFinLoad(fm).load(*plain, rates) == (split.force, split.moment)
+    for delta in (values[28:31] + np.array([0.0, 1.5, 0.0]), np.array([0.0, 0.0, 1.0])):
+        f_d, m_d = caudal_fin_load(fm, e, n, wf, wfd + delta, nu, nud)
+        scale = 1.0 + np.abs(force).max() + np.abs(moment).max() + np.abs(f_d).max()
+        np.testing.assert_allclose(f_d - force, -fm.m1 * (s_axis @ delta) * n, rtol=0, atol=1e-12 * scale)
+        expected_moment = -fm.m2 * (s_axis @ delta) * s_axis
+        np.testing.assert_allclose(m_d - moment, expected_moment, rtol=0, atol=1e-12 * scale)
+    plain = (e.tolist(), n.tolist(), wf.tolist(), wfd.tolist(), nu.tolist())
+    f_p, m_p = CaudalFinLoad(fm).load(*plain, None if nud is None else nud.tolist())
+    np.testing.assert_allclose(f_p, force, rtol=0, atol=1e-14 * (1.0 + np.abs(force).max()))
+    np.testing.assert_allclose(m_p, moment, rtol=0, atol=1e-14 * (1.0 + np.abs(moment).max()))
 
 
-def test_affine_split_of_flapping_about_the_span(vehicle):
+def test_added_mass_of_flapping_about_the_span(vehicle):
     # Sideways fin at beta = 0.3 rad, span s = a = -z_b: only the rate of w1 = Omega . s
-    # carries the fin's angular acceleration, so K_m a = -m_v I_2 (a . s) s and
-    # K_f a = -m_v I_1 (a . s) n, with I_1 = (L^2 - r^2)/2, I_2 = (L^3 - r^3)/3 (F3-F6).
+    # carries the fin's angular acceleration, so the moment changes by -m_v I_2 (a . s) s and
+    # the force by -m_v I_1 (a . s) n, with I_1 = (L^2 - r^2)/2, I_2 = (L^3 - r^3)/3 (F3-F6).
     m_v, length, root = 3.0, 0.2, 0.05
     fm = model(m_v=m_v, length=length, root=root)
     e, n, s = fin_pose("sideways", 0.3)
-    split = caudal_fin_load_affine(fm, e.tolist(), n.tolist(), (0, 0, 0), (0, 0, 0), [0.0] * 6)
     i1, i2 = (length**2 - root**2) / 2, (length**3 - root**3) / 3
-    np.testing.assert_allclose(split.moment_map, -m_v * i2 * np.outer(s, s), atol=1e-15)
-    np.testing.assert_allclose(split.force_map, -m_v * i1 * np.outer(n, s), atol=1e-15)
+    zero = np.zeros(3)
+    force, moment = caudal_fin_load(fm, e, n, zero, zero, np.zeros(6))
+    for k, unit in enumerate(np.eye(3)):
+        f_k, m_k = caudal_fin_load(fm, e, n, zero, unit, np.zeros(6))
+        np.testing.assert_allclose(m_k - moment, -m_v * i2 * s[k] * s, atol=1e-15)
+        np.testing.assert_allclose(f_k - force, -m_v * i1 * s[k] * n, atol=1e-15)
 
 
 def test_vehicle_file_sets_root_and_drag(vehicle):

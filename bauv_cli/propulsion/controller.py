@@ -13,9 +13,9 @@ The plant is the moving part's rotation about the twist-locked pivot (docs/model
 gamma set by the swimming mode, so the propulsion state is x_p = (alpha, beta_M, alpha_dot,
 beta_M_dot), 4 states appended to the vehicle's 12. The moving assembly (platform, fin and the
 actuator rods lumped at the joints B_i) is driven by the actuator forces and by the TRUE fin
-load, which is affine in the fin's angular acceleration (its added mass): one evaluation gives
-the load and its linear map (:class:`AffineFinLoad`), so the plant is solved for without an
-algebraic loop. The ``ideal``
+load, which is affine in the fin's angular acceleration (its added mass): the compiled step
+takes its linear map in closed form (``step_kernels._fin_maps``), the reference by evaluation
+(``reference._fin_load_maps``), so the plant is solved for without an algebraic loop. The ``ideal``
 controller makes beta exact: the platform follows the reference and the limb forces come from
 the inverse dynamics (no extra states).
 
@@ -37,7 +37,6 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from bauv_cli.config.schema import Vehicle
-from bauv_cli.propulsion.fin_load import FinLoadAffine
 from bauv_cli.propulsion.flapping import FlappingGenerator
 from bauv_cli.propulsion.kernels import (
     R_BETA,
@@ -76,13 +75,15 @@ FinLoadFunction = Callable[
 
 
 @runtime_checkable
-class AffineFinLoad(Protocol):
+class FinLoad(Protocol):
     """The water load on the fin as the propulsion step uses it (plain floats, body frame).
 
-    Both methods take (e_axis, n_plate, omega_fin, omega_fin_dot) as 3-tuples and (nu,
-    nu_dot) as 6-sequences, as :func:`~bauv_cli.propulsion.fin_load.caudal_fin_load` does;
-    e.g. :class:`~bauv_cli.propulsion.fin_load.CaudalFinLoad` (analytic) or
-    :class:`EvaluatedFinLoad` (any :data:`FinLoadFunction`).
+    ``load`` takes (e_axis, n_plate, omega_fin, omega_fin_dot) as 3-tuples and (nu, nu_dot)
+    as 6-sequences, as :func:`~bauv_cli.propulsion.fin_load.caudal_fin_load` does; e.g.
+    :class:`~bauv_cli.propulsion.fin_load.CaudalFinLoad` (the LAEBT load, which runs take in
+    the compiled kernels) or :class:`EvaluatedFinLoad` (any :data:`FinLoadFunction`, which
+    the matrix-form reference takes). The load must be affine in omega_fin_dot (an added
+    mass, as every fin load is): the reference finds its linear part by evaluation.
     """
 
     def load(
@@ -97,26 +98,14 @@ class AffineFinLoad(Protocol):
         """Force [N] and moment about the pivot [N m]."""
         ...
 
-    def affine(
-        self,
-        e_axis: Vec,
-        n_plate: Vec,
-        omega_fin: Vec,
-        omega_fin_dot: Vec,
-        nu: Sequence[float],
-        nu_dot: Sequence[float] | None = None,
-    ) -> FinLoadAffine:
-        """The load at ``omega_fin_dot`` and its linear map in the fin's angular acceleration."""
-        ...
-
 
 @dataclass(frozen=True)
 class EvaluatedFinLoad:
-    """A :data:`FinLoadFunction` as an :class:`AffineFinLoad`, its linear part by evaluation.
+    """A :data:`FinLoadFunction` as a :class:`FinLoad` (hand-made loads of the tests).
 
     The load must be affine in omega_fin_dot (an added mass, as every fin load is): the
-    linear map's columns are the load at omega_fin_dot + e_k minus the load at omega_fin_dot
-    (four evaluations; ``load`` is one).
+    reference step (:mod:`bauv_cli.propulsion.reference`) takes its linear map's columns as
+    the load at omega_fin_dot + e_k minus the load at omega_fin_dot.
     """
 
     function: FinLoadFunction
@@ -138,35 +127,10 @@ class EvaluatedFinLoad:
         )  # fmt: skip
         return _vec(force), _vec(moment)
 
-    def affine(
-        self,
-        e_axis: Vec,
-        n_plate: Vec,
-        omega_fin: Vec,
-        omega_fin_dot: Vec,
-        nu: Sequence[float],
-        nu_dot: Sequence[float] | None = None,
-    ) -> FinLoadAffine:
-        """The load at ``omega_fin_dot`` and d(load)/d(omega_fin_dot) [kg m, kg m^2]."""
-        force, moment = self.load(e_axis, n_plate, omega_fin, omega_fin_dot, nu, nu_dot)
-        force_columns, moment_columns = [], []
-        for k in range(3):
-            shifted = tuple(a + (1.0 if i == k else 0.0) for i, a in enumerate(omega_fin_dot))
-            f_k, m_k = self.load(e_axis, n_plate, omega_fin, shifted, nu, nu_dot)
-            force_columns.append(tuple(b - a for a, b in zip(force, f_k, strict=True)))
-            moment_columns.append(tuple(b - a for a, b in zip(moment, m_k, strict=True)))
-        force_map, moment_map = _transpose(force_columns), _transpose(moment_columns)
-        return FinLoadAffine(force, moment, force_map, moment_map)
-
 
 def _vec(values: object) -> Vec:
     x, y, z = np.asarray(values, dtype=float).tolist()
     return (x, y, z)
-
-
-def _transpose(columns: Sequence[Sequence[float]]) -> tuple[Vec, Vec, Vec]:
-    (a, b, c), (d, e, f), (g, h, i) = columns
-    return ((a, d, g), (b, e, h), (c, f, i))
 
 
 PD = "pd"
@@ -202,7 +166,7 @@ class PropulsionModel:
     kp, kv
         Limb PD gains of Eq. 28 [1/s^2, 1/s].
     fin_load
-        The water load on the fin, an :class:`AffineFinLoad` (:func:`build_propulsion_model`
+        The water load on the fin, a :class:`FinLoad` (:func:`build_propulsion_model`
         wraps a :data:`FinLoadFunction` in :class:`EvaluatedFinLoad`).
     controller
         ``"pd"`` (computed torque, Eqs. 28-31) or ``"ideal"`` (beta exact).
@@ -217,7 +181,7 @@ class PropulsionModel:
     body: MovingBody
     kp: float
     kv: float
-    fin_load: AffineFinLoad
+    fin_load: FinLoad
     controller: str = PD
     feedforward_fin_load: bool = False
     joint: str = CARDAN
@@ -232,9 +196,9 @@ class PropulsionModel:
             raise ValueError(f"joint model {self.joint!r} is unknown; use one of {known}")
         if self.controller == PD and self.joint != CARDAN:
             raise ValueError("the pd limb controller needs the twist-locked (cardan) joint")
-        if not isinstance(self.fin_load, AffineFinLoad):
+        if not isinstance(self.fin_load, FinLoad):
             raise TypeError(
-                "PropulsionModel.fin_load must have load() and affine() (AffineFinLoad); wrap a "
+                "PropulsionModel.fin_load must have load() (FinLoad); wrap a "
                 "plain fin-load function in EvaluatedFinLoad"
             )
         for name in ("kp", "kv"):
@@ -253,7 +217,7 @@ class PropulsionModel:
 
 def build_propulsion_model(
     vehicle: Vehicle,
-    fin_load: AffineFinLoad | FinLoadFunction,
+    fin_load: FinLoad | FinLoadFunction,
     *,
     controller: str = PD,
     feedforward_fin_load: bool | None = None,
@@ -265,7 +229,7 @@ def build_propulsion_model(
     analytic linear part) or a :data:`FinLoadFunction`, which is wrapped in
     :class:`EvaluatedFinLoad`.
     """
-    if not isinstance(fin_load, AffineFinLoad):
+    if not isinstance(fin_load, FinLoad):
         fin_load = EvaluatedFinLoad(fin_load)
     if feedforward_fin_load is None:
         feedforward_fin_load = vehicle.mechanism.fin_load_feedforward

@@ -18,13 +18,13 @@ The load is evaluated by the compiled kernel
 (:func:`~bauv_cli.propulsion.kernels.fin_terms_kernel`), constants precomputed once per run in
 :class:`FinLoadModel`; its vector form is :func:`~bauv_cli.propulsion.reference.reference_fin_load`.
 The load is affine in the fin's angular
-acceleration (its added mass); :func:`caudal_fin_load_affine` returns the load and that linear
-map in one evaluation, which is what the limb controller's plant needs (:class:`CaudalFinLoad`).
+acceleration (its added mass); the limb controller's plant needs that linear map, which the
+compiled step computes in closed form (``step_kernels._fin_maps``) and the reference by
+evaluation (``reference._fin_load_maps``).
 """
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
@@ -57,8 +57,6 @@ NOT_FINITE_MESSAGE = (
     "caudal_fin_load: the fin load is not finite; check the vehicle velocity nu, "
     "nu_dot and the fin's angular velocity and acceleration"
 )
-
-_INV_SQRT3 = 1.0 / math.sqrt(3.0)  # 2-point Gauss-Legendre nodes at mid -/+ half/sqrt(3)
 
 
 @dataclass(frozen=True)
@@ -185,31 +183,6 @@ def _xyz(vector: object) -> list[float]:
     if len(values) != 3:
         raise ValueError(f"expected a 3-vector, got {len(values)} components")
     return values
-
-
-def _drag_integrals(w0: float, w1: float, a: float, b: float) -> tuple[float, float]:
-    """Exact ∫ |w| w dsigma and ∫ sigma |w| w dsigma over [a, b] for w = w0 + w1 sigma.
-
-    On each piece where w keeps its sign the integrands are polynomials of degree 2 and 3, so
-    2-point Gauss-Legendre quadrature is exact; the interval is split at the zero of w.
-    """
-    cuts = [a, b]
-    if w1 != 0.0:
-        zero = -w0 / w1
-        if a < zero < b:
-            cuts = [a, zero, b]
-    j0 = j1_ = 0.0
-    for lo, hi in itertools.pairwise(cuts):
-        half = 0.5 * (hi - lo)
-        mid = 0.5 * (hi + lo)
-        x1 = mid - _INV_SQRT3 * half
-        x2 = mid + _INV_SQRT3 * half
-        f1 = w0 + w1 * x1
-        f2 = w0 + w1 * x2
-        sign = 1.0 if w0 + w1 * mid >= 0.0 else -1.0
-        j0 += sign * half * (f1 * f1 + f2 * f2)
-        j1_ += sign * half * (x1 * f1 * f1 + x2 * f2 * f2)
-    return j0, j1_
 
 
 def _terms(
@@ -354,93 +327,17 @@ def fin_load_terms(
     return FinLoadTerms(*(np.array(t[i : i + 3]) for i in range(0, 24, 3)))
 
 
-class FinLoadAffine(NamedTuple):
-    """The fin load split into its value and its linear part in the fin's angular acceleration.
-
-    The load at ``omega_fin_dot + delta`` is ``force + force_map delta`` and
-    ``moment + moment_map delta`` (exactly: the acceleration enters only the added-mass
-    reaction, Eqs. F4-F6). Rows of 3 floats, body frame.
-
-    Parameters
-    ----------
-    force, moment
-        Force on the fin [N] and its moment about the pivot [N m] at ``omega_fin_dot``.
-    force_map
-        d force / d omega_fin_dot = -m_v I_1 n s^T [kg m].
-    moment_map
-        d moment / d omega_fin_dot = -m_v I_2 s s^T [kg m^2]: minus the fin's added inertia
-        about the pivot (symmetric, rank 1: no added inertia about e or n).
-    """
-
-    force: Vec
-    moment: Vec
-    force_map: tuple[Vec, Vec, Vec]
-    moment_map: tuple[Vec, Vec, Vec]
-
-
-def caudal_fin_load_affine(
-    model: FinLoadModel,
-    e_axis: Sequence[float],
-    n_plate: Sequence[float],
-    omega_fin: Sequence[float],
-    omega_fin_dot: Sequence[float],
-    nu: Sequence[float],
-    nu_dot: Sequence[float] | None = None,
-) -> FinLoadAffine:
-    """:func:`caudal_fin_load` and its linear map in the fin's angular acceleration, one call.
-
-    The fin's angular acceleration enters the load only through w1_dot = Omega_dot . s (F6)
-    in the added-mass reaction -dP/dt (F4) and -dH_O/dt (F5), with P and H_O from (F3):
-    d F / d omega_fin_dot = -m_v I_1 n s^T and d M_O / d omega_fin_dot = -m_v I_2 s s^T.
-    The trailing-edge terms (F4, F5), the Munk moment -V_O x P and the drag (F8) depend on
-    velocities only. Arguments unchecked (:func:`caudal_fin_load` checks them).
-
-    Parameters
-    ----------
-    model
-        Constants from :func:`fin_load_model`.
-    e_axis, n_plate
-        Fin axis and plate normal, orthonormal (body frame) [-].
-    omega_fin, omega_fin_dot
-        Fin angular velocity relative to the hull and the rate of its body-frame components
-        [rad/s, rad/s^2].
-    nu, nu_dot
-        Vehicle velocity relative to still water and its optional rate (6 values each)
-        [m/s, rad/s; m/s^2, rad/s^2].
-
-    Returns
-    -------
-    FinLoadAffine
-        The load at ``omega_fin_dot`` [N, N m] and its maps [kg m, kg m^2].
-
-    Raises
-    ------
-    SimulationError
-        The load is not finite.
-    """
-    terms = _terms_floats(model, e_axis, n_plate, omega_fin, omega_fin_dot, nu, nu_dot)
-    force, moment = _load_sums(terms)
-    ex, ey, ez = e_axis
-    nx, ny, nz = n_plate
-    sx, sy, sz = ey * nz - ez * ny, ez * nx - ex * nz, ex * ny - ey * nx  # s = e x n
-    f1, m2 = -model.m1, -model.m2
-    fx, fy, fz = f1 * nx, f1 * ny, f1 * nz
-    mx, my, mz = m2 * sx, m2 * sy, m2 * sz
-    return FinLoadAffine(
-        force,
-        moment,
-        ((fx * sx, fx * sy, fx * sz), (fy * sx, fy * sy, fy * sz), (fz * sx, fz * sy, fz * sz)),
-        ((mx * sx, mx * sy, mx * sz), (my * sx, my * sy, my * sz), (mz * sx, mz * sy, mz * sz)),
-    )
-
-
 @dataclass(frozen=True)
 class CaudalFinLoad:
     """The LAEBT load of a :class:`FinLoadModel` for the propulsion step (plain floats).
 
-    ``load`` is :func:`caudal_fin_load` and ``affine`` :func:`caudal_fin_load_affine`, both on
-    plain-float 3-tuples (e_axis, n_plate, omega_fin, omega_fin_dot) and 6-sequences (nu,
-    nu_dot), arguments unchecked.
+    ``load`` is :func:`caudal_fin_load` on plain-float 3-tuples (e_axis, n_plate, omega_fin,
+    omega_fin_dot) and 6-sequences (nu, nu_dot), arguments unchecked. Runs never call it: a
+    propulsion model holding a :class:`CaudalFinLoad` is packed for the compiled kernels,
+    which evaluate the same load (:func:`~bauv_cli.propulsion.kernels.fin_terms_kernel`) and
+    its linear part in the fin's angular acceleration
+    (:func:`~bauv_cli.propulsion.step_kernels` ``_fin_maps``); the type marks the load as
+    the LAEBT one and carries its constants.
     """
 
     model: FinLoadModel
@@ -457,19 +354,6 @@ class CaudalFinLoad:
         """Force [N] and moment about the pivot [N m] (Eqs. F4, F5), body frame."""
         terms = _terms_floats(self.model, e_axis, n_plate, omega_fin, omega_fin_dot, nu, nu_dot)
         return _load_sums(terms)
-
-    def affine(
-        self,
-        e_axis: Sequence[float],
-        n_plate: Sequence[float],
-        omega_fin: Sequence[float],
-        omega_fin_dot: Sequence[float],
-        nu: Sequence[float],
-        nu_dot: Sequence[float] | None = None,
-    ) -> FinLoadAffine:
-        """The load and its linear map in the fin's angular acceleration (Eqs. F3-F6)."""
-        model = self.model
-        return caudal_fin_load_affine(model, e_axis, n_plate, omega_fin, omega_fin_dot, nu, nu_dot)
 
 
 def fin_added_mass_matrix(model: FinLoadModel, e_axis: np.ndarray, n_plate: np.ndarray) -> np.ndarray:

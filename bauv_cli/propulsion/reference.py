@@ -11,19 +11,21 @@ the fin load written as vectors, as the equations read:
   U^T [I_P omega_dot + omega x I_P omega - M_fin - J^T F] = 0, omega_dot = U q_ddot + a_v;
 * ideal: the platform follows the reference, the limb forces by inverse dynamics.
 
-It accepts any :class:`~bauv_cli.propulsion.controller.AffineFinLoad` and both joint models,
+It accepts any :class:`~bauv_cli.propulsion.controller.FinLoad` and both joint models,
 and it is slow (numpy on 3-vectors). Runs use the kernels
 (:mod:`bauv_cli.propulsion.step_kernels`); the tests hold the two to 1e-10.
 """
 
 from __future__ import annotations
 
+import itertools
+import math
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
-from bauv_cli.propulsion.fin_load import FinLoadModel, _drag_integrals
+from bauv_cli.propulsion.fin_load import FinLoadModel
 from bauv_cli.propulsion.mechanism import (
     SINGULARITY_CONDITION,
     cross,
@@ -45,6 +47,34 @@ from bauv_cli.propulsion.transmission import (
     limb_forces_cardan,
     loads_from_limb_forces,
 )
+
+#: 2-point Gauss-Legendre nodes at mid -/+ half/sqrt(3).
+_INV_SQRT3 = 1.0 / math.sqrt(3.0)
+
+
+def drag_integrals(w0: float, w1: float, a: float, b: float) -> tuple[float, float]:
+    """Exact ∫ |w| w dsigma and ∫ sigma |w| w dsigma over [a, b] for w = w0 + w1 sigma.
+
+    On each piece where w keeps its sign the integrands are polynomials of degree 2 and 3, so
+    2-point Gauss-Legendre quadrature is exact; the interval is split at the zero of w.
+    """
+    cuts = [a, b]
+    if w1 != 0.0:
+        zero = -w0 / w1
+        if a < zero < b:
+            cuts = [a, zero, b]
+    j0 = j1_ = 0.0
+    for lo, hi in itertools.pairwise(cuts):
+        half = 0.5 * (hi - lo)
+        mid = 0.5 * (hi + lo)
+        x1 = mid - _INV_SQRT3 * half
+        x2 = mid + _INV_SQRT3 * half
+        f1 = w0 + w1 * x1
+        f2 = w0 + w1 * x2
+        sign = 1.0 if w0 + w1 * mid >= 0.0 else -1.0
+        j0 += sign * half * (f1 * f1 + f2 * f2)
+        j1_ += sign * half * (x1 * f1 * f1 + x2 * f2 * f2)
+    return j0, j1_
 
 
 def reference_fin_load(
@@ -86,7 +116,7 @@ def reference_fin_load(
     force = -momentum_rate + trailing
     moment = -angular_rate - cross(pivot_velocity, momentum) + model.length * cross(e, m * w_te * u * n)
     if model.drag_per_length > 0.0:  # (F8)
-        j0, j1 = _drag_integrals(w0, w1, model.root, model.length)
+        j0, j1 = drag_integrals(w0, w1, model.root, model.length)
         force = force - model.drag_per_length * j0 * n
         moment = moment - model.drag_per_length * j1 * s
     return force, moment

@@ -322,7 +322,7 @@ def _fin_maps(fin, u_x, u_y, e):
     """K_f u_x, K_f u_y, K_m u_x, K_m u_y: the fin load's maps along the free axes.
 
     d force / d omega_dot = -m_v int sigma n s^T, d moment / d omega_dot = -m_v int sigma^2 s s^T
-    (n = u_x, s = e x n; fin_load.caudal_fin_load_affine).
+    (n = u_x, s = e x n; Eqs. F3-F6: omega_dot enters only the added-mass reaction).
     """
     s = _cross3(e, u_x)
     s_ux, s_uy = _dot3(s, u_x), _dot3(s, u_y)
