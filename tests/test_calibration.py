@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from bauv_cli.config.errors import SimulationError
-from bauv_cli.propulsion.calibration import calibrate_fin_virtual_mass
 from bauv_cli.propulsion.fin_load import caudal_fin_load, fin_load_model
 from bauv_cli.simulation.calibration import (
     TARGET_CRUISE_SPEED,
@@ -20,6 +19,7 @@ from bauv_cli.simulation.calibration import (
 )
 from bauv_cli.simulation.stability import criterion, sway_yaw_stability
 from tests.helpers import vehicle_with
+from tests.towed_calibration import calibrate_fin_virtual_mass
 
 DOCS = Path(__file__).parent.parent / "docs"
 

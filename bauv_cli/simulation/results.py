@@ -73,7 +73,3 @@ class SimulationResult:
     def final_state(self) -> np.ndarray:
         """State at the end of the run (n_x,)."""
         return self.states[-1].copy()
-
-    def events_named(self, name: str) -> tuple[EventRecord, ...]:
-        """Every logged firing of the event ``name``."""
-        return tuple(record for record in self.events if record.name == name)

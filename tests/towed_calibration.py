@@ -1,4 +1,7 @@
-"""Calibration of the caudal fin's virtual mass against the paper's cruise speed (issue 4, item 7).
+"""The towed closed-form calibration of the fin's virtual mass (issue 4, item 7): the tests' reference.
+
+No run uses it: the shipped fin is calibrated free-swimming (bauv_cli.simulation.calibration). It
+is kept, with tests/test_calibration.py, as a checked reference of the load model (F10).
 
 The paper gives no fin load, only its outcome: the single-waypoint mission of Table 4 covers
 R_D = 19.2415 m in about 36 s (Figure 19), a mean speed of 0.534 m/s including the start from
