@@ -34,6 +34,7 @@ from bauv_cli.config.nomenclature import (
     SIDEWAYS,
     SWIMMING_MODES,
 )
+from bauv_cli.propulsion.kernels import LAW, SEGMENT_COLUMNS, TRANSITION
 
 #: Largest fin deflection |beta| [deg] (Section 2.3.1: "a total range for beta from +-30 deg").
 MAX_BETA_DEG = 30.0
@@ -370,9 +371,7 @@ class FlappingGenerator:
 
     @cached_property
     def packed(self) -> np.ndarray:
-        """The segments as the compiled kernels read them (``packing.pack_generator``)."""
-        from bauv_cli.propulsion.packing import pack_generator  # packing reads this module
-
+        """The segments as the compiled kernels read them (:func:`pack_generator`)."""
         return pack_generator(self)
 
     def segment_at(self, t: float) -> Segment:
@@ -431,3 +430,22 @@ class FlappingGenerator:
             t_star += transition_duration
         segments.append(FlappingLaw(params, t_star))
         return FlappingGenerator(tuple(segments))
+
+
+def pack_generator(generator: FlappingGenerator) -> np.ndarray:
+    """The generator's segments as the compiled kernels read them, one row each.
+
+    Columns in :data:`~bauv_cli.propulsion.kernels.SEGMENT_COLUMNS` order (read-only array).
+    """
+    table = np.zeros((len(generator.segments), len(SEGMENT_COLUMNS)))
+    for row, segment in zip(table, generator.segments, strict=True):
+        row[1] = segment.t0
+        if isinstance(segment, FlappingLaw):
+            p = segment.params
+            row[0], row[2], row[3], row[4], row[5] = LAW, p.amplitude, p.omega, p.phase, p.bias
+            row[6], row[7] = mode_gamma(segment.mode), beta_sign(segment.mode)
+        else:
+            row[0], row[6], row[8] = TRANSITION, mode_gamma(segment.mode_from), mode_gamma(segment.mode_to)
+            row[7], row[9] = beta_sign(segment.mode_to), segment.duration
+    table.flags.writeable = False
+    return table

@@ -1,7 +1,8 @@
 """Pack the validated propulsion objects into the compiled kernels' constant arrays.
 
-Once per run (the mechanism, the moving assembly, the gains and the fin) and once per change
-of the flapping generator (an event). Offsets: :mod:`bauv_cli.propulsion.kernels`.
+Once per run (the mechanism, the moving assembly, the gains and the fin). The flapping
+generator packs itself, beside its definition (:func:`~bauv_cli.propulsion.flapping.pack_generator`,
+re-exported here), once per change (an event). Offsets: :mod:`bauv_cli.propulsion.kernels`.
 """
 
 from __future__ import annotations
@@ -12,11 +13,10 @@ import numpy as np
 
 from bauv_cli.config.errors import SimulationError
 from bauv_cli.propulsion.fin_load import NOT_FINITE_MESSAGE, CaudalFinLoad, FinLoadModel
-from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingLaw, beta_sign, mode_gamma
+from bauv_cli.propulsion.flapping import FlappingGenerator, pack_generator
 from bauv_cli.propulsion.kernels import (
     DEGENERATE_LIMB,
     FIN_LOAD_NOT_FINITE,
-    LAW,
     M_BASE,
     M_COM,
     M_FEEDFORWARD,
@@ -30,10 +30,8 @@ from bauv_cli.propulsion.kernels import (
     M_ROT,
     MECH_SIZE,
     RESULT_SIZE,
-    SEGMENT_COLUMNS,
     SINGULAR_POSE,
     SINGULAR_SYSTEM,
-    TRANSITION,
     WORKSPACE,
 )  # fmt: skip
 from bauv_cli.propulsion.mechanism import (
@@ -44,6 +42,15 @@ from bauv_cli.propulsion.mechanism import (
 )
 from bauv_cli.propulsion.step_kernels import WORK_SIZE, propulsion_kernel
 from bauv_cli.propulsion.transmission import CARDAN
+
+__all__ = [
+    "compilable",
+    "kernel_step",
+    "pack_fin",
+    "pack_generator",
+    "pack_mechanism",
+    "propulsion_kernel_error",
+]
 
 
 def _frozen(array: np.ndarray) -> np.ndarray:
@@ -80,21 +87,6 @@ def pack_mechanism(model: Any) -> np.ndarray:
     mech[M_IDEAL] = 0.0 if model.n_states else 1.0
     mech[M_FEEDFORWARD] = 1.0 if model.feedforward_fin_load else 0.0
     return _frozen(mech)
-
-
-def pack_generator(generator: FlappingGenerator) -> np.ndarray:
-    """The generator's segments, one row each in :data:`SEGMENT_COLUMNS` order."""
-    table = np.zeros((len(generator.segments), len(SEGMENT_COLUMNS)))
-    for row, segment in zip(table, generator.segments, strict=True):
-        row[1] = segment.t0
-        if isinstance(segment, FlappingLaw):
-            p = segment.params
-            row[0], row[2], row[3], row[4], row[5] = LAW, p.amplitude, p.omega, p.phase, p.bias
-            row[6], row[7] = mode_gamma(segment.mode), beta_sign(segment.mode)
-        else:
-            row[0], row[6], row[8] = TRANSITION, mode_gamma(segment.mode_from), mode_gamma(segment.mode_to)
-            row[7], row[9] = beta_sign(segment.mode_to), segment.duration
-    return _frozen(table)
 
 
 def propulsion_kernel_error(status: np.ndarray, info: np.ndarray) -> SimulationError | None:
