@@ -68,6 +68,23 @@ def _draw(plan: AxisPlan, seed: int, index: int, count: int) -> np.ndarray:
     return np.clip(values, law.low, law.high)
 
 
+def _first_draws(draws: list[np.ndarray], picks: list[bool]) -> np.ndarray:
+    """Sorted indexes of the first of each distinct set of draws (the same values, the same run).
+
+    Point indexes and the bits of the drawn numbers (-0.0 counted as 0.0) are compared, which is
+    what the run keys compare: two draws are one run exactly when all their values are equal.
+    """
+    count = len(draws[0]) if draws else 0
+    columns = [
+        d.astype(np.int64) if pick else (d + 0.0).view(np.int64) for d, pick in zip(draws, picks, strict=True)
+    ]
+    for column, pick in zip(columns, picks, strict=True):
+        if not pick and len(np.unique(column)) == count:  # a law drew no value twice: no set repeats
+            return np.arange(count, dtype=np.int64)
+    _, first = np.unique(np.stack(columns, axis=1), axis=0, return_index=True)
+    return np.sort(first)
+
+
 class Design:
     """The numbered runs of a campaign (a grid or the draws of a random design)."""
 
@@ -77,9 +94,21 @@ class Design:
         self.count = campaign.run_count
         self._sizes = [len(p.points or ()) for p in self.plans]
         self._draws: list[np.ndarray] = []
+        self._first: np.ndarray | None = None  # random: the first draw of each distinct set
         if self.kind == "random":
             assert campaign.seed is not None
             self._draws = [_draw(p, campaign.seed, k, self.count) for k, p in enumerate(self.plans)]
+            self._first = _first_draws(self._draws, [p.points is not None for p in self.plans])
+
+    def distinct_count(self) -> int:
+        """Distinct runs: a grid's every combination; a random design's distinct draws."""
+        return self.count if self._first is None else len(self._first)
+
+    def distinct_indexes(self) -> Iterator[int]:
+        """Indexes of the distinct runs, in order (a repeated draw only the first time)."""
+        if self._first is None:
+            return iter(range(self.count))
+        return (int(i) for i in self._first)
 
     def __len__(self) -> int:
         return self.count
@@ -126,16 +155,14 @@ def run_key(overrides: Overrides) -> str:
 def distinct_runs(design: Design) -> Iterator[tuple[int, str, Overrides]]:
     """(index, key, overrides) of every run, a repeated set of parameters only the first time.
 
-    A grid never repeats (its lists are refused with repeated values); a random design over
-    list axes alone can draw the same combination twice, which is one run.
+    Generated one at a time (a campaign of millions of runs is never held as a list). A grid
+    never repeats (its lists are refused with repeated values, its ranges with points that
+    round to the same value); a random design can draw the same combination twice, which is
+    one run (:meth:`Design.distinct_indexes`).
     """
-    seen: set[str] = set()
-    for index in range(len(design)):
+    for index in design.distinct_indexes():
         overrides = design.overrides(index)
-        key = run_key(overrides)
-        if key not in seen:
-            seen.add(key)
-            yield index, key, overrides
+        yield index, run_key(overrides), overrides
 
 
 def finite_number(value: object) -> bool:

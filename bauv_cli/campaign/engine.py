@@ -18,11 +18,17 @@ from __future__ import annotations
 
 import itertools
 import logging
+import socket
+import struct
+import time
 import uuid
 from collections.abc import Callable, Iterable, Iterator
-from contextlib import contextmanager
+from contextlib import AbstractContextManager, contextmanager, nullcontext
 from typing import Any
+from urllib.parse import urlsplit
 
+import dask.config
+from dask.utils import parse_timedelta
 from distributed import Client, Future, LocalCluster, as_completed
 from distributed.diagnostics.plugin import WorkerPlugin
 
@@ -33,8 +39,14 @@ from bauv_cli.config.schema import Vehicle
 
 #: Runs in flight per worker thread (enough to keep every worker busy between two replies).
 IN_FLIGHT_PER_THREAD = 2
-#: Seconds to wait for an existing scheduler to answer.
-CONNECT_TIMEOUT = 20.0
+#: Seconds to wait for an existing scheduler to answer when Dask's configuration has no
+#: ``distributed.comm.timeouts.connect`` (it has 30 s by default; the environment variable
+#: ``DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT=10s`` sets it).
+CONNECT_TIMEOUT = 30.0
+#: Most message frames a Dask scheduler's first message has (its handshake has one or two).
+MAX_HANDSHAKE_FRAMES = 64
+#: Seconds between two messages while waiting for workers to join.
+WAIT_NOTICE_SECONDS = 30.0
 
 
 class WarmPlugin(WorkerPlugin):
@@ -56,35 +68,130 @@ class WarmPlugin(WorkerPlugin):
 
 
 @contextmanager
-def local_client(workers: int) -> Iterator[Client]:
-    """An embedded LocalCluster of ``workers`` processes, one thread each, and its client."""
-    cluster = LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-        silence_logs=logging.CRITICAL,
-    )  # fmt: skip
+def local_client(
+    workers: int, starting: Callable[[], AbstractContextManager[Any]] = nullcontext
+) -> Iterator[Client]:
+    """An embedded LocalCluster of ``workers`` processes, one thread each, and its client.
+
+    The cluster starts inside ``starting()`` (the CLI holds SIGINT and SIGTERM there, so that a
+    stop while it starts closes a whole cluster instead of leaving a half-built one to Dask's
+    exit handler). The scheduler's HTTP server (health and metrics routes; there is no
+    dashboard) listens on a free port: Dask's 8787 may be another cluster's.
+    """
+    cluster = client = None
     try:
-        client = Client(cluster)
-        try:
-            yield client
-        finally:
-            client.close()
+        with starting():
+            cluster = LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
+                scheduler_kwargs={"dashboard": False}, silence_logs=logging.CRITICAL,
+            )  # fmt: skip
+            client = Client(cluster)
+        yield client
     finally:
-        cluster.close()
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def connect_timeout() -> float:
+    """Seconds to wait for a scheduler: Dask's ``distributed.comm.timeouts.connect`` if set."""
+    configured = dask.config.get("distributed.comm.timeouts.connect", None)
+    if configured is None:
+        return CONNECT_TIMEOUT
+    seconds = parse_timedelta(configured, default="seconds")
+    return float(seconds) if seconds and seconds > 0 else CONNECT_TIMEOUT
+
+
+def _refused(address: str, problem: str) -> InputError:
+    return InputError(None, "--scheduler", f"{address!r}: {problem}")
+
+
+def probe_scheduler(address: str, timeout: float) -> None:
+    """Check that a ``tcp://`` address answers as Dask does, within ``timeout`` seconds.
+
+    A Dask server speaks first: its handshake, a message of a few frames (a little-endian
+    frame count, then the frames' lengths). Something else on the port (a web server waits
+    for a request; one that answers first says ``HTTP/1.1 ...``) is refused here, before Dask's
+    client would wait for it without end or read its text as a frame length. Other protocols
+    (``tls://``, ``inproc://``, ...) are left to Dask's own timeout.
+
+    Raises
+    ------
+    InputError
+        Naming the address and what answered there (or that nothing did).
+    """
+    parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    if parts.scheme != "tcp":
+        return
+    try:
+        host, port = parts.hostname, parts.port
+    except ValueError as exc:
+        raise _refused(address, f"not an address ({exc})") from None
+    if not host or port is None:
+        raise _refused(address, "not an address: give tcp://HOST:PORT")
+    try:
+        with socket.create_connection((host, port), timeout=timeout) as connection:
+            connection.settimeout(timeout)
+            head = _read_head(connection)
+    except TimeoutError:
+        raise _refused(address, f"nothing answered as a Dask scheduler within {timeout:g} s") from None
+    except OSError as exc:
+        raise _refused(address, f"cannot connect ({exc.strerror or exc})") from None
+    frames = struct.unpack("<Q", head)[0] if len(head) == 8 else 0
+    if not 1 <= frames <= MAX_HANDSHAKE_FRAMES:
+        said = head.decode("ascii", "replace").split("\r")[0].split("\n")[0]
+        what = f"answered {said!r}" if head else "closed the connection"
+        raise _refused(address, f"not a Dask scheduler (it {what})")
+
+
+def _read_head(connection: socket.socket) -> bytes:
+    """The first 8 bytes the server sends (fewer if it closes the connection)."""
+    head = b""
+    while len(head) < 8:
+        chunk = connection.recv(8 - len(head))
+        if not chunk:
+            break
+        head += chunk
+    return head
 
 
 @contextmanager
 def remote_client(address: str) -> Iterator[Client]:
     """A client of the existing Dask scheduler at ``address`` (raises :class:`InputError`)."""
+    timeout = connect_timeout()
+    probe_scheduler(address, timeout)
     try:
-        client = Client(address, timeout=CONNECT_TIMEOUT)
+        client = Client(address, timeout=timeout)
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise InputError(
-            None, "--scheduler", f"cannot reach a Dask scheduler at {address!r} ({exc})"
-        ) from None
+        raise _refused(address, f"cannot reach a Dask scheduler within {timeout:g} s ({exc})") from None
+    except Exception as exc:  # what answered is not a Dask scheduler of this version
+        raise _refused(address, f"did not answer as a Dask scheduler ({type(exc).__name__})") from None
     try:
         yield client
     finally:
         client.close()
+
+
+def wait_for_workers(client: Client, seconds: float, notice: Callable[[str], None]) -> int:
+    """Wait up to ``seconds`` for a worker to join; returns the worker threads (0: none came).
+
+    ``notice`` gets a line when the wait starts and every :data:`WAIT_NOTICE_SECONDS`.
+    """
+    threads = sum(client.nthreads().values())
+    if threads:
+        return threads
+    deadline = time.monotonic() + seconds
+    notice(f"waiting up to {seconds:g} s for workers to join the scheduler (--wait-workers)")
+    while (left := deadline - time.monotonic()) > 0:
+        try:
+            client.wait_for_workers(1, timeout=min(left, WAIT_NOTICE_SECONDS))
+        except TimeoutError:
+            if deadline - time.monotonic() > 0:
+                notice(f"still no worker; waiting {deadline - time.monotonic():.0f} s more")
+            continue
+        return sum(client.nthreads().values())
+    return 0
 
 
 def _identity(value: Any) -> Any:
@@ -94,6 +201,11 @@ def _identity(value: Any) -> Any:
 def worker_threads(client: Client) -> int:
     """Threads of every worker of the cluster (at least 1)."""
     return max(1, sum(client.nthreads().values()))
+
+
+def worker_count(client: Client) -> int:
+    """Workers (processes) of the cluster now."""
+    return len(client.nthreads())
 
 
 def run_on_dask(

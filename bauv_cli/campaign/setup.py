@@ -11,6 +11,7 @@ its run, which is recorded as failed.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,8 +35,16 @@ class PreparedCampaign:
     vehicle_path: Path | None
 
     def runs(self) -> list[tuple[int, str, tuple[tuple[str, object], ...]]]:
-        """(index, key, overrides) of every distinct run, in order."""
-        return list(distinct_runs(self.design))
+        """(index, key, overrides) of every distinct run, in order (a list: small campaigns)."""
+        return list(self.iter_runs())
+
+    def iter_runs(self) -> Iterator[tuple[int, str, tuple[tuple[str, object], ...]]]:
+        """(index, key, overrides) of every distinct run, in order, one at a time."""
+        return distinct_runs(self.design)
+
+    def run_count(self) -> int:
+        """Distinct runs of the design (counted without making them)."""
+        return self.design.distinct_count()
 
 
 def load_campaign(path: Path) -> Campaign:
@@ -58,8 +67,11 @@ def _plan_file(file: Path, campaign: Campaign) -> Path:
     name = campaign.base.mission if kind == "mission" else campaign.base.scenario
     assert name is not None
     candidate = file.parent / name
-    if candidate.exists():
+    if candidate.is_file():
         return candidate
+    if candidate.exists():
+        what = "a directory" if candidate.is_dir() else "not a regular file"
+        raise InputError(file, f"base.{kind}", f"{name}: {candidate.resolve()} is {what}, not a {kind} file")
     resolved = (resolve_mission_file if kind == "mission" else resolve_scenario_file)(name)
     if resolved.exists() and Path(name).parent == Path("."):
         return resolved

@@ -11,7 +11,7 @@ from __future__ import annotations
 import logging
 import os
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -42,7 +42,7 @@ def describe_campaign(path: Path) -> str:
 
     prepared = prepare_campaign(path)
     definition = prepared.campaign
-    runs = len(prepared.runs())
+    runs = prepared.run_count()
     repeated = len(prepared.design) - runs
     axes = len(definition.axes)
     return (
@@ -85,29 +85,81 @@ def _run_progress(total: int, label: str) -> Iterator[Callable[[bool], None]]:
         yield advance
 
 
+#: Most local worker processes per core (more only share the cores, at ~200 MB each).
+MAX_WORKERS_PER_CORE = 2
+#: Default of --wait-workers [s]: workers of an HPC queue may join long after the scheduler.
+WAIT_WORKERS_SECONDS = 600.0
+
+
+def usable_cores() -> int:
+    """Cores this process may run on (its CPU affinity where the system has one)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - macOS, Windows
+        return os.cpu_count() or 1
+
+
+def local_workers(requested: int | None, runs: int) -> tuple[int, str | None]:
+    """Worker processes of a local cluster for ``runs`` runs, and why fewer than asked, if so.
+
+    One per core by default; never more than the runs to fly, nor
+    :data:`MAX_WORKERS_PER_CORE` per core.
+    """
+    cores = usable_cores()
+    wanted = requested or cores
+    bound = min(wanted, max(1, runs), MAX_WORKERS_PER_CORE * cores)
+    if requested is None or bound == requested:
+        return bound, None
+    why = (
+        f"{runs} run{'s' if runs != 1 else ''} to fly"
+        if bound == max(1, runs)
+        else (f"at most {MAX_WORKERS_PER_CORE} per core, {cores} core{'s' if cores != 1 else ''}")
+    )
+    return bound, f"--workers {requested}: starting {bound} ({why})"
+
+
+def _plural(count: int, word: str) -> str:
+    return f"{count} {word}{'s' if count != 1 else ''}"
+
+
 @contextmanager
-def _client(scheduler: str | None, workers: int) -> Iterator[Any]:
-    from bauv_cli.campaign.engine import local_client, remote_client
+def _client(scheduler: str | None, workers: int, wait_workers: float) -> Iterator[tuple[Any, str]]:
+    """A client of the cluster and how it is described (workers, threads); waits for workers."""
+    from bauv_cli.campaign.engine import local_client, remote_client, wait_for_workers, worker_count
+    from bauv_cli.io.files import signals_held
 
     logging.getLogger("distributed").setLevel(logging.ERROR)  # its shutdown chatter is not ours
-    with remote_client(scheduler) if scheduler else local_client(workers) as client:
-        yield client
+    with remote_client(scheduler) if scheduler else local_client(workers, signals_held) as client:
+        if scheduler and not wait_for_workers(client, wait_workers, _say):
+            raise InputError(
+                None, "--scheduler", f"{scheduler!r}: no worker joined within {wait_workers:g} s "
+                "(--wait-workers); start workers with: dask worker ADDRESS --nthreads 1",
+            )  # fmt: skip
+        processes = worker_count(client)
+        threads = sum(client.nthreads().values())
+        described = _plural(processes, "worker")
+        if threads != processes:
+            described += f", {_plural(threads, 'thread')}"
+        yield client, described
 
 
-def _fly(store: CampaignStore, todo: list, scheduler: str | None, workers: int, keep: bool) -> dict[str, Any]:
-    """Run ``todo`` on the cluster, storing each row as it comes; returns the throughput."""
+def _fly(
+    store: CampaignStore, todo: Iterable, count: int, scheduler: str | None, workers: int,
+    wait_workers: float, keep: bool,
+) -> dict[str, Any]:  # fmt: skip
+    """Run ``todo`` (``count`` runs) on the cluster, storing each row as it comes; returns the throughput."""
     from bauv_cli.campaign.engine import run_on_dask, worker_threads
     from bauv_cli.io.files import signals_held
 
     prepared = store.prepared
     started = time.perf_counter()
     done, simulated = [0], [0.0]
-    with _client(scheduler, workers) as client:
+    with _client(scheduler, workers, wait_workers) as (client, described):
         threads = worker_threads(client)
         where = scheduler or "a local cluster"
-        _say(f"{len(todo)} runs to fly on {where} ({threads} worker thread{'s' if threads != 1 else ''})")
+        _say(f"{count} runs to fly on {where} ({described})")
         ready = time.perf_counter()
-        with _run_progress(len(todo), prepared.campaign.name) as advance:
+        with _run_progress(count, prepared.campaign.name) as advance:
 
             def on_row(row: dict[str, Any]) -> None:
                 store.add(row)
@@ -127,6 +179,61 @@ def _fly(store: CampaignStore, todo: list, scheduler: str | None, workers: int, 
         "runs_per_second": done[0] / wall if wall > 0 else None,
         "sim_seconds_per_wall_second": simulated[0] / wall if wall > 0 else None,
     }  # fmt: skip
+
+
+def _resume_and_fly(
+    prepared: Any, target: Path, scheduler: str | None, workers: int | None, wait_workers: float,
+    keep_trajectories: bool, retry_failed: bool,
+) -> None:  # fmt: skip
+    """Read back what ``target`` holds, fly the rest, publish the set and print its tables."""
+    from bauv_cli.io.campaign import CampaignStore, campaign_document, failed_examples
+
+    total = prepared.run_count()
+    store = CampaignStore(target, prepared, total, batch_rows=min(256, max(1, total // 50)))
+    stored = store.stored()
+    for warning in store.warnings:
+        error_console.print(f"warning: {warning}", markup=False, highlight=False)
+    skip = {
+        key for key, status in zip(stored.column("key").to_pylist(), stored.column("status").to_pylist(),
+                                   strict=True) if not (retry_failed and status == "failed")
+    }  # fmt: skip
+    count = total - len(skip)
+    _say(f"{prepared.campaign.name}: {total} runs, {total - count} already stored in {target}")
+    throughput: dict[str, Any] = (store.previous or {}).get("throughput", {"runs": 0})
+    if count:
+        store.clean()
+        _compile_notice()
+        todo = (run for run in prepared.iter_runs() if run[1] not in skip)
+        local, why = local_workers(workers, count)
+        if why and not scheduler:
+            _say(why)
+        try:
+            throughput = _fly(store, todo, count, scheduler, local, wait_workers, keep_trajectories)
+        except KeyboardInterrupt as exc:
+            code = TERMINATED if isinstance(exc, Terminated) else INTERRUPTED
+            word = "terminated" if code == TERMINATED else "interrupted"
+            error_console.print(
+                f"{word}: the finished runs are stored in {target}; the same command resumes",
+                markup=False,
+            )
+            raise typer.Exit(code=code) from None
+    table = store.stored()
+    columns = store.decoded(table)
+    document = campaign_document(store, columns, throughput)
+    paths = store.publish(table, document)
+    try:
+        print_campaign(document, failed_examples(columns))
+        _say("wrote " + ", ".join(str(p) for p in paths))
+    except KeyboardInterrupt as exc:
+        code = TERMINATED if isinstance(exc, Terminated) else INTERRUPTED
+        error_console.print(
+            f"{'terminated' if code == TERMINATED else 'interrupted'} while printing: the results were "
+            f"published in {target} (bauv report {target} prints them)",
+            markup=False,
+        )
+        raise typer.Exit(code=code) from None
+    if document["counts"]["failed"]:
+        raise typer.Exit(code=1)
 
 
 @app.command()
@@ -149,9 +256,24 @@ def campaign(
     workers: Annotated[
         int | None,
         typer.Option(
-            "--workers", min=1, max=1024, help="Local cluster: worker processes (default: one per core)."
+            "--workers",
+            min=1,
+            max=1024,
+            help="Local cluster: worker processes (default: one per core; at most one per run to fly "
+            "and two per core).",
         ),
     ] = None,
+    wait_workers: Annotated[
+        float,
+        typer.Option(
+            "--wait-workers",
+            min=0.0,
+            max=7 * 86400.0,
+            metavar="SECONDS",
+            help="--scheduler: how long to wait for a first worker to join (workers of a batch queue "
+            "may start late).",
+        ),
+    ] = WAIT_WORKERS_SECONDS,
     keep_trajectories: Annotated[
         bool,
         typer.Option(
@@ -177,45 +299,24 @@ def campaign(
 
     def action() -> None:
         from bauv_cli.campaign.setup import prepare_campaign
-        from bauv_cli.io.campaign import CampaignStore, campaign_document, failed_examples
+        from bauv_cli.io.campaign import check_layout
+        from bauv_cli.io.campaign_lock import campaign_lock
         from bauv_cli.io.files import check_output_dir
 
+        if scheduler is not None and not scheduler.strip():
+            raise InputError(
+                None, "--scheduler", "empty address: give tcp://HOST:PORT, or leave the option out"
+            )
         target = check_output_dir(out or Path("outputs/campaign") / campaign_file.stem)
         if not campaign_file.exists():
             raise InputError(campaign_file, "", "file does not exist")
         prepared = prepare_campaign(campaign_file, vehicle)
-        runs = prepared.runs()
-        store = CampaignStore(target, prepared, len(runs), batch_rows=min(256, max(1, len(runs) // 50)))
-        stored = store.stored()
-        skip = {
-            key for key, status in zip(stored.column("key").to_pylist(), stored.column("status").to_pylist(),
-                                       strict=True) if not (retry_failed and status == "failed")
-        }  # fmt: skip
-        todo = [run for run in runs if run[1] not in skip]
-        _say(
-            f"{prepared.campaign.name}: {len(runs)} runs, {len(runs) - len(todo)} already stored in {target}"
-        )
-        throughput: dict[str, Any] = (store.previous or {}).get("throughput", {"runs": 0})
-        if todo:
-            store.clean()
-            _compile_notice()
-            try:
-                throughput = _fly(store, todo, scheduler, workers or os.cpu_count() or 1, keep_trajectories)
-            except KeyboardInterrupt as exc:
-                code = TERMINATED if isinstance(exc, Terminated) else INTERRUPTED
-                word = "terminated" if code == TERMINATED else "interrupted"
-                error_console.print(
-                    f"{word}: the finished runs are stored in {target}; the same command resumes",
-                    markup=False,
-                )
-                raise typer.Exit(code=code) from None
-        table = store.stored()
-        columns = store.decoded(table)
-        document = campaign_document(store, columns, throughput)
-        paths = store.publish(table, document)
-        print_campaign(document, failed_examples(columns))
-        _say("wrote " + ", ".join(str(p) for p in paths))
-        if document["counts"]["failed"]:
-            raise typer.Exit(code=1)
+        check_layout(target)
+        with campaign_lock(target) as notices:
+            for notice in notices:
+                error_console.print(f"note: {notice}", markup=False, highlight=False)
+            _resume_and_fly(
+                prepared, target, scheduler, workers, wait_workers, keep_trajectories, retry_failed
+            )
 
     _guarded(ctx, action)

@@ -25,9 +25,11 @@ schemas by :mod:`bauv_cli.campaign.overrides`; this module checks the file's own
 from __future__ import annotations
 
 import math
-from typing import Literal
+import re
+from collections.abc import Mapping
+from typing import Any, Literal
 
-from pydantic import Field, StrictBool, StrictInt, StrictStr, model_validator
+from pydantic import Field, StrictBool, StrictInt, StrictStr, field_validator, model_validator
 
 from bauv_cli.config.base import FileModel, Real
 
@@ -39,6 +41,11 @@ MAX_POINTS = 10_000
 MAX_RUNS = 10_000_000
 #: Digits kept of a range's points (0.1 + 0.2 is written 0.3).
 RANGE_DIGITS = 12
+
+#: Integers an axis column holds (64-bit; larger numbers are written as floats).
+INT64_RANGE = (-(2**63), 2**63 - 1)
+#: A list index in an axis path: ASCII digits, no leading zero.
+INDEX = re.compile(r"0|[1-9][0-9]*")
 
 #: One value of a list axis: a number, a flag, a word, or a vector of numbers.
 AxisValue = StrictBool | StrictInt | Real | StrictStr | tuple[Real, ...]
@@ -61,6 +68,13 @@ class Range(FileModel):
                 raise ValueError(f"stop: {self.stop:g} lies before start = {self.start:g} (step > 0)")
             if (self.stop - self.start) / self.step + 1.0 > MAX_POINTS:
                 raise ValueError(f"step: more than {MAX_POINTS} points")
+        points = self.points()
+        if len(set(points)) != len(points):
+            twice = next(v for k, v in enumerate(points) if v in points[:k])
+            raise ValueError(
+                f"{'step' if self.step is not None else 'num'}: the points repeat once rounded to "
+                f"{RANGE_DIGITS} significant digits ({twice!r} twice): use fewer points or a wider range"
+            )
         return self
 
     def points(self) -> tuple[float, ...]:
@@ -111,6 +125,39 @@ class Axis(FileModel):
     range: Range | None = Field(None, description="Evenly spaced numbers.")
     distribution: Distribution | None = Field(None, description="A law to sample (random designs).")
 
+    @field_validator("values", mode="before")
+    @classmethod
+    def _plain_values(cls, values: Any) -> Any:
+        """A clear line for a mapping (or nothing) where a value should be."""
+        if isinstance(values, list | tuple):
+            for index, value in enumerate(values):
+                if isinstance(value, Mapping) or value is None:
+                    found = "a mapping" if value is not None else "an empty value"
+                    raise ValueError(
+                        f"{index}: values must be a list of numbers, strings, booleans or vectors "
+                        f"[x, y, z] (found {found})"
+                    )
+        elif values is not None:
+            raise ValueError("values must be a list of numbers, strings, booleans or vectors [x, y, z]")
+        return values
+
+    @field_validator("path")
+    @classmethod
+    def _plain_indexes(cls, path: str) -> str:
+        """List indexes in ASCII digits without leading zeros: one path, one spelling."""
+        for part in path.split("."):
+            if part and part[0].isdigit() and not INDEX.fullmatch(part):
+                plain = str(int(part)) if part.isdecimal() else None
+                hint = f": write {plain}" if plain is not None else ""
+                raise ValueError(
+                    f"the list index {part!r} is not written in the digits 0-9 without leading zeros{hint}"
+                )
+        return path
+
+    def parts(self) -> tuple[str, ...]:
+        """The path's parts (``mission.waypoints.0`` -> ``("mission", "waypoints", "0")``)."""
+        return tuple(self.path.split("."))
+
     @model_validator(mode="after")
     def _one_source(self) -> Axis:
         given = [name for name in ("values", "range", "distribution") if getattr(self, name) is not None]
@@ -121,6 +168,11 @@ class Axis(FileModel):
             for index, value in enumerate(self.values):
                 if any(_same(value, other) for other in seen):
                     raise ValueError(f"values.{index}: {value!r} is listed twice")
+                if _outside_int64(value):
+                    raise ValueError(
+                        f"values.{index}: {value} does not fit the 64-bit integers of the results' "
+                        f"column: write it as a float ({float(value):.6g})"
+                    )
                 seen.append(value)
         return self
 
@@ -129,6 +181,17 @@ class Axis(FileModel):
         if self.values is not None:
             return self.values
         return self.range.points() if self.range is not None else None
+
+
+def _outside_int64(value: object) -> bool:
+    """An integer (alone or in a vector) that a 64-bit integer column cannot hold."""
+    if isinstance(value, tuple):
+        return any(_outside_int64(v) for v in value)
+    return (
+        isinstance(value, int)
+        and not isinstance(value, bool)
+        and not (INT64_RANGE[0] <= value <= INT64_RANGE[1])
+    )
 
 
 def _same(a: object, b: object) -> bool:
@@ -177,10 +240,18 @@ class Campaign(FileModel):
 
     @model_validator(mode="after")
     def _consistent(self) -> Campaign:
-        paths = [axis.path for axis in self.axes]
-        for index, path in enumerate(paths):
-            if path in paths[:index]:
-                raise ValueError(f"axes.{index}.path: {path} is varied twice")
+        paths = [axis.parts() for axis in self.axes]
+        for index, parts in enumerate(paths):
+            for other, earlier in enumerate(paths[:index]):
+                if parts == earlier:
+                    raise ValueError(f"axes.{index}.path: {self.axes[index].path} is varied twice")
+                shorter = min(len(parts), len(earlier))
+                if parts[:shorter] == earlier[:shorter]:
+                    inner, outer = (index, other) if len(parts) > shorter else (other, index)
+                    raise ValueError(
+                        f"axes.{index}.path: {self.axes[inner].path} lies inside {self.axes[outer].path} "
+                        f"(axes.{outer}), which is varied too: vary one of them"
+                    )
         if self.design == "random":
             if self.runs is None:
                 raise ValueError("runs: a random design needs a run count")

@@ -23,6 +23,8 @@ import hashlib
 import io
 import json
 import os
+import re
+import stat
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -47,6 +49,11 @@ FINGERPRINT_KEY = b"bauv.campaign.fingerprint"
 MAX_PARTS = 200
 #: Longest time a finished run waits in memory before its batch is written [s].
 BATCH_SECONDS = 5.0
+#: Name of a part bauv wrote (its number, six digits or more).
+PART_NAME = re.compile(r"part-([0-9]{6,})\.parquet")
+#: What each entry of a campaign directory must be, when it exists.
+LAYOUT = {"parts": "directory", "trajectories": "directory", "campaign.json": "file",
+          "campaign.parquet": "file"}  # fmt: skip
 
 _FLOAT, _LIST = pa.float64(), pa.list_(pa.float64())
 #: Columns of every row, after the key and the axes (None cells where they do not apply).
@@ -111,6 +118,62 @@ def fingerprint(prepared: PreparedCampaign) -> str:
     return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:32]
 
 
+def file_kind(mode: int) -> str:
+    """What an ``os.stat`` mode is, in words (for messages about files that are not ours)."""
+    kinds = (
+        (stat.S_ISREG, "a regular file"), (stat.S_ISDIR, "a directory"), (stat.S_ISLNK, "a symbolic link"),
+        (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+    )  # fmt: skip
+    return next((word for test, word in kinds if test(mode)), "a special file")
+
+
+def check_layout(out_dir: Path) -> None:
+    """Refuse, before any run, a campaign directory whose entries are not what a campaign keeps.
+
+    ``parts`` and ``trajectories`` must be directories and ``campaign.json`` and
+    ``campaign.parquet`` regular files (links to them are followed), when they exist.
+
+    Raises
+    ------
+    InputError
+        Naming the entry, what it is and what it should be.
+    """
+    for name, wanted in LAYOUT.items():
+        path = Path(out_dir) / name
+        try:
+            mode = os.stat(path).st_mode
+        except FileNotFoundError:
+            if path.is_symlink():
+                raise InputError(path, "", "is a broken link: remove it, or use another --out") from None
+            continue
+        except OSError as exc:
+            raise InputError(path, "", f"cannot be read ({exc.strerror or exc})") from None
+        if not (stat.S_ISDIR(mode) if wanted == "directory" else stat.S_ISREG(mode)):
+            what = f"is {file_kind(mode)}, where a campaign keeps a {wanted}"
+            raise InputError(path, "", f"{what}: move it away, or use another --out")
+
+
+def _part_bytes(path: Path) -> bytes:
+    """The bytes of a regular part file, read to its size (raises OSError or ValueError)."""
+    flags = os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0)
+    handle = os.open(path, flags)
+    try:
+        info = os.fstat(handle)
+        if not stat.S_ISREG(info.st_mode):
+            raise ValueError(f"it is {file_kind(info.st_mode)}")
+        chunks, left = [], info.st_size
+        while left > 0:
+            chunk = os.read(handle, min(left, 1 << 24))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            left -= len(chunk)
+        return b"".join(chunks)
+    finally:
+        os.close(handle)
+
+
 def _parquet_bytes(table: pa.Table) -> bytes:
     sink = io.BytesIO()
     pq.write_table(table, sink, compression="zstd")
@@ -146,6 +209,7 @@ class CampaignStore:
         self._buffer: list[dict[str, Any]] = []
         self._last_flush = time.monotonic()
         self._encoders = {p.path: p for p in prepared.design.plans if axis_type(p) == pa.string()}
+        self.warnings: list[str] = []  # damaged parts found (set aside) while reading
 
     # -- reading --------------------------------------------------------------------------
     def _published(self) -> pa.Table | None:
@@ -165,21 +229,55 @@ class CampaignStore:
         )  # fmt: skip
 
     def _parts(self) -> list[Path]:
+        """The parts bauv wrote (``part-NNNNNN.parquet``), in the order they were written."""
         if not self.parts_dir.is_dir():
             return []
-        return sorted(p for p in self.parts_dir.glob("part-*.parquet"))
+        found = [(m, p) for p in self.parts_dir.iterdir() if (m := PART_NAME.fullmatch(p.name))]
+        return [p for m, p in sorted(found, key=lambda item: int(item[0].group(1)))]
+
+    def _read_part(self, part: Path) -> pa.Table | None:
+        """A part's rows in the campaign's schema; None (and a warning) for a damaged part.
+
+        A damaged part (not a regular file, not Parquet, truncated, not the campaign's
+        columns) is moved aside to ``parts/damaged-NAME``: its rows are not trusted and their
+        runs are flown again. A directory is refused (it is not something bauv wrote).
+        """
+        mode = os.lstat(part).st_mode
+        if stat.S_ISDIR(mode):
+            raise InputError(
+                part, "", "is a directory, not a part file bauv wrote (bauv writes regular files): "
+                "move it out of parts/, or use another --out",
+            )  # fmt: skip
+        try:
+            table = pq.read_table(pa.BufferReader(_part_bytes(part)))
+            if (table.schema.metadata or {}).get(FINGERPRINT_KEY) != self.fingerprint.encode():
+                raise self._foreign(part)
+            return table.select(self.schema.names).cast(self.schema)
+        except (OSError, ValueError, KeyError, pa.ArrowException) as exc:
+            reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        aside = part.with_name(f"damaged-{part.name}")
+        try:
+            os.replace(part, aside)
+        except OSError as exc:
+            why = f"is damaged ({reason}) and cannot be moved aside ({exc.strerror})"
+            raise InputError(part, "", why) from None
+        self.warnings.append(
+            f"{part} is damaged ({literal(reason)[:120]}): its rows are not trusted and their runs are flown "
+            f"again; moved to {aside}"
+        )
+        return None
 
     def stored(self) -> pa.Table:
         """Every stored row, one per key (the last stored wins), in design order."""
-        tables = [] if (published := self._published()) is None else [published]
+        published = self._published()
+        tables = [] if published is None else [published.select(self.schema.names).cast(self.schema)]
         for part in self._parts():
-            table = pq.read_table(part)
-            if (table.schema.metadata or {}).get(FINGERPRINT_KEY) != self.fingerprint.encode():
-                raise self._foreign(part)
-            tables.append(table)
+            table = self._read_part(part)
+            if table is not None:
+                tables.append(table)
         if not tables:
             return self.schema.empty_table()
-        merged = pa.concat_tables([t.select(self.schema.names).cast(self.schema) for t in tables])
+        merged = pa.concat_tables(tables)
         keys, runs = merged.column("key").to_pylist(), merged.column("run").to_pylist()
         last = {key: i for i, key in enumerate(keys)}
         order = sorted(last.values(), key=runs.__getitem__)
@@ -215,18 +313,23 @@ class CampaignStore:
             return
         self.parts_dir.mkdir(parents=True, exist_ok=True)
         parts = self._parts()
-        number = int(parts[-1].stem.split("-")[1]) + 1 if parts else 1
+        number = self._next_number(parts)
         table = pa.Table.from_pylist(self._buffer, schema=self.schema)
         _write_atomic(self.parts_dir / f"part-{number:06d}.parquet", _parquet_bytes(table))
         self._buffer = []
         if len(parts) + 1 > MAX_PARTS:
             self._compact()
 
+    @staticmethod
+    def _next_number(parts: list[Path]) -> int:
+        match = PART_NAME.fullmatch(parts[-1].name) if parts else None
+        return int(match.group(1)) + 1 if match else 1
+
     def _compact(self) -> None:
         """Merge every part into one (written before the others are removed)."""
         parts = self._parts()
         merged = pa.concat_tables([pq.read_table(p) for p in parts])
-        number = int(parts[-1].stem.split("-")[1]) + 1
+        number = self._next_number(parts)
         _write_atomic(self.parts_dir / f"part-{number:06d}.parquet", _parquet_bytes(merged))
         for part in parts:
             part.unlink(missing_ok=True)
