@@ -130,26 +130,36 @@ def probe_scheduler(address: str, timeout: float) -> None:
         raise _refused(address, f"not an address ({exc})") from None
     if not host or port is None:
         raise _refused(address, "not an address: give tcp://HOST:PORT")
+    head = b""
     try:
         with socket.create_connection((host, port), timeout=timeout) as connection:
             connection.settimeout(timeout)
-            head = _read_head(connection)
+            head = _read_head(connection, 8)
+            frames = struct.unpack("<Q", head)[0] if len(head) == 8 else 0
+            if 1 <= frames <= MAX_HANDSHAKE_FRAMES:
+                return
+            connection.settimeout(min(timeout, 1.0))  # the rest of its first line, to name it
+            head += _read_head(connection, 72)
     except TimeoutError:
-        raise _refused(address, f"nothing answered as a Dask scheduler within {timeout:g} s") from None
+        if not head:
+            raise _refused(address, f"nothing answered as a Dask scheduler within {timeout:g} s") from None
     except OSError as exc:
         raise _refused(address, f"cannot connect ({exc.strerror or exc})") from None
-    frames = struct.unpack("<Q", head)[0] if len(head) == 8 else 0
-    if not 1 <= frames <= MAX_HANDSHAKE_FRAMES:
-        said = head.decode("ascii", "replace").split("\r")[0].split("\n")[0]
-        what = f"answered {said!r}" if head else "closed the connection"
-        raise _refused(address, f"not a Dask scheduler (it {what})")
+    said = head.decode("ascii", "replace").replace("\r", "\n").split("\n")[0]
+    what = f"answered {said!r}" if head else "closed the connection"
+    raise _refused(address, f"not a Dask scheduler (it {what})")
 
 
-def _read_head(connection: socket.socket) -> bytes:
-    """The first 8 bytes the server sends (fewer if it closes the connection)."""
+def _read_head(connection: socket.socket, size: int) -> bytes:
+    """The next ``size`` bytes the server sends (fewer if it closes the connection or pauses)."""
     head = b""
-    while len(head) < 8:
-        chunk = connection.recv(8 - len(head))
+    while len(head) < size:
+        try:
+            chunk = connection.recv(size - len(head))
+        except TimeoutError:
+            if head:
+                break
+            raise
         if not chunk:
             break
         head += chunk

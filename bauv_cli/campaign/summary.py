@@ -36,13 +36,17 @@ Z95 = 1.959963984540054
 
 
 def wilson_interval(successes: int, trials: int) -> tuple[float, float] | None:
-    """Wilson's 95 % interval of a success rate (None without trials)."""
+    """Wilson's 95 % interval of a success rate (None without trials).
+
+    Clipped to [0, 1] and so that it holds the rate itself: at 0 or all successes the exact
+    bound is the rate, which rounding would otherwise put a few 1e-17 on the wrong side of.
+    """
     if trials == 0:
         return None
     p, z2 = successes / trials, Z95 * Z95
     centre = (p + z2 / (2 * trials)) / (1 + z2 / trials)
     half = Z95 * math.sqrt(p * (1 - p) / trials + z2 / (4 * trials * trials)) / (1 + z2 / trials)
-    return (max(0.0, centre - half), min(1.0, centre + half))
+    return (min(max(0.0, centre - half), p), max(min(1.0, centre + half), p))
 
 
 def mean_interval(values: Sequence[float]) -> tuple[float | None, tuple[float, float] | None]:
