@@ -358,7 +358,12 @@ def test_a_scheduler_without_workers_is_waited_for_then_refused(tmp_path):
     from distributed import LocalCluster
 
     with LocalCluster(
-        n_workers=0, processes=False, dashboard_address=":0", scheduler_kwargs={"dashboard": False}
+        n_workers=0,
+        processes=False,
+        protocol="tcp://",
+        host="127.0.0.1",
+        dashboard_address=":0",
+        scheduler_kwargs={"dashboard": False},
     ) as cluster:
         done = run_bauv(
             ["campaign", str(_write(tmp_path, SMALL)), "--scheduler", cluster.scheduler_address,
