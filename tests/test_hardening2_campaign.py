@@ -435,10 +435,16 @@ def test_sigint_while_the_local_cluster_starts_exits_130_without_a_traceback(tmp
     assert process.stdout is not None
     for line in process.stdout:  # the line just before the cluster starts
         if "already stored" in line:
-            process.send_signal(signal.SIGINT)
             break
+    tasks = Path(f"/proc/{process.pid}/task")
+    for _ in range(600):  # the cluster is starting once its first worker process exists
+        if not tasks.is_dir() or any(t.read_text().strip() for t in tasks.glob("*/children")):
+            break
+        threading.Event().wait(0.1)
+    threading.Event().wait(0.8)  # into the start of the workers (where Dask's exit handler choked)
+    process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=120)
-    assert process.returncode == 130, stderr
+    assert process.returncode == 130, (_, stderr)
     assert "Traceback" not in stderr and "AssertionError" not in stderr
     assert "interrupted" in stderr
     assert not (out / "campaign.lock").exists()
@@ -453,3 +459,42 @@ def test_wilson_interval_holds_the_rate_and_never_goes_below_zero():
     for successes, trials in ((0, 3), (3, 3), (0, 1), (1, 7), (0, 1000)):
         low, high = wilson_interval(successes, trials)
         assert 0.0 <= low <= successes / trials <= high <= 1.0
+
+
+def _point(label, value, rate, ci, mean, mean_ci):
+    from bauv_cli.io.results import CampaignPoint
+
+    return CampaignPoint(label, value, 3, rate, ci, mean, mean_ci)
+
+
+def test_campaign_figure_of_a_point_with_no_arrival_words_as_points_and_labels_with_units():
+    from bauv_cli.figures.campaign import axes_figure
+    from bauv_cli.figures.style import styled
+    from bauv_cli.io.results import CampaignFields, ResultSet
+
+    numeric = (  # 0 of 3 reached, with the Wilson bound older files hold just above the rate
+        _point("5", 5.0, 0.0, (5.551115123125783e-17, 0.5614970317550454), None, None),
+        _point("10", 10.0, 1.0, (0.4385029682449546, 1.0), 80.0, (70.0, 90.0)),
+    )
+    words = (
+        _point("paper", None, 1.0, (0.4385, 1.0), 85.0, (80.0, 90.0)),
+        _point("proportional", None, 2 / 3, (0.2, 0.94), 75.0, (60.0, 90.0)),
+    )
+    fields = CampaignFields(
+        "mission", "mean_efficiency",
+        {"mission.guidance.deadband_deg": numeric, "mission.guidance.law": words}, (),
+        {"completed": 12, "unreached": 4, "failed": 0},
+    )  # fmt: skip
+    result = ResultSet("campaign", "a campaign with a rather long name, as users write them", Path("."), {},
+                       campaign=fields)  # fmt: skip
+    with styled():
+        figure = axes_figure(result)
+        figure.canvas.draw()
+    labelled = {panel.get_xlabel(): panel for panel in figure.axes if panel.get_xlabel()}
+    assert sorted(labelled) == ["guidance deadband [deg]", "guidance law"]
+    words_panel = labelled["guidance law"]
+    where = words_panel.get_position().bounds
+    pair = [panel for panel in figure.axes if panel.get_position().bounds == where]  # with its twin
+    assert len(pair) == 2 and all(line.get_linestyle() == "None" for p in pair for line in p.get_lines())
+    title = figure.get_suptitle()
+    assert "\n" in title and max(len(line) for line in title.splitlines()) <= 80

@@ -129,6 +129,7 @@ def _client(scheduler: str | None, workers: int, wait_workers: float) -> Iterato
     from bauv_cli.io.files import signals_held
 
     logging.getLogger("distributed").setLevel(logging.ERROR)  # its shutdown chatter is not ours
+    logging.getLogger("asyncio").setLevel(logging.CRITICAL)  # a stop's closed comms, likewise
     with remote_client(scheduler) if scheduler else local_client(workers, signals_held) as client:
         if scheduler and not wait_for_workers(client, wait_workers, _say):
             raise InputError(

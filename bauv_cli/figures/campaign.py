@@ -12,6 +12,8 @@ Drawn from ``campaign.json`` alone (its per-axis summaries and two-axis maps, is
 from __future__ import annotations
 
 import math
+import re
+import textwrap
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -27,6 +29,36 @@ METRICS = {
 }
 
 
+#: Units of the fields campaigns vary most, by the path's last field name (a ``_deg`` suffix is
+#: read as degrees); from the schemas' descriptions (docs/campaigns.md, "Axis paths").
+AXIS_UNITS = {
+    "update_period": "s", "radius": "m", "speed": "m/s", "shear": "1/s", "span": "m", "chord": "m",
+    "dt": "s", "max_time": "s", "coast_time": "s", "frequency": "Hz", "turn_frequency": "Hz",
+    "cruise_frequency": "Hz", "W": "N", "B": "N", "kp": "1/s", "yaw_damping": "s",
+}  # fmt: skip
+#: Characters of a figure title's line (longer titles are wrapped, never cut at the edges).
+TITLE_WIDTH = 70
+
+
+def axis_label(path: str) -> str:
+    """A readable label with its unit: ``mission.guidance.deadband_deg`` -> ``guidance deadband [deg]``."""
+    parts = path.split(".")[1:] or [path]
+    index = parts.pop() if len(parts) > 1 and re.fullmatch(r"[0-9]+", parts[-1]) else None
+    last = parts[-1]
+    unit = AXIS_UNITS.get(last)
+    if last.endswith("_deg"):
+        last, unit = last[: -len("_deg")], "deg"
+    if index is not None:
+        last = f"{last}[{index}]"
+    text = " ".join(word.replace("_", " ") for word in [*parts[-2:-1], last])
+    return plain(f"{text} [{unit}]" if unit else text)
+
+
+def _wrapped(text: str) -> str:
+    """The part of a title after ``NAME:``, on lines of its own (the name may be long too)."""
+    return "\n" + "\n".join(textwrap.wrap(text, TITLE_WIDTH))
+
+
 def _fields(result: ResultSet) -> CampaignFields:
     assert result.campaign is not None, "a campaign result carries its campaign fields"
     return result.campaign
@@ -40,7 +72,11 @@ def _positions(points: tuple[CampaignPoint, ...]) -> tuple[np.ndarray, bool]:
 
 
 def _errors(values: list[float | None], intervals: list[tuple[float, float] | None]) -> np.ndarray:
-    """Asymmetric error bars (2, n) from intervals around values (zero where unknown)."""
+    """Asymmetric error bars (2, n) from intervals around values (zero where unknown).
+
+    Never negative: an interval that rounding put a hair past its value (a Wilson bound of
+    5.6e-17 above a rate of 0 in older files) draws no bar on that side.
+    """
     low = [
         v - ci[0] if v is not None and ci is not None else 0.0
         for v, ci in zip(values, intervals, strict=True)
@@ -49,17 +85,19 @@ def _errors(values: list[float | None], intervals: list[tuple[float, float] | No
         ci[1] - v if v is not None and ci is not None else 0.0
         for v, ci in zip(values, intervals, strict=True)
     ]
-    return np.array([low, high], dtype=float)
+    bars = np.array([low, high], dtype=float)
+    return np.where(np.isfinite(bars), np.maximum(bars, 0.0), 0.0)
 
 
 def _axis_panel(axes: Axes, path: str, points: tuple[CampaignPoint, ...], metric: str) -> None:
     x, numeric = _positions(points)
     means = [point.mean for point in points]
     y = np.array([np.nan if m is None else m for m in means], dtype=float)
+    line = "-" if numeric else "none"  # categories (words, flags) are points, not a line between them
     axes.errorbar(x, y, yerr=_errors(means, [p.mean_ci for p in points]), color=PATH, marker="o",
-                  markersize=4, capsize=3, linewidth=1.4)  # fmt: skip
+                  markersize=4, capsize=3, linewidth=1.4, linestyle=line)  # fmt: skip
     axes.set_ylabel(METRICS.get(metric, (metric,))[0], color=PATH)
-    axes.set_xlabel(plain(path))
+    axes.set_xlabel(axis_label(path))
     if not numeric:
         axes.set_xticks(x, [plain(point.label) for point in points], rotation=30, ha="right")
     rate = axes.twinx()
@@ -69,7 +107,7 @@ def _axis_panel(axes: Axes, path: str, points: tuple[CampaignPoint, ...], metric
     ]
     r = np.array([np.nan if v is None else v for v in rates], dtype=float)
     rate.errorbar(x, r, yerr=_errors(rates, cis), color=DESIRED, marker="s", markersize=4, capsize=3,
-                  linewidth=1.0, linestyle="--", label="arrived")  # fmt: skip
+                  linewidth=1.0, linestyle="--" if numeric else "none", label="arrived")  # fmt: skip
     rate.set_ylim(-5.0, 105.0)
     rate.set_ylabel("runs arrived [%]", color=DESIRED)
     axes.grid(True, alpha=0.3)
@@ -91,9 +129,9 @@ def axes_figure(result: ResultSet) -> Figure:
     counts = fields.counts
     set_title(
         figure, result.name,
-        f"{METRICS.get(fields.metric, (fields.metric, fields.metric))[1]} and arrivals against each axis "
-        f"({counts.get('completed', 0)} runs, {counts.get('unreached', 0)} unreached, "
-        f"{counts.get('failed', 0)} failed; bars: 95 % intervals)",
+        _wrapped(f"{METRICS.get(fields.metric, (fields.metric, fields.metric))[1]} and arrivals against "
+                 f"each axis ({counts.get('completed', 0)} runs, {counts.get('unreached', 0)} unreached, "
+                 f"{counts.get('failed', 0)} failed; bars: 95 % intervals)"),
     )  # fmt: skip
     return figure
 
@@ -110,8 +148,8 @@ def _map_panel(
     axes.grid(False)
     axes.set_xticks(range(len(grid.x_labels)), [plain(v) for v in grid.x_labels], rotation=30, ha="right")
     axes.set_yticks(range(len(grid.y_labels)), [plain(v) for v in grid.y_labels])
-    axes.set_xlabel(plain(grid.x))
-    axes.set_ylabel(plain(grid.y))
+    axes.set_xlabel(axis_label(grid.x))
+    axes.set_ylabel(axis_label(grid.y))
     axes.set_title(what)
     figure.colorbar(image, ax=axes, shrink=0.9)
 
@@ -127,8 +165,9 @@ def map_figure(result: ResultSet) -> Figure:
     scale = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
     label = METRICS.get(fields.metric, (fields.metric,))[0]
     _map_panel(figure, right, grid, grid.mean, label, scale)
-    set_title(figure, result.name, f"arrivals and {METRICS.get(fields.metric, ('', fields.metric))[1]} "
-              f"over {plain(grid.x)} and {plain(grid.y)}")  # fmt: skip
+    metric = METRICS.get(fields.metric, ("", fields.metric))[1]
+    over = f"over {axis_label(grid.x)} and {axis_label(grid.y)}"
+    set_title(figure, result.name, _wrapped(f"arrivals and {metric} {over}"))
     return figure
 
 
