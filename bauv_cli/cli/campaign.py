@@ -3,8 +3,8 @@
 Exit codes: 0 every run stored and none failed (runs that did not reach every waypoint are a
 result, counted in campaign.json); 1 the campaign finished but some runs failed (their rows
 say why); 2 bad input, a locked or damaged output directory, or a scheduler that is not one
-(or has no worker within --wait-workers), before any run; 130 / 143 stopped by SIGINT / SIGTERM, with every
-finished run stored: the same command resumes it.
+(or has no worker within --wait-workers), before any run; 130 / 143 stopped by SIGINT /
+SIGTERM, with every finished run stored: the same command resumes it.
 """
 
 from __future__ import annotations
