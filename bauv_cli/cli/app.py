@@ -1,7 +1,10 @@
 """The ``bauv`` application, its shared options and helpers, and every command but ``mission``.
 
 Every command funnels bad input through :func:`_fail`, which prints one line
-(``FILE: field.path: problem``) to stderr and exits with code 2, writing nothing.
+(``FILE: field.path: problem``) to stderr and exits with code 2, writing nothing. Results go
+to stdout (:data:`console`); warnings, notices and progress to stderr through
+:data:`notice_console`, which ``--quiet`` silences; errors to stderr (:data:`error_console`),
+always. :func:`main` turns whatever else escapes a command into one line and exit 1.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ import signal
 import sys
 import time
 import traceback
+import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -21,11 +25,6 @@ from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
-
-try:  # typer >= 0.22 vendors click; older releases use the click package itself
-    from typer._click import exceptions as click_exceptions
-except ImportError:  # pragma: no cover - depends on the installed typer
-    from click import exceptions as click_exceptions
 
 # Only light modules here: ``bauv --help`` must not load the physics (numba, scipy, the
 # schemas). Each command imports what it needs when it runs.
@@ -84,13 +83,19 @@ class _Console(Console):
 
 console = _Console()
 error_console = Console(stderr=True, highlight=False, soft_wrap=True)
+#: Warnings, notices and progress bars (stderr); ``--quiet`` makes it print nothing.
+notice_console = Console(stderr=True, highlight=False, soft_wrap=True)
 
 
 @dataclass(frozen=True)
 class CliOptions:
-    """Options of the ``bauv`` group, carried to the commands in the click context (no globals)."""
+    """Options of the ``bauv`` group, carried to the commands in the click context (no globals).
+
+    ``quiet`` is also applied to :data:`notice_console` when the options are read.
+    """
 
     debug: bool = False
+    quiet: bool = False
 
 
 def _options(ctx: typer.Context) -> CliOptions:
@@ -159,12 +164,21 @@ def _say(text: str) -> None:
     console.print(visible(text), markup=False, highlight=False, soft_wrap=True)
 
 
-def _compile_notice() -> None:
-    """Say so when this run will compile the simulation core (no cache on this machine yet)."""
-    from bauv_cli.simulation.warm import kernels_cached
+def _note(text: str) -> None:
+    """Print a notice (what a run is about to do) on stderr; nothing under ``--quiet``."""
+    notice_console.print(visible(text), markup=False, highlight=False)
 
-    if not kernels_cached():
-        error_console.print(
+
+def _compile_notice(run: str = "swim") -> None:
+    """Say so when this run will compile the simulation core (its kernels are not cached yet).
+
+    ``run`` is the kind of run (:func:`bauv_cli.simulation.warm.run_kernels`): only the
+    kernels it calls are checked, so the notice stops once they are cached.
+    """
+    from bauv_cli.simulation.warm import kernels_cached, run_kernels
+
+    if not kernels_cached(run_kernels(run)):
+        notice_console.print(
             "compiling the simulation core (first run on this machine, about 20 s; "
             "`bauv warm` does it ahead of time)...",
             markup=False, highlight=False,
@@ -182,7 +196,7 @@ def _about(file: Path | None) -> Iterator[None]:
                 from bauv_cli.config.loading import builtin_vehicle_path
 
                 file = builtin_vehicle_path()
-            raise InputError(file, exc.field, exc.message) from None
+            raise exc.in_file(file) from None
         raise
 
 
@@ -195,15 +209,21 @@ def _fields(file: Path) -> Iterator[None]:
         raise InputError(file, "", f"incomplete or altered result file ({exc!r})") from None
 
 
-def _guarded(ctx: typer.Context, action: Callable[[], Any]) -> Any:
-    """Run ``action``; turn bad input into one line and exit code 2, a failed run into 1."""
+def _guarded(ctx: typer.Context, action: Callable[[], Any], *, every_problem: bool = False) -> Any:
+    """Run ``action``; turn bad input into one line and exit code 2, a failed run into 1.
+
+    With ``every_problem`` (``bauv validate``), bad input prints every problem, one a line.
+    """
     debug = _options(ctx).debug
     try:
         return action()
     except InputError as exc:
         if debug:
             traceback.print_exc()
-        _fail(exc.one_line())
+        lines = exc.lines() if every_problem else [exc.one_line()]
+        for line in lines[:-1]:
+            error_console.print(visible(line), markup=False, highlight=False)
+        _fail(lines[-1])
     except SimulationError as exc:
         if debug:
             traceback.print_exc()
@@ -231,12 +251,21 @@ def _main(
         bool,
         typer.Option("--debug", help="Show tracebacks for errors (for bug reports); anywhere on the line."),
     ] = False,
+    quiet: Annotated[
+        bool,
+        typer.Option(
+            "--quiet", help="Results only: no warnings, notices or progress (errors still print); anywhere."
+        ),
+    ] = False,
     version: Annotated[
         bool,
         typer.Option("--version", help="Print the version and exit.", callback=_show_version, is_eager=True),
     ] = False,
 ) -> None:
-    ctx.obj = CliOptions(debug=debug)
+    ctx.obj = CliOptions(debug=debug, quiet=quiet)
+    notice_console.quiet = quiet
+    if quiet:  # the libraries' warnings too (numba, dask, matplotlib)
+        warnings.simplefilter("ignore")
 
 
 @app.command()
@@ -289,39 +318,92 @@ class Controller(StrEnum):
 
 
 @contextmanager
-def _progress(total: float, label: str) -> Iterator[Callable[[float], None]]:
+def _progress(total: float, label: str, run: str = "swim") -> Iterator[Callable[[float], None]]:
     """A progress bar over simulated time; yields the callback the simulation calls.
 
-    Says first when the run will compile the simulation core.
+    Says first when the run (of kind ``run``, see :func:`_compile_notice`) will compile the
+    simulation core. Neither under ``--quiet``.
     """
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-    _compile_notice()
+    _compile_notice(run)
 
     with Progress(
         TextColumn("[progress.description]{task.description}"),
         BarColumn(),
         TextColumn("{task.completed:.0f}/{task.total:.0f} s simulated"),
         TimeRemainingColumn(),
-        console=error_console,
+        console=notice_console,
         transient=True,
-        disable=not error_console.is_terminal,
+        disable=notice_console.quiet or not notice_console.is_terminal,
     ) as bar:
         task = bar.add_task(literal(label), total=total)  # user text: printed as typed
         yield lambda t: bar.update(task, completed=t)
 
 
 def _print_warning(warning: str | None) -> None:
+    """One warning line on stderr (nothing under ``--quiet``)."""
     if warning:
-        console.print(f"[yellow]warning:[/] {literal(warning)}", highlight=False, soft_wrap=True)
+        notice_console.print(f"[yellow]warning:[/] {literal(warning)}", highlight=False, soft_wrap=True)
+
+
+def _actuator_warning(block: dict[str, Any]) -> str | None:
+    """One line for what the actuator cannot do (the table's "no" rows); None when it can do it all."""
+    if block["feasible"]:
+        return None
+    needs = []
+    if not block["speed_ok"]:
+        needs.append(f"{block['speed_ratio']:.1f}x its rated speed")
+    if not block["force_ok"]:
+        needs.append(f"{block['force_ratio']:.2f}x its rated force")
+    if not block["stroke_ok"]:
+        needs.append(f"{block['stroke_ratio']:.2f}x its stroke")
+    if not block["length_ok"]:
+        lo, hi = (1e3 * length for length in block["length_range"])
+        shortest, longest = 1e3 * min(block["min_length"]), 1e3 * max(block["max_length"])
+        needs.append(f"lengths of {shortest:.1f}-{longest:.1f} mm (its range: {lo:.1f}-{hi:.1f} mm)")
+    listed = " and ".join([", ".join(needs[:-1]), needs[-1]] if len(needs) > 1 else needs)
+    return (
+        f"the {block['model']} cannot do this run (Table A1): the limbs need {listed}; "
+        "the run proceeds anyway (per limb: actuator.warnings in the result)"
+    )
 
 
 def _print_actuator(block: dict[str, Any]) -> None:
+    """The actuator table (stdout), then one warning line for what it cannot do (stderr)."""
     from bauv_cli.io.tables import actuator_table
 
     console.print(actuator_table(block))
-    for warning in block["warnings"]:
-        _print_warning(warning)
+    _print_warning(_actuator_warning(block))
+
+
+@contextmanager
+def _status(text: str) -> Iterator[None]:
+    """A spinner with ``text`` on stderr while the block runs (none under ``--quiet``)."""
+    if notice_console.quiet:
+        yield
+        return
+    with notice_console.status(text):
+        yield
+
+
+def _check_landscape_fins(model: Any) -> None:
+    """Refuse a fin whose plate starts beyond the shortest fin length the landscape tries.
+
+    Raises
+    ------
+    InputError
+        ``fin.root`` is not shorter than every length of the calibration's landscape.
+    """
+    from bauv_cli.simulation.calibration import LANDSCAPE_LENGTHS
+
+    shortest = min(LANDSCAPE_LENGTHS)
+    if model.fin.root >= shortest:
+        lengths = ", ".join(f"{length:g}" for length in LANDSCAPE_LENGTHS)
+        raise InputError(
+            None, "fin.root", f"{model.fin.root:g} m: the calibration flies fins {lengths} m long, and a "
+            f"fin's plate must start before its trailing edge; calibrate needs a root below {shortest:g} m",
+        )  # fmt: skip
 
 
 @app.command()
@@ -368,10 +450,11 @@ def calibrate(
         check_output_dir(out)
         model = load_vehicle(vehicle)
         with _about(vehicle):
+            _check_landscape_fins(model)
             plant = check_runnable(model)  # the one plant: the fin variants share it
         with _progress(1.0, "landscape") as advance, _about(vehicle):
             landscape = fin_landscape(model, progress=lambda k, n: advance(k / n), plant=plant)
-        with error_console.status("solving for the span..."), _about(vehicle):
+        with _status("solving for the span..."), _about(vehicle):
             result = calibrate_span(model, landscape, target_speed=speed, plant=plant)
             calibrated = with_fin(model, span=result.span)
             stability = [sway_yaw_stability(calibrated, u, plant=plant) for u in STABILITY_SPEEDS]
@@ -432,7 +515,7 @@ def sweep(
         with _about(vehicle):
             check_runnable(model, controller=controller.value)
         total = sweep_plan()[-1][3]
-        with _progress(total, f"sweep ({mode.value})") as advance, _about(vehicle):
+        with _progress(total, f"sweep ({mode.value})", "captive") as advance, _about(vehicle):
             result = run_sweep(model, mode.value, speed, controller=controller.value, progress=advance)
         document = sweep_document(result, model.name)
         paths = write_sweep(target, result, document)
@@ -536,37 +619,77 @@ def openloop(
     _guarded(ctx, action)
 
 
+#: Options of the ``bauv`` group that may be given anywhere on the line.
+ANYWHERE_OPTIONS = ("--debug", "--quiet")
+
+
 def _arguments(argv: list[str]) -> list[str]:
-    """The command line with ``--debug`` moved before the subcommand, wherever it was given.
+    """The command line with ``--debug`` and ``--quiet`` moved before the subcommand.
 
     Raises
     ------
-    click.UsageError
-        For an empty ``--out`` (it would mean the current directory, never what is meant).
+    typer.Exit
+        Code 2, after one line on stderr, for an empty ``--out`` (it would mean the current
+        directory, never what is meant).
     """
     for index, arg in enumerate(argv):
         if arg == "--out=" or (arg == "--out" and index + 1 < len(argv) and argv[index + 1] == ""):
-            raise click_exceptions.UsageError("--out: an empty path is not an output directory")
-    if "--debug" not in argv:
-        return argv
-    return ["--debug", *(arg for arg in argv if arg != "--debug")]
+            error_console.print("bauv: --out: an empty path is not an output directory", markup=False)
+            raise typer.Exit(code=2)
+    given = [option for option in ANYWHERE_OPTIONS if option in argv]
+    return [*given, *(arg for arg in argv if arg not in ANYWHERE_OPTIONS)]
+
+
+def _is_click_error(exc: BaseException) -> bool:
+    """A click-style error that knows how to show itself (usage errors, bad parameters, ...).
+
+    Recognised by their public interface (``exit_code`` and ``format_message()``), whichever
+    click (typer's vendored one or the click package) raised them.
+    """
+    return isinstance(getattr(exc, "exit_code", None), int) and callable(getattr(exc, "format_message", None))
+
+
+def _report_unexpected(exc: BaseException, debug: bool) -> int:
+    """Print an exception that escaped a command; return the exit code.
+
+    ``bauv`` alone prints the help (0); a usage error its one line (2, as click says); anything
+    else is a bug of bauv: one line naming it (1), the traceback with ``--debug``.
+    """
+    if _is_click_error(exc):
+        names = {cls.__name__ for cls in type(exc).__mro__}
+        if "NoArgsIsHelpError" in names:
+            console.print(exc.format_message(), markup=False, highlight=False)  # type: ignore[attr-defined]
+            return 0
+        ctx = getattr(exc, "ctx", None)
+        prefix = f"{ctx.command_path}: " if ctx is not None else "bauv: "
+        message = " ".join(exc.format_message().split())  # type: ignore[attr-defined]
+        error_console.print(visible(prefix + message), markup=False, highlight=False)
+        return int(exc.exit_code)  # type: ignore[attr-defined]
+    if debug:
+        traceback.print_exception(exc)
+    text = " ".join(str(exc).split())
+    hint = "" if debug else "; run with --debug for the traceback"
+    error_console.print(
+        visible(f"internal error: {type(exc).__name__}: {text}{hint}"), markup=False, highlight=False
+    )
+    return 1
 
 
 def main() -> None:
-    """Console-script entry point: usage errors, like bad files, are one line and exit 2."""
+    """Console-script entry point: usage errors, like bad files, are one line and exit 2.
+
+    Anything else that escapes a command is one line too (``internal error: ...``) and exit 1.
+    """
     signal.signal(signal.SIGTERM, _terminate)
     signal.signal(signal.SIGINT, signal.default_int_handler)  # even when started in the background
-    command = typer.main.get_command(app)
+    argv = sys.argv[1:]
     try:
-        code = command.main(args=_arguments(sys.argv[1:]), prog_name="bauv", standalone_mode=False)
-    except click_exceptions.NoArgsIsHelpError as exc:
-        console.print(exc.format_message(), markup=False, highlight=False)
-        sys.exit(0)
-    except click_exceptions.UsageError as exc:
-        prefix = f"{exc.ctx.command_path}: " if exc.ctx is not None else "bauv: "
-        message = " ".join(exc.format_message().split())
-        error_console.print(prefix + message, markup=False)
-        sys.exit(2)
-    except (click_exceptions.Abort, typer.Abort, KeyboardInterrupt):  # pragma: no cover
+        command = typer.main.get_command(app)
+        code = command.main(args=_arguments(argv), prog_name="bauv", standalone_mode=False)
+    except typer.Exit as exc:  # raised outside the command (the line checks of _arguments)
+        sys.exit(exc.exit_code)
+    except (typer.Abort, KeyboardInterrupt):  # pragma: no cover - click turns these into Exit(130)
         sys.exit(INTERRUPTED)
+    except Exception as exc:
+        sys.exit(_report_unexpected(exc, debug="--debug" in argv))
     sys.exit(code if isinstance(code, int) else 0)

@@ -25,10 +25,12 @@ from bauv_cli.cli.app import (
     VehicleOption,
     _compile_notice,
     _guarded,
+    _note,
     _say,
     app,
     console,
     error_console,
+    notice_console,
 )
 from bauv_cli.config.errors import InputError
 
@@ -71,7 +73,8 @@ def _run_progress(total: int, label: str) -> Iterator[Callable[[bool], None]]:
     with Progress(
         TextColumn("[progress.description]{task.description}"), BarColumn(), MofNCompleteColumn(),
         TextColumn("runs, {task.fields[failed]} failed"), TimeRemainingColumn(),
-        console=error_console, transient=True, disable=not error_console.is_terminal,
+        console=notice_console, transient=True,
+        disable=notice_console.quiet or not notice_console.is_terminal,
     ) as bar:  # fmt: skip
         from bauv_cli.io.text import literal
 
@@ -105,7 +108,7 @@ def _fly(store: CampaignStore, todo: list, scheduler: str | None, workers: int, 
     with _client(scheduler, workers) as client:
         threads = worker_threads(client)
         where = scheduler or "a local cluster"
-        _say(f"{len(todo)} runs to fly on {where} ({threads} worker thread{'s' if threads != 1 else ''})")
+        _note(f"{len(todo)} runs to fly on {where} ({threads} worker thread{'s' if threads != 1 else ''})")
         ready = time.perf_counter()
         with _run_progress(len(todo), prepared.campaign.name) as advance:
 
@@ -192,7 +195,7 @@ def campaign(
                                        strict=True) if not (retry_failed and status == "failed")
         }  # fmt: skip
         todo = [run for run in runs if run[1] not in skip]
-        _say(
+        _note(
             f"{prepared.campaign.name}: {len(runs)} runs, {len(runs) - len(todo)} already stored in {target}"
         )
         throughput: dict[str, Any] = (store.previous or {}).get("throughput", {"runs": 0})

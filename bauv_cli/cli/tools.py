@@ -58,7 +58,7 @@ def warm(ctx: typer.Context, vehicle: VehicleOption = None) -> None:
         cached = kernels_cached()
         model = load_vehicle(vehicle)
         if not cached:
-            _compile_notice()
+            _compile_notice("all")
         with _about(vehicle):
             wall = warm_kernels(model)
         word = "loaded from the cache" if cached else "compiled and cached"
@@ -76,8 +76,9 @@ def validate(
 ) -> None:
     """Check a vehicle, scenario, mission or campaign file and say what is wrong.
 
-    Prints one line naming the file, the field and the problem, and exits with 2, when the file
-    is invalid; exits with 0 and says what the file is otherwise. Besides every field, it checks
+    Prints every problem of an invalid file, one a line naming the file, the field and the
+    problem (an unknown key is told the closest known one), and exits with 2; exits with 0 and
+    says what the file is otherwise. Besides every field, it checks
     what would stop a run: a mass matrix that is not positive definite, a mechanism singular in
     its flapping range, limb gains too fast for the step.
 
@@ -124,7 +125,7 @@ def validate(
             file, "", "not a vehicle file (no 'hull' section), scenario, mission or campaign file"
         )
 
-    _guarded(ctx, action)
+    _guarded(ctx, action, every_problem=True)
 
 
 @app.command()

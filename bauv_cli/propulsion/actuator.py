@@ -98,6 +98,12 @@ def _per_limb(values: np.ndarray, name: str) -> np.ndarray:
     return array
 
 
+def _length_span(shortest: float, longest: float) -> str:
+    """``spans 182.4-205.9 mm``, or ``stays at 193.6 mm`` for a length that does not change."""
+    low, high = f"{shortest * 1e3:.1f}", f"{longest * 1e3:.1f}"
+    return f"stays at {low} mm" if low == high else f"spans {low}-{high} mm"
+
+
 def actuator_check(
     actuator: Actuator,
     limb_speeds: np.ndarray,
@@ -132,10 +138,8 @@ def actuator_check(
                 f"actuator's {actuator.stroke * 1e3:.1f} mm"
             )
         if d_min[i] < lo or d_max[i] > hi:
-            warnings.append(
-                f"limb {limb} spans {d_min[i] * 1e3:.1f}-{d_max[i] * 1e3:.1f} mm, outside the "
-                f"actuator's length range {lo * 1e3:.1f}-{hi * 1e3:.1f} mm"
-            )
+            warnings.append(f"limb {limb} {_length_span(d_min[i], d_max[i])}, outside the "
+                            f"actuator's length range {lo * 1e3:.1f}-{hi * 1e3:.1f} mm")  # fmt: skip
     speed_ratio = float(peak_speed.max() / actuator.max_speed)
     force_ratio = float(peak_force.max() / actuator.max_force)
     stroke_ratio = float(used.max() / actuator.stroke)

@@ -4,7 +4,8 @@ The kernels are compiled on their first call and cached next to their modules (o
 user cache when the package is read-only), so only the first run on a machine pays for the
 compilation. :func:`warm_kernels` makes that first call on a tiny run of every kind (pd and
 ideal limbs, a mission's path length, the Python entry points), and :func:`kernels_cached`
-tells whether the cache is already there, so that the command line can say it is compiling.
+tells whether the cache is already there for the kernels a run calls (:func:`run_kernels`), so
+that the command line can say it is compiling exactly when it is.
 """
 
 from __future__ import annotations
@@ -36,10 +37,34 @@ def entry_kernels() -> tuple:
     )  # fmt: skip
 
 
-def kernels_cached() -> bool:
-    """Whether every entry kernel is in numba's on-disk cache (False when it cannot tell)."""
+#: The entry kernels each kind of run calls (and compiles, with the kernels they call): a
+#: free-swimming run (openloop, mission, campaign, calibrate) steps the whole vehicle, a
+#: captive one (sweep) only the propulsion. Only ``bauv warm`` calls vehicle_forces_kernel.
+RUN_KINDS = ("swim", "captive", "all")
+
+
+def run_kernels(run: str = "all") -> tuple:
+    """The entry kernels that a run of kind ``run`` (one of :data:`RUN_KINDS`) compiles."""
+    if run == "swim":
+        return (
+            kernels.advance_kernel, kernels.swim_outputs_kernel, step_kernels.propulsion_kernel,
+            dynamics_kernels.vehicle_rates_kernel, propulsion_kernels.fin_terms_kernel,
+        )  # fmt: skip
+    if run == "captive":
+        return (step_kernels.propulsion_kernel, propulsion_kernels.fin_terms_kernel)
+    if run == "all":
+        return entry_kernels()
+    raise ValueError(f"run kind {run!r} is not one of {RUN_KINDS}")
+
+
+def kernels_cached(entry: tuple | None = None) -> bool:
+    """Whether every kernel of ``entry`` (default: every entry kernel) is in numba's on-disk cache.
+
+    False when it cannot tell. A run that would compile nothing finds its kernels cached, so
+    the command line says "compiling" only when it will.
+    """
     try:
-        indexes = [kernel._cache._cache_file._index_path for kernel in entry_kernels()]
+        indexes = [kernel._cache._cache_file._index_path for kernel in entry or entry_kernels()]
     except AttributeError:  # pragma: no cover - numba internals changed
         return False
     return all(os.path.exists(index) for index in indexes)
