@@ -429,7 +429,7 @@ def calibrate(
     solves for the effective span whose straight cruise under full-range 2 Hz flapping is
     --speed (default 0.75 m/s, docs/model.md "Calibration"). Writes calibration.json and
     calibration.md into --out; docs/calibration.md is this report for the built-in vehicle.
-    Copy fin.span into your vehicle file. Takes a few minutes.
+    Copy fin.span into your vehicle file. Takes about 5 s once the simulation core is compiled.
 
     Example: bauv calibrate --out docs
     """

@@ -79,13 +79,36 @@ GEOMETRY_LABELS: dict[str, str] = {
 }
 
 
+def is_paper_vehicle(vehicle: Vehicle) -> bool:
+    """Whether Appendix B describes ``vehicle``, so that the paper's values are its reference.
+
+    True when the hull, mass, environment and hydrodynamics sections (the ones the coefficients
+    come from) equal the built-in vehicle's, overrides aside (the table marks those).
+    """
+    from bauv_cli.config.loading import load_vehicle
+
+    paper = load_vehicle(None)
+    sections = ("hull", "mass", "environment")
+    same = all(getattr(vehicle, name) == getattr(paper, name) for name in sections)
+    return (
+        same
+        and vehicle.hydrodynamics.model_copy(update={"overrides": paper.hydrodynamics.overrides})
+        == paper.hydrodynamics
+    )
+
+
 def coeffs_document(vehicle: Vehicle, coefficients: CoefficientSet | None = None) -> dict[str, Any]:
-    """The ``coeffs.json`` document of the interface contract."""
+    """The ``coeffs.json`` document of the interface contract.
+
+    ``paper`` and ``relative_difference`` are always there; ``paper_vehicle`` says whether
+    they compare like with like (:func:`is_paper_vehicle`), and the table shows them only then.
+    """
     coefficients = coefficients or compute_coefficients(vehicle)
     paper = paper_values()
     return {
         "schema": SCHEMA,
         "vehicle": vehicle.name,
+        "paper_vehicle": is_paper_vehicle(vehicle),
         "coefficients": dict(coefficients.values),
         "units": {name: COEFFICIENT_UNITS[name] for name in COEFFICIENT_NAMES},
         "paper": {name: paper[name] for name in COEFFICIENT_NAMES},

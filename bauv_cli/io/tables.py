@@ -22,32 +22,34 @@ def _fmt(value: Any) -> str:
 
 
 def coefficients_table(document: dict[str, Any]) -> Table:
-    """Name, symbol, computed value, unit, paper value and relative difference."""
-    table = Table(title=f"Hydrodynamic coefficients of {literal(document.get('vehicle', 'vehicle'))}")
-    for column, justify in (
-        ("name", "left"),
-        ("symbol", "left"),
-        ("value", "right"),
-        ("unit", "left"),
-        ("paper", "right"),
-        ("rel. diff.", "right"),
-    ):
+    """Name, symbol, computed value and unit, and for the paper's vehicle its paper value.
+
+    The paper's value and the relative difference are shown for the paper's vehicle only
+    (``paper_vehicle``; True in files written before it existed): for another vehicle they
+    would compare different hulls, and a caption says why they are left out.
+    """
+    vehicle = literal(document.get("vehicle", "vehicle"))
+    compared = document.get("paper_vehicle", True) is not False
+    caption = None if compared else (
+        "The paper's values (Tables A2-A4) are for its own vehicle, not this one: not compared "
+        "here (coeffs.json keeps them under paper)."
+    )  # fmt: skip
+    table = Table(title=f"Hydrodynamic coefficients of {vehicle}", caption=caption)
+    columns = [("name", "left"), ("symbol", "left"), ("value", "right"), ("unit", "left")]
+    if compared:
+        columns += [("paper", "right"), ("rel. diff.", "right")]
+    for column, justify in columns:
         table.add_column(column, justify=justify)
     overridden = set(document.get("overridden", []))
     for name in COEFFICIENT_NAMES:
         value = document["coefficients"][name]
-        diff = document["relative_difference"][name]
         style = "yellow" if name in overridden else None
         label = f"{name} (override)" if name in overridden else name
-        table.add_row(
-            label,
-            COEFFICIENT_SYMBOLS[name],
-            f"{value:.5g}",
-            document["units"][name],
-            f"{document['paper'][name]:.5g}",
-            f"{100.0 * diff:+.2f} %",
-            style=style,
-        )
+        cells = [label, COEFFICIENT_SYMBOLS[name], f"{value:.5g}", document["units"][name]]
+        if compared:
+            diff = document["relative_difference"][name]
+            cells += [f"{document['paper'][name]:.5g}", f"{100.0 * diff:+.2f} %"]
+        table.add_row(*cells, style=style)
     return table
 
 
