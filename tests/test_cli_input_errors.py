@@ -261,6 +261,7 @@ def test_validate_warns_about_a_legal_but_unstable_or_sinking_vehicle(tmp_path):
     odd.write_text(yaml.safe_dump(data))
     result = _run(["validate", str(odd)], tmp_path)
     assert result.returncode == 0, result.stderr
-    assert "10.0 mm above the CB" in result.stdout and "sinks when the fin stops" in result.stdout
+    # warnings go to stderr (issue 15: results on stdout, warnings and notices on stderr)
+    assert "10.0 mm above the CB" in result.stderr and "sinks when the fin stops" in result.stderr
     plain = _run(["validate", str(builtin_vehicle_path())], tmp_path)
-    assert "warning" not in plain.stdout
+    assert "warning" not in plain.stdout + plain.stderr

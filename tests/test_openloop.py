@@ -99,7 +99,7 @@ def test_openloop_command_writes_the_contract_files(tmp_path, short_scenario):
     times = [float(r[0]) for r in rows[1:]]
     assert times[0] == 0.0 and times[-1] == pytest.approx(2.0)
     assert max(b - a for a, b in itertools.pairwise(times)) <= 0.02 + 1e-9  # >= 50 Hz
-    assert "warning" in result.stdout
+    assert "warning" in result.stderr and "warning" not in result.stdout  # warnings: stderr
 
 
 def test_the_schedule_turns_the_fin_off(vehicle, short_scenario):

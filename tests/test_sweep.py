@@ -184,7 +184,7 @@ def test_sweep_command_writes_the_contract_files(tmp_path):
     assert doc["tracking"]["beta_peak"] == 0.0  # ideal limbs
     header = (out / "sweep.csv").read_text().splitlines()[0].split(",")
     assert header[:9] == ["t", "beta", "beta_desired", "F_X", "F_Y", "F_Z", "K", "M", "N"]
-    assert "warning" in result.stdout
+    assert "warning" in result.stderr and "warning" not in result.stdout  # warnings: stderr
 
 
 def test_sweep_command_refuses_a_bad_mode(tmp_path):
