@@ -205,6 +205,18 @@ def test_every_command_accepts_quiet(tmp_path, args):
         assert quiet.stderr.strip() and quiet.stderr.splitlines()[0] == loud.stderr.splitlines()[0]
 
 
+@pytest.mark.slow
+def test_a_quiet_campaign_prints_its_tables_and_nothing_on_stderr(tmp_path):
+    (tmp_path / "tiny.yaml").write_text(
+        "name: tiny\nbase: {mission: paper-table4}\n"
+        "axes:\n  - {path: mission.guidance.deadband_deg, values: [5.0, 10.0]}\n"
+    )
+    result = run_bauv(["campaign", "tiny.yaml", "--out", "c", "--workers", "1", "--quiet"], cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == ""  # no "runs to fly" notice, no progress, no library warnings
+    assert "campaign tiny (mission)" in result.stdout and "wrote " in result.stdout
+
+
 # --- 3. one limb warning, on stderr ----------------------------------------------------------
 
 

@@ -195,7 +195,7 @@ def campaign(
                                        strict=True) if not (retry_failed and status == "failed")
         }  # fmt: skip
         todo = [run for run in runs if run[1] not in skip]
-        _note(
+        _say(
             f"{prepared.campaign.name}: {len(runs)} runs, {len(runs) - len(todo)} already stored in {target}"
         )
         throughput: dict[str, Any] = (store.previous or {}).get("throughput", {"runs": 0})
