@@ -113,7 +113,7 @@ def test_parts_or_trajectories_as_a_file_is_refused_before_the_cluster(tmp_path,
     assert done.returncode == 2, done.stderr
     line = _one_line(done.stderr)
     assert f"{out / name}: is a regular file, where a campaign keeps a directory" in line
-    assert "runs to fly" not in done.stdout
+    assert "runs to fly" not in done.stdout + done.stderr
 
 
 def test_a_directory_named_like_a_part_is_called_what_it_is(tmp_path):
@@ -371,9 +371,9 @@ def test_a_scheduler_without_workers_is_waited_for_then_refused(tmp_path):
             env=SHORT_CONNECT, timeout=120,
         )  # fmt: skip
     assert done.returncode == 2, done.stderr
-    assert "waiting up to 2 s for workers to join" in done.stdout
+    assert "waiting up to 2 s for workers to join" in done.stderr  # a notice (--quiet drops it)
     assert "no worker joined within 2 s (--wait-workers)" in _one_line(done.stderr)
-    assert "worker thread" not in done.stdout
+    assert "worker thread" not in done.stdout + done.stderr
     assert not (tmp_path / "o" / "campaign.lock").exists()
 
 
@@ -400,8 +400,8 @@ def test_a_small_campaign_resumes_past_a_damaged_part_with_a_clean_terminal(tmp_
         if held is not None:
             held.close()
     assert done.returncode == 0, done.stderr
-    assert "--workers 16: starting 4 (4 runs to fly)" in done.stdout
-    assert "4 runs to fly on a local cluster (4 workers)" in done.stdout
+    assert "--workers 16: starting 4 (4 runs to fly)" in done.stderr  # notices
+    assert "4 runs to fly on a local cluster (4 workers)" in done.stderr
     assert "8787" not in done.stderr and "Traceback" not in done.stderr
     warnings = [line for line in done.stderr.splitlines() if line.startswith("warning:")]
     assert len(warnings) == 1 and "part-000001.parquet is damaged" in warnings[0]

@@ -26,10 +26,13 @@ from bauv_cli.cli.app import (
     VehicleOption,
     _compile_notice,
     _guarded,
+    _note,
+    _print_warning,
     _say,
     app,
     console,
     error_console,
+    notice_console,
 )
 from bauv_cli.config.errors import InputError
 
@@ -72,7 +75,8 @@ def _run_progress(total: int, label: str) -> Iterator[Callable[[bool], None]]:
     with Progress(
         TextColumn("[progress.description]{task.description}"), BarColumn(), MofNCompleteColumn(),
         TextColumn("runs, {task.fields[failed]} failed"), TimeRemainingColumn(),
-        console=error_console, transient=True, disable=not error_console.is_terminal,
+        console=notice_console, transient=True,
+        disable=notice_console.quiet or not notice_console.is_terminal,
     ) as bar:  # fmt: skip
         from bauv_cli.io.text import literal
 
@@ -132,7 +136,7 @@ def _client(scheduler: str | None, workers: int, wait_workers: float) -> Iterato
     logging.getLogger("distributed").setLevel(logging.ERROR)  # its shutdown chatter is not ours
     logging.getLogger("asyncio").setLevel(logging.CRITICAL)  # a stop's closed comms, likewise
     with remote_client(scheduler) if scheduler else local_client(workers, signals_held) as client:
-        if scheduler and not wait_for_workers(client, wait_workers, _say):
+        if scheduler and not wait_for_workers(client, wait_workers, _note):
             raise InputError(
                 None, "--scheduler", f"{scheduler!r}: no worker joined within {wait_workers:g} s "
                 "(--wait-workers); start workers with: dask worker ADDRESS --nthreads 1",
@@ -159,7 +163,7 @@ def _fly(
     with _client(scheduler, workers, wait_workers) as (client, described):
         threads = worker_threads(client)
         where = scheduler or "a local cluster"
-        _say(f"{count} runs to fly on {where} ({described})")
+        _note(f"{count} runs to fly on {where} ({described})")
         ready = time.perf_counter()
         with _run_progress(count, prepared.campaign.name) as advance:
 
@@ -194,7 +198,7 @@ def _resume_and_fly(
     store = CampaignStore(target, prepared, total, batch_rows=min(256, max(1, total // 50)))
     stored = store.stored()
     for warning in store.warnings:
-        error_console.print(f"warning: {warning}", markup=False, highlight=False)
+        _print_warning(warning)
     skip = {
         key for key, status in zip(stored.column("key").to_pylist(), stored.column("status").to_pylist(),
                                    strict=True) if not (retry_failed and status == "failed")
@@ -208,7 +212,7 @@ def _resume_and_fly(
         todo = (run for run in prepared.iter_runs() if run[1] not in skip)
         local, why = local_workers(workers, count)
         if why and not scheduler:
-            _say(why)
+            _note(why)
         try:
             throughput = _fly(store, todo, count, scheduler, local, wait_workers, keep_trajectories)
         except KeyboardInterrupt as exc:
@@ -316,7 +320,7 @@ def campaign(
         check_layout(target)
         with campaign_lock(target) as notices:
             for notice in notices:
-                error_console.print(f"note: {notice}", markup=False, highlight=False)
+                _note(f"note: {notice}")
             _resume_and_fly(
                 prepared, target, scheduler, workers, wait_workers, keep_trajectories, retry_failed
             )
