@@ -372,7 +372,9 @@ def test_a_scheduler_without_workers_is_waited_for_then_refused(tmp_path):
         )  # fmt: skip
     assert done.returncode == 2, done.stderr
     assert "waiting up to 2 s for workers to join" in done.stderr  # a notice (--quiet drops it)
-    assert "no worker joined within 2 s (--wait-workers)" in _one_line(done.stderr)
+    notice, error = done.stderr.splitlines()  # the wait's notice, then the one error line
+    assert notice.startswith("waiting up to 2 s")
+    assert "no worker joined within 2 s (--wait-workers)" in error
     assert "worker thread" not in done.stdout + done.stderr
     assert not (tmp_path / "o" / "campaign.lock").exists()
 
