@@ -159,10 +159,20 @@ def _say(text: str) -> None:
     console.print(visible(text), markup=False, highlight=False, soft_wrap=True)
 
 
+def _repair_kernel_cache() -> None:
+    """Remove damaged files of numba's cache before the first kernel call, and say so."""
+    from bauv_cli.simulation.cache import repair_kernel_cache
+
+    notice = repair_kernel_cache().notice()
+    if notice:
+        error_console.print(notice, markup=False, highlight=False)
+
+
 def _compile_notice() -> None:
     """Say so when this run will compile the simulation core (no cache on this machine yet)."""
     from bauv_cli.simulation.warm import kernels_cached
 
+    _repair_kernel_cache()  # a damaged cache would fail the first kernel call
     if not kernels_cached():
         error_console.print(
             "compiling the simulation core (first run on this machine, about 20 s; "

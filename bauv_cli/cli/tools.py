@@ -20,6 +20,7 @@ from bauv_cli.cli.app import (
     _guarded,
     _print_actuator,
     _print_warning,
+    _repair_kernel_cache,
     _say,
     _scenario_and_vehicle,
     app,
@@ -55,6 +56,7 @@ def warm(ctx: typer.Context, vehicle: VehicleOption = None) -> None:
         from bauv_cli.config.loading import load_vehicle
         from bauv_cli.simulation.warm import kernels_cached, warm_kernels
 
+        _repair_kernel_cache()
         cached = kernels_cached()
         model = load_vehicle(vehicle)
         if not cached:
