@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import pickle
-import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -127,3 +127,174 @@ def test_a_damaged_numba_cache_is_repaired_by_the_next_command(tmp_path):
     assert warm.returncode == 0, warm.stderr
     assert "Traceback" not in warm.stderr
     assert "cache of the simulation core was damaged" in warm.stderr and "recompiling" in warm.stderr
+
+
+# -- a YAML alias bomb (Wrong item 7) --------------------------------------------------------
+
+
+def _alias_levels() -> str:
+    """Ten levels of ten aliases: 10^10 values once expanded, in under 600 bytes."""
+    lines = ["a0: &a0 [x, x, x, x, x, x, x, x, x, x]"]
+    lines += [f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 10) + "]" for i in range(1, 10)]
+    return "\n".join(lines) + "\n"
+
+
+def _run_bounded(args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
+    """``bauv ARGS`` with its address space bounded to 1 GiB (the bomb took 3 GB)."""
+    import resource
+    import sys
+
+    def bound() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
+
+    return subprocess.run(
+        [sys.executable, "-m", "bauv_cli", *args], cwd=cwd, capture_output=True, text=True,
+        timeout=120, preexec_fn=bound, env={**os.environ, "COLUMNS": "200"},
+    )  # fmt: skip
+
+
+BOMBS = {
+    "value": ("vehicle.yaml", "hull: *a9\n"),
+    "mapping key": ("vehicle.yaml", "? *a9\n: 1\n"),
+    "key of a nested mapping": ("mission.yaml", "waypoints:\n  - {? *a9 : 1}\n"),
+    "campaign axis": (
+        "campaign.yaml",
+        "name: c\nbase: {mission: square}\ndesign: grid\n"
+        "axes:\n  - {path: mission.guidance.deadband_deg, values: *a9}\n",
+    ),
+}
+
+
+@pytest.mark.parametrize("where", sorted(BOMBS))
+def test_an_alias_bomb_is_refused_in_one_line(tmp_path, where):
+    name, tail = BOMBS[where]
+    bomb = tmp_path / name
+    bomb.write_text(_alias_levels() + tail)
+    assert bomb.stat().st_size < 800
+    result = _run_bounded(["validate", str(bomb)], tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.count("\n") == 1, result.stderr
+    assert result.stderr.startswith(f"{bomb}: ")
+    assert "too many YAML aliases" in result.stderr
+
+
+def test_an_alias_bomb_in_a_campaign_file_is_refused_by_campaign(tmp_path):
+    name, tail = BOMBS["campaign axis"]
+    bomb = tmp_path / name
+    bomb.write_text(_alias_levels() + tail)
+    result = _run_bounded(["campaign", str(bomb), "--out", str(tmp_path / "out")], tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.startswith(f"{bomb}: ") and "too many YAML aliases" in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_few_anchors_and_aliases_still_load(tmp_path):
+    from bauv_cli.config.loading import load_mission
+
+    mission = tmp_path / "m.yaml"
+    mission.write_text(
+        "name: aliased\n"
+        "initial_state: {position: &origin [0.0, 0.0, 0.0], attitude_deg: [0.0, 0.0, 0.0]}\n"
+        "waypoints:\n  - [10.0, 0.0, 0.0]\n  - &corner [10.0, 10.0, 0.0]\n  - [0.0, 10.0, 0.0]\n"
+        "  - *origin\n"
+        "guidance: {}\n"
+        "simulation: &sim {max_time: 400.0, coast_time: 5.0}\n"
+    )
+    loaded = load_mission(mission)
+    assert [tuple(w) for w in loaded.waypoints] == [(10, 0, 0), (10, 10, 0), (0, 10, 0), (0, 0, 0)]
+
+
+def test_an_alias_inside_its_own_anchor_is_refused(tmp_path):
+    from bauv_cli.config.loading import read_yaml_mapping
+
+    looped = tmp_path / "loop.yaml"
+    looped.write_text("name: &x [1, *x]\n")
+    with pytest.raises(InputError) as caught:
+        read_yaml_mapping(looped)
+    assert caught.value.field == "name.1" and "own anchor" in caught.value.message
+
+
+def test_an_anchor_nested_again_through_an_alias_counts_its_full_depth(tmp_path):
+    from bauv_cli.config.loading import MAX_NESTING, read_yaml_mapping
+
+    deep = "[" * 20 + "1" + "]" * 20
+    aliased = tmp_path / "deep.yaml"
+    aliased.write_text(f"a: &d {deep}\nb: " + "[" * 20 + "*d" + "]" * 20 + "\n")
+    with pytest.raises(InputError) as caught:
+        read_yaml_mapping(aliased)
+    assert f"nested deeper than {MAX_NESTING} levels" in caught.value.message
+    assert caught.value.field.startswith("b.")
+
+
+# -- YAML 1.1's surprising scalars (questionable: sexagesimal numbers) -------------------------
+
+SURPRISES = {
+    "base-60 integer": ("15:00", "15:00 looks like a base-60 number; write 900 or quote it"),
+    "base-60 float": ("1:30.5", "1:30.5 looks like a base-60 number; write 90.5 or quote it"),
+    "octal": (
+        "0600",
+        "0600 looks like an octal number (384 in YAML 1.1); write 384, or 600 without the leading zero",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(SURPRISES))
+def test_yaml_11_numbers_are_refused_naming_file_and_field(tmp_path, case):
+    value, message = SURPRISES[case]
+    text = (ROOT / "bauv_cli" / "data" / "missions" / "square.yaml").read_text()
+    mission = tmp_path / "m.yaml"
+    mission.write_text(
+        text.replace("simulation: {max_time: 400.0, coast_time: 5.0}", f"simulation:\n  max_time: {value}\n")
+    )
+    result = run_bauv(["validate", str(mission)], cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr == f"{mission}: simulation.max_time: {message}\n"
+
+
+def test_quoted_base60_text_and_plain_numbers_are_kept(tmp_path):
+    from bauv_cli.config.loading import read_yaml_mapping
+
+    plain = tmp_path / "p.yaml"
+    plain.write_text('a: "15:00"\nb: 900\nc: 0\nd: 1e6\ne: 0.5\nf: 0x10\ng: 1_000\n')
+    assert read_yaml_mapping(plain) == {
+        "a": "15:00",
+        "b": 900,
+        "c": 0,
+        "d": 1e6,
+        "e": 0.5,
+        "f": 16,
+        "g": 1000,
+    }
+
+
+def test_yaml_11_word_booleans_and_dates_are_words(tmp_path):
+    """``yes/no/on/off`` and dates are strings (YAML 1.2); only true/false are booleans."""
+    from bauv_cli.config.loading import read_yaml_mapping
+
+    words = tmp_path / "w.yaml"
+    words.write_text("a: off\nb: On\nc: yes\nd: NO\ne: true\nf: False\ng: 2024-01-02\nh: [on, off]\n")
+    assert read_yaml_mapping(words) == {
+        "a": "off", "b": "On", "c": "yes", "d": "NO", "e": True, "f": False, "g": "2024-01-02",
+        "h": ["on", "off"],
+    }  # fmt: skip
+
+
+def test_a_schedule_with_mode_off_still_loads(tmp_path):
+    from bauv_cli.config.loading import load_scenario
+
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(
+        "name: stop\ninitial_state: {position: [0.0, 0.0, 0.0], attitude_deg: [0.0, 0.0, 0.0]}\n"
+        "schedule:\n  - {t: 0.0, mode: sideways, case: full, frequency: 2.0}\n"
+        "  - {t: 1.0, mode: off}\nsimulation: {duration: 2.0}\n"
+    )
+    assert [entry.mode for entry in load_scenario(scenario).schedule] == ["sideways", "off"]
+
+
+def test_a_name_that_yaml_11_reads_as_a_boolean_is_the_word(tmp_path):
+    from bauv_cli.config.loading import load_mission
+
+    text = (ROOT / "bauv_cli" / "data" / "missions" / "square.yaml").read_text()
+    mission = tmp_path / "m.yaml"
+    mission.write_text(text.replace("name: square", "name: no"))
+    assert load_mission(mission).name == "no"

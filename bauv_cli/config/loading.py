@@ -30,8 +30,19 @@ class _Loader(yaml.SafeLoader):
     """PyYAML's safe loader, reading ``1e6`` and ``2.5E-3`` as numbers (as YAML 1.2 does).
 
     YAML 1.1, which PyYAML implements, needs a dot in a float (``1.0e6``) and reads ``1e6`` as
-    a string, which the schemas would then refuse.
+    a string, which the schemas would then refuse. It counts the uses of aliases
+    (``alias_uses``), which :class:`_NodeCheck` bounds.
     """
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self.alias_uses = 0
+
+    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node | None:
+        """Compose one node, counting it when it is an alias (``*name``)."""
+        if self.check_event(yaml.AliasEvent):
+            self.alias_uses += 1
+        return super().compose_node(parent, index)
 
 
 _Loader.add_implicit_resolver(
@@ -178,45 +189,137 @@ def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
 
 
 def _load_checked(path: Path, text: str) -> Any:
-    """Parse ``text`` once: compose the node tree, refuse duplicate keys, then construct it."""
+    """Parse ``text`` once: compose the node tree, check it (:class:`_NodeCheck`), construct it."""
     loader = _Loader(text)  # a SafeLoader subclass: safe
     try:
         node = loader.get_single_node()
-        _refuse_duplicate_keys(path, node)
+        if node is not None:
+            _NodeCheck(path, aliases=loader.alias_uses).walk(node, "", 0)
         return None if node is None else loader.construct_document(node)
     finally:
         loader.dispose()
 
 
-def _refuse_duplicate_keys(
-    path: Path, node: yaml.Node | None, where: str = "", seen_nodes: set[int] | None = None,
-    depth: int = 0,
-) -> None:  # fmt: skip
-    """Refuse a mapping that repeats a key (PyYAML would silently keep the last value).
+#: Most values a file may expand to through YAML aliases: bauv's own files hold a few
+#: hundred; a 1000-waypoint mission about 4000. Ten levels of ten aliases would be 10^10.
+MAX_EXPANDED_VALUES = 100_000
 
-    Each node is checked once, so aliases (even recursive ones) cost nothing more; nesting
-    deeper than :data:`MAX_NESTING` is refused.
+_INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+_BOOL_TAG, _STR_TAG = "tag:yaml.org,2002:bool", "tag:yaml.org,2002:str"
+_TIMESTAMP_TAG = "tag:yaml.org,2002:timestamp"
+#: YAML 1.1 booleans that YAML 1.2 (and every reader of ``mode: off``) takes as words.
+_WORD_BOOLEANS = {"yes", "no", "on", "off"}
+_OCTAL = re.compile(r"^[-+]?0[0-7_]+$")
+
+
+def _base60(text: str) -> int | float:
+    """The number YAML 1.1 reads ``15:00`` or ``1:30.5`` as (900, 90.5)."""
+    sign = -1 if text.startswith("-") else 1
+    value: int | float = 0
+    for part in text.lstrip("+-").replace("_", "").split(":"):
+        value = value * 60 + (float(part) if "." in part else int(part))
+    return sign * value
+
+
+def _scalar_problem(node: yaml.ScalarNode) -> str | None:
+    """What YAML 1.1 would read surprisingly in a plain scalar; the surprise-free ones are fixed.
+
+    ``yes``/``no``/``on``/``off`` and dates become strings (as in YAML 1.2); a base-60 number
+    (``15:00`` = 900) or a leading-zero octal one (``010`` = 8) is refused.
     """
-    seen_nodes = set() if seen_nodes is None else seen_nodes
-    if node is None or id(node) in seen_nodes:
-        return
-    if depth > MAX_NESTING:
-        raise InputError(path, where, f"nested deeper than {MAX_NESTING} levels")
-    seen_nodes.add(id(node))
-    if isinstance(node, yaml.MappingNode):
+    if node.style is not None:  # quoted or block text: a string, as written
+        return None
+    if (node.tag == _BOOL_TAG and node.value.lower() in _WORD_BOOLEANS) or node.tag == _TIMESTAMP_TAG:
+        node.tag = _STR_TAG
+    elif node.tag in (_INT_TAG, _FLOAT_TAG) and ":" in node.value:
+        return f"{node.value} looks like a base-60 number; write {_base60(node.value)} or quote it"
+    elif node.tag == _INT_TAG and _OCTAL.match(node.value):
+        digits = node.value.replace("_", "")
+        octal, decimal = int(digits, 8), int(digits, 10)
+        return (
+            f"{node.value} looks like an octal number ({octal} in YAML 1.1); "
+            f"write {octal}, or {decimal} without the leading zero"
+        )
+    return None
+
+
+class _NodeCheck:
+    """One walk of a composed YAML node tree, before anything is constructed from it.
+
+    It refuses duplicate keys (PyYAML would keep the last value silently), keys that are not
+    scalars, nesting deeper than :data:`MAX_NESTING`, an alias inside its own anchor, aliases
+    that expand to more than :data:`MAX_EXPANDED_VALUES` values (an "alias bomb": composing
+    shares the aliased nodes, but every reader of the data would expand them), and YAML 1.1's
+    surprising numbers (:func:`_scalar_problem`). Each node is walked once: its expanded size
+    and height are kept, so an alias costs one look-up.
+    """
+
+    def __init__(self, path: Path, aliases: int) -> None:
+        self.path = path
+        self.aliases = aliases
+        self.measured: dict[int, tuple[int, int]] = {}  # id(node) -> (expanded values, height)
+        self.open: set[int] = set()  # nodes being walked
+
+    def fail(self, where: str, message: str) -> None:
+        raise InputError(self.path, where, message)
+
+    def walk(self, node: yaml.Node, where: str, depth: int) -> tuple[int, int]:
+        """The values ``node`` expands to and its height; raises :class:`InputError`."""
+        known = self.measured.get(id(node))
+        if known is None:
+            if id(node) in self.open:
+                self.fail(where, "a YAML alias is used inside its own anchor: the data would never end")
+            if depth > MAX_NESTING:
+                self.fail(where, f"nested deeper than {MAX_NESTING} levels")
+            self.open.add(id(node))
+            known = self._measure(node, where, depth)
+            self.open.discard(id(node))
+            self.measured[id(node)] = known
+        size, height = known
+        if depth + height > MAX_NESTING:
+            self.fail(where, f"nested deeper than {MAX_NESTING} levels")
+        if self.aliases and size > MAX_EXPANDED_VALUES:
+            self.fail(
+                where,
+                f"too many YAML aliases: {self.aliases} uses expand this to more than "
+                f"{MAX_EXPANDED_VALUES} values",
+            )
+        return known
+
+    def _measure(self, node: yaml.Node, where: str, depth: int) -> tuple[int, int]:
+        if isinstance(node, yaml.ScalarNode):
+            problem = _scalar_problem(node)
+            if problem:
+                self.fail(where, problem)
+            return 1, 0
+        children = self._children(node, where, depth)
+        sizes = [self.walk(child, field, depth + 1) for field, child in children]
+        return 1 + sum(s for s, _ in sizes), 1 + max((h for _, h in sizes), default=0)
+
+    def _children(self, node: yaml.Node, where: str, depth: int) -> list[tuple[str, yaml.Node]]:
+        """The children of a collection with their dotted paths; mapping keys are checked."""
+
+        def join(part: object) -> str:
+            return f"{where}.{part}" if where else str(part)
+
+        if isinstance(node, yaml.SequenceNode):
+            return [(join(index), item) for index, item in enumerate(node.value)]
+        children: list[tuple[str, yaml.Node]] = []
         seen: set[str] = set()
         for key_node, value_node in node.value:
+            line = key_node.start_mark.line + 1
+            try:  # a key's size first: an alias bomb may be a key
+                self.walk(key_node, "", depth + 1)
+            except InputError as exc:
+                self.fail(where, f"the key at line {line}: {exc.message}")
+            if not isinstance(key_node, yaml.ScalarNode):
+                self.fail(where, f"the key at line {line} is a {key_node.id}: a key must be a name")
             key = str(key_node.value)
-            field = f"{where}.{key}" if where else key
             if key in seen:
-                line = key_node.start_mark.line + 1
-                raise InputError(path, field, f"duplicate key (again at line {line})")
+                self.fail(join(key), f"duplicate key (again at line {line})")
             seen.add(key)
-            _refuse_duplicate_keys(path, value_node, field, seen_nodes, depth + 1)
-    elif isinstance(node, yaml.SequenceNode):
-        for index, item in enumerate(node.value):
-            field = f"{where}.{index}" if where else str(index)
-            _refuse_duplicate_keys(path, item, field, seen_nodes, depth + 1)
+            children.append((join(key), value_node))
+        return children
 
 
 def _dotted(loc: tuple[int | str, ...]) -> str:

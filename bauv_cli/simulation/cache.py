@@ -62,13 +62,13 @@ class CacheRepair:
 
 
 def _mirrored(root: Path, module_folder: Path) -> Path:
-    """numba's folder for a module's caches under a cache root (``<name>_<sha1>``)."""
-    digest = hashlib.sha1(str(module_folder).encode()).hexdigest()  # noqa: S324 - numba's name
+    """Numba's folder for a module's caches under a cache root (``<name>_<sha1>``)."""
+    digest = hashlib.sha1(str(module_folder).encode()).hexdigest()
     return root / f"{module_folder.name}_{digest}"
 
 
 def _user_cache_root() -> Path:
-    """numba's user-wide cache folder (appdirs' ``user_cache_dir`` for ``numba``)."""
+    """Numba's user-wide cache folder (appdirs' ``user_cache_dir`` for ``numba``)."""
     home = Path.home()
     if sys.platform == "darwin":
         return home / "Library" / "Caches" / "numba"
@@ -106,7 +106,7 @@ def _whole_pickles(data: bytes, count: int) -> bool:
         for _ in range(count):
             for _opcode in pickletools.genops(stream):
                 pass
-    except Exception:  # noqa: BLE001 - any parse failure means the file is damaged
+    except Exception:
         return False
     return stream.tell() == len(data)
 
@@ -136,9 +136,7 @@ def _kernel_files(folder: Path, module: str) -> dict[str, list[Path]]:
 
 def damaged_kernels(folder: Path, module: str) -> list[list[Path]]:
     """The files of each kernel of ``module`` in ``folder`` that has a damaged file."""
-    return [
-        files for files in _kernel_files(folder, module).values() if any(is_damaged(f) for f in files)
-    ]
+    return [files for files in _kernel_files(folder, module).values() if any(is_damaged(f) for f in files)]
 
 
 def _remove(folder: Path, files: Iterable[Path]) -> list[Path]:
