@@ -270,7 +270,7 @@ def coeffs(
         from bauv_cli.io.files import check_output_dir
         from bauv_cli.io.tables import coefficients_table, geometry_table
 
-        check_output_dir(out)
+        check_output_dir(out, inputs=(vehicle,))
         model = load_vehicle(vehicle)
         document = coeffs_document(model)
         paths = write_coeffs(out, document)  # files first: a closed pipe cannot lose them
@@ -375,7 +375,7 @@ def calibrate(
         from bauv_cli.simulation.checks import check_runnable
         from bauv_cli.simulation.stability import sway_yaw_stability
 
-        check_output_dir(out)
+        check_output_dir(out, inputs=(vehicle,))
         model = load_vehicle(vehicle)
         with _about(vehicle):
             plant = check_runnable(model)  # the one plant: the fin variants share it
@@ -435,9 +435,9 @@ def sweep(
         from bauv_cli.simulation.checks import check_runnable
         from bauv_cli.simulation.sweep import run_sweep, sweep_plan
 
-        target = check_output_dir(out or Path("outputs/sweep") / mode.value)
+        target = check_output_dir(out or Path("outputs/sweep") / mode.value, inputs=(vehicle,))
         if plot:  # the figures' folder too, before a run that might take long
-            check_output_dir(target / "figures")
+            check_output_dir(target / "figures", inputs=(vehicle,))
         model = load_vehicle(vehicle)
         with _about(vehicle):
             check_runnable(model, controller=controller.value)
@@ -527,9 +527,11 @@ def openloop(
         from bauv_cli.io.trajectory import final_state_table, openloop_document, write_openloop
         from bauv_cli.simulation.openloop import run_open_loop
 
-        target = check_output_dir(out or Path("outputs/openloop") / scenario_file.stem)
+        target = check_output_dir(
+            out or Path("outputs/openloop") / scenario_file.stem, inputs=(scenario_file, vehicle)
+        )
         if plot:  # the figures' folder too, before a run that might take long
-            check_output_dir(target / "figures")
+            check_output_dir(target / "figures", inputs=(scenario_file, vehicle))
         scenario, model, vehicle_path, plant = _scenario_and_vehicle(scenario_file, vehicle)
         start = time.perf_counter()
         with _progress(scenario.simulation.duration, scenario.name) as advance, _about(vehicle_path):

@@ -180,7 +180,9 @@ def campaign(
         from bauv_cli.io.campaign import CampaignStore, campaign_document, failed_examples
         from bauv_cli.io.files import check_output_dir
 
-        target = check_output_dir(out or Path("outputs/campaign") / campaign_file.stem)
+        target = check_output_dir(
+            out or Path("outputs/campaign") / campaign_file.stem, inputs=(campaign_file, vehicle)
+        )
         if not campaign_file.exists():
             raise InputError(campaign_file, "", "file does not exist")
         prepared = prepare_campaign(campaign_file, vehicle)

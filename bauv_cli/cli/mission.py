@@ -82,9 +82,11 @@ def mission(
         from bauv_cli.io.files import check_output_dir
         from bauv_cli.io.mission import mission_document, write_mission
 
-        target = check_output_dir(out or Path("outputs/mission") / mission_file.stem)
+        target = check_output_dir(
+            out or Path("outputs/mission") / mission_file.stem, inputs=(mission_file, vehicle)
+        )
         if plot:  # the figures' folder too, before a run that might take long
-            check_output_dir(target / "figures")
+            check_output_dir(target / "figures", inputs=(mission_file, vehicle))
         plan, model, vehicle_path, plant = mission_and_vehicle(mission_file, vehicle)
         if law is not None:
             if law not in GUIDANCE_LAWS:

@@ -6,8 +6,9 @@ dotted field path and the problem; nothing here prints or exits.
 
 from __future__ import annotations
 
+import os
 import re
-import stat
+from collections.abc import Iterable
 from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
@@ -16,6 +17,8 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.files import MAX_FILE_BYTES as MAX_FILE_BYTES  # re-exported: the input bound
+from bauv_cli.config.files import input_file_problem, read_input_text
 from bauv_cli.config.mission import Mission
 from bauv_cli.config.scenario import Scenario
 from bauv_cli.config.schema import Vehicle
@@ -85,7 +88,7 @@ def builtin_missions() -> dict[str, Path]:
 
 def _resolve_builtin(path: str | Path, kind: str) -> Path:
     path = Path(path)
-    if path.exists():
+    if os.path.lexists(path):  # a file, or a link (even a broken one or a loop): never replaced
         return path
     builtin = _builtin_files(kind)
     name = path.stem if path.suffix in (".yaml", ".yml") else path.name
@@ -113,43 +116,29 @@ def resolve_mission_file(path: str | Path) -> Path:
 def resolve_any_file(path: str | Path) -> Path:
     """A file, else the built-in scenario or mission it names (scenarios first)."""
     resolved = resolve_scenario_file(path)
-    return resolved if resolved.exists() else resolve_mission_file(path)
+    return resolved if os.path.lexists(resolved) else resolve_mission_file(path)
+
+
+def _unreadable_error(path: str | Path, kind: str, names: Iterable[str]) -> InputError:
+    """What ``path`` is (a link loop, a FIFO, ...), or that it does not exist, with the built-ins."""
+    problem = input_file_problem(path) or "is not a regular file"
+    if problem == "file does not exist":
+        problem += f" (built-in {kind}: {', '.join(sorted(names))})"
+    return InputError(path, "", problem)
 
 
 def missing_scenario_error(path: str | Path) -> InputError:
-    """The error for a scenario that is neither a file nor a built-in name."""
-    names = ", ".join(sorted(builtin_scenarios()))
-    return InputError(path, "", f"file does not exist (built-in scenarios: {names})")
+    """The error for a scenario that is neither a readable file nor a built-in name."""
+    return _unreadable_error(path, "scenarios", builtin_scenarios())
 
 
 def missing_mission_error(path: str | Path) -> InputError:
-    """The error for a mission that is neither a file nor a built-in name."""
-    names = ", ".join(sorted(builtin_missions()))
-    return InputError(path, "", f"file does not exist (built-in missions: {names})")
+    """The error for a mission that is neither a readable file nor a built-in name."""
+    return _unreadable_error(path, "missions", builtin_missions())
 
 
-#: Largest input file read [bytes]: every bauv file is a few kB; a 1000-waypoint mission is
-#: about 40 kB.
-MAX_FILE_BYTES = 1 << 20
 #: Deepest nesting of mappings and lists in an input file (bauv's own files nest 3 deep).
 MAX_NESTING = 32
-
-
-def _check_regular_file(path: Path) -> None:
-    """Refuse, before opening it, what is not a regular file of a sane size.
-
-    A FIFO would block the read, a device (``/dev/zero``) never ends, and a huge file costs
-    memory and minutes before its first error.
-    """
-    info = path.stat()  # FileNotFoundError, NotADirectoryError: handled by the caller
-    if stat.S_ISDIR(info.st_mode):
-        raise IsADirectoryError(path)
-    if not stat.S_ISREG(info.st_mode):
-        raise InputError(path, "", "not a regular file (a pipe, a device or a socket)")
-    if info.st_size > MAX_FILE_BYTES:
-        raise InputError(
-            path, "", f"{info.st_size} bytes is more than the {MAX_FILE_BYTES} bytes an input file may have"
-        )
 
 
 def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
@@ -158,20 +147,11 @@ def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
     Raises
     ------
     InputError
-        The file is missing, unreadable, empty, not YAML, or not a mapping.
+        The file is missing, not a regular file (:func:`input_file_problem`), unreadable,
+        empty, not YAML, or not a mapping.
     """
     path = Path(path)
-    try:
-        _check_regular_file(path)
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(path, "", "file does not exist") from None
-    except NotADirectoryError:
-        raise InputError(path, "", "file does not exist (a parent is a file)") from None
-    except IsADirectoryError:
-        raise InputError(path, "", "is a directory, not a file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(path, "", f"cannot be read ({exc.__class__.__name__})") from None
+    text = read_input_text(path)
     try:
         data = _load_checked(path, text)
     except RecursionError:
@@ -426,9 +406,14 @@ def scenario_vehicle_path(scenario: Scenario | Mission, scenario_path: str | Pat
     """The scenario's vehicle file resolved against the scenario's folder (None: built-in)."""
     if scenario.vehicle is None:
         return None
-    resolved = (Path(scenario_path).parent / scenario.vehicle).resolve()
-    if resolved.is_dir():
-        raise InputError(scenario_path, "vehicle", f"{resolved} is a directory, not a vehicle file")
-    if not resolved.is_file():
+    named = Path(scenario_path).parent / scenario.vehicle
+    try:
+        resolved = named.resolve()
+    except (OSError, RuntimeError):  # a symbolic-link loop (RuntimeError before Python 3.13)
+        resolved = Path(os.path.abspath(named))
+    problem = input_file_problem(resolved)
+    if problem == "file does not exist":
         raise InputError(scenario_path, "vehicle", f"vehicle file {resolved} does not exist")
+    if problem is not None:
+        raise InputError(scenario_path, "vehicle", f"{resolved} {problem}")
     return resolved

@@ -31,6 +31,7 @@ from bauv_cli.config.nomenclature import (
     MIN_FREQUENCY,
 )
 from bauv_cli.config.scenario import InitialState, RunEnvironment, RunSettings
+from bauv_cli.config.settings import MAX_DURATION, MAX_STEPS
 
 Vector3 = tuple[Real, Real, Real]
 
@@ -131,6 +132,22 @@ class MissionSimulation(RunSettings):
     def run_duration(self) -> float:
         """The longest run: max_time + coast_time [s]."""
         return self.max_time + self.coast_time
+
+    @model_validator(mode="after")
+    def _valid_settings(self) -> MissionSimulation:
+        """The run's bounds, named by the mission's own field (a mission has no duration)."""
+        total = self.run_duration
+        spent = f"max_time + coast_time = {total:g} s" if self.coast_time else f"{total:g} s"
+        if total > MAX_DURATION:
+            raise ValueError(f"max_time: {spent} is more than the {MAX_DURATION:g} s a run may last")
+        steps = total / self.dt
+        if steps > MAX_STEPS:
+            raise ValueError(
+                f"max_time: {spent} at dt = {self.dt:g} s is {steps:.3g} steps, more than the "
+                f"{MAX_STEPS:,} a run may take; use a larger dt or a shorter max_time"
+            )
+        self.settings()  # whole number of steps per output interval
+        return self
 
 
 class Mission(FileModel):

@@ -27,6 +27,8 @@ MIN_DT = 1.0e-5
 #: Most RK4 steps one run may take: 1.4 simulated hours at the default step, about 10 to 20
 #: minutes of wall time on this project's reference machine.
 MAX_STEPS = 1_250_000
+#: Longest simulated time of a run [s] (a mission's max_time + coast_time included).
+MAX_DURATION = 1.0e5
 #: Relative tolerance for "the output interval is a whole number of steps".
 STEP_MULTIPLE_TOLERANCE = 1e-6
 
@@ -46,7 +48,7 @@ class SimulationSettings(FileModel):
         le=10000.0,
         description="Output sampling rate [Hz]; 1/output_rate must be a whole number of steps.",
     )
-    duration: Real = Field(60.0, gt=0.0, le=1.0e5, description="Simulated time [s].")
+    duration: Real = Field(60.0, gt=0.0, le=MAX_DURATION, description="Simulated time [s].")
     max_distance: Real = Field(
         1.0e4,
         gt=0.0,

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.files import check_input_file
 
 
 def _current_umask() -> int:
@@ -38,18 +39,92 @@ def _current_umask() -> int:
     return mask
 
 
-def check_output_dir(out_dir: Path) -> Path:
+#: The file names bauv writes into an output directory (every command's result set).
+RESULT_FILES = frozenset({
+    "summary.json", "trajectory.csv", "sweep.json", "sweep.csv", "coeffs.json", "coeffs.csv",
+    "calibration.json", "calibration.md", "campaign.json", "campaign.parquet",
+})  # fmt: skip
+#: Folders of an output directory whose files bauv writes or replaces (figures, campaign parts).
+RESULT_FOLDERS = ("figures", "parts", "trajectories")
+#: Figure files, written into ``figures/`` (and refused as inputs there).
+FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
+#: Directories that are never an output directory: the root and the system's folders (the
+#: user's home folder itself is refused too). Below ``/proc`` and ``/sys`` nothing is.
+SYSTEM_DIRS = (
+    "/", "/bin", "/boot", "/dev", "/etc", "/home", "/lib", "/lib32", "/lib64", "/libx32", "/opt",
+    "/proc", "/root", "/run", "/sbin", "/srv", "/sys", "/usr", "/usr/bin", "/usr/lib",
+    "/usr/local", "/usr/sbin", "/usr/share", "/var", "/var/lib", "/var/log",
+)  # fmt: skip
+PSEUDO_FILE_SYSTEMS = ("/proc", "/sys")
+
+
+def _real(path: Path) -> Path:
+    """``path`` with every symbolic link resolved (as far as it exists), absolute."""
+    return Path(os.path.realpath(path))
+
+
+def _system_dir_problem(out_dir: Path) -> str | None:
+    """Why ``out_dir`` is no place for results (a system folder, the home folder), or None."""
+    real = _real(out_dir)
+    refused = {_real(Path(name)) for name in SYSTEM_DIRS} | {Path(name) for name in SYSTEM_DIRS}
+    if real in refused:
+        where = "the root directory" if real == Path("/") else "a system directory"
+        return f"output directory is {where} ({real}): give a folder of its own"
+    if any(real.is_relative_to(name) for name in PSEUDO_FILE_SYSTEMS):
+        return f"output directory is inside a system file system ({real})"
+    home = Path.home()
+    if real in (home, _real(home)):
+        return f"output directory is your home directory ({real}): give a folder of its own"
+    return None
+
+
+def _replaced_input(out_dir: Path, inputs: Iterable[Path | str | None]) -> Path | None:
+    """The first input a result written into ``out_dir`` would replace, or None.
+
+    An input is compared as the path it was named by (its folder's links resolved: a result
+    would replace that name) and as the file it leads to.
+    """
+    real_out = _real(out_dir)
+    for given in inputs:
+        if given is None or not os.path.lexists(given):
+            continue
+        given = Path(given)
+        for candidate in {_real(given.parent) / given.name, _real(given)}:
+            folder, name = candidate.parent, candidate.name
+            if folder == real_out and (name in RESULT_FILES or name.endswith(FIGURE_SUFFIXES)):
+                return given
+            if any(candidate.is_relative_to(real_out / sub) for sub in RESULT_FOLDERS):
+                return given
+    return None
+
+
+def check_output_dir(out_dir: Path, inputs: Iterable[Path | str | None] = ()) -> Path:
     """Check, before a run, that its results can be written to ``out_dir``; create nothing.
 
     The directory may not exist yet: then its nearest existing ancestor must be a writable
-    directory. A long run is not started only to fail at the end.
+    directory. A long run is not started only to fail at the end. The root, the system's
+    directories (:data:`SYSTEM_DIRS`) and the home folder itself are refused, and so is a
+    directory where a result would replace one of ``inputs`` (the files the run reads; each
+    one that exists must be a readable regular file, checked here too).
 
     Raises
     ------
     InputError
-        ``out_dir`` (or a parent) is a file, or the directory is not writable.
+        An input is not a regular file; ``out_dir`` (or a parent) is a file, is not writable,
+        is a system directory, or would receive a result under an input's name.
     """
     out_dir = Path(out_dir)
+    for given in inputs:
+        if given is not None and os.path.lexists(given):
+            check_input_file(given)
+    problem = _system_dir_problem(out_dir)
+    if problem is not None:
+        raise InputError(out_dir, "", problem)
+    replaced = _replaced_input(out_dir, inputs)
+    if replaced is not None:
+        raise InputError(
+            out_dir, "", f"the results would replace the input file {replaced}: choose another --out"
+        )
     probe = out_dir
     while not probe.exists():
         if probe.is_symlink():
