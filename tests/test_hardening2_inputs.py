@@ -298,3 +298,166 @@ def test_a_name_that_yaml_11_reads_as_a_boolean_is_the_word(tmp_path):
     mission = tmp_path / "m.yaml"
     mission.write_text(text.replace("name: square", "name: no"))
     assert load_mission(mission).name == "no"
+
+
+# -- what a path is: link loops, FIFOs, devices (questionable: "does not exist") ---------------
+
+SQUARE = ROOT / "bauv_cli" / "data" / "missions" / "square.yaml"
+
+
+def _kinds(tmp_path: Path) -> dict[str, tuple[Path, str]]:
+    loop = tmp_path / "loop.yaml"
+    loop.symlink_to("loop.yaml")
+    fifo = tmp_path / "fifo.yaml"
+    os.mkfifo(fifo)
+    zero = tmp_path / "zero.yaml"
+    zero.symlink_to("/dev/zero")
+    broken = tmp_path / "broken.yaml"
+    broken.symlink_to("nowhere.yaml")
+    return {
+        "loop": (loop, "is a symbolic-link loop"),
+        "fifo": (fifo, "is a FIFO, not a regular file"),
+        "device": (zero, "is a character device, not a regular file"),
+        "broken link": (broken, "is a broken symbolic link (to nowhere.yaml)"),
+    }
+
+
+COMMANDS = {
+    "validate": lambda f, out: ["validate", str(f)],
+    "coeffs --vehicle": lambda f, out: ["coeffs", "--vehicle", str(f), "--out", str(out)],
+    "openloop": lambda f, out: ["openloop", str(f), "--out", str(out)],
+    "mission": lambda f, out: ["mission", str(f), "--out", str(out)],
+    "mission --vehicle": lambda f, out: ["mission", "square", "--vehicle", str(f), "--out", str(out)],
+    "campaign": lambda f, out: ["campaign", str(f), "--out", str(out)],
+    "sweep --vehicle": lambda f, out: ["sweep", "--vehicle", str(f), "--out", str(out)],
+}
+
+
+@pytest.mark.parametrize("command", sorted(COMMANDS))
+def test_an_input_that_is_not_a_regular_file_is_named_for_what_it_is(tmp_path, command):
+    for kind, (path, words) in _kinds(tmp_path).items():
+        out = tmp_path / f"out-{kind}"
+        result = run_bauv(COMMANDS[command](path, out), cwd=tmp_path, timeout=60)
+        assert result.returncode == 2, (kind, result.stderr)
+        assert result.stderr == f"{path}: {words}\n", kind
+        assert not out.exists()
+
+
+def test_a_scenario_whose_vehicle_is_a_fifo_says_so(tmp_path):
+    os.mkfifo(tmp_path / "fifo.yaml")
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(
+        (ROOT / "bauv_cli" / "data" / "scenarios" / "sideways.yaml").read_text() + "vehicle: fifo.yaml\n"
+    )
+    result = run_bauv(["validate", str(scenario)], cwd=tmp_path, timeout=60)
+    assert result.returncode == 2
+    assert result.stderr == f"{scenario}: vehicle: {tmp_path / 'fifo.yaml'} is a FIFO, not a regular file\n"
+
+
+def test_a_fifo_put_in_place_after_the_check_does_not_block_the_read(tmp_path, monkeypatch):
+    from bauv_cli.config import files
+
+    fifo = tmp_path / "fifo.yaml"
+    os.mkfifo(fifo)
+    monkeypatch.setattr(files, "check_input_file", lambda path: None)  # the race: checked, then swapped
+    with pytest.raises(InputError) as caught:
+        files.read_input_text(fifo)
+    assert caught.value.message == "is a FIFO, not a regular file"
+
+
+# -- output directories (questionable: --out over an input, --out /) ---------------------------
+
+
+def test_an_out_whose_results_would_replace_the_mission_is_refused(tmp_path):
+    folder = tmp_path / "m"
+    folder.mkdir()
+    mission = folder / "trajectory.csv"
+    mission.write_text(SQUARE.read_text())
+    for out in (folder, tmp_path / "m" / "."):
+        result = run_bauv(["mission", str(mission), "--out", str(out)], cwd=tmp_path, timeout=60)
+        assert result.returncode == 2, result.stderr
+        assert result.stderr.count("\n") == 1
+        assert f"the results would replace the input file {mission}" in result.stderr
+    assert mission.read_text() == SQUARE.read_text()
+    assert sorted(p.name for p in folder.iterdir()) == ["trajectory.csv"]
+
+
+def test_an_input_reached_through_a_link_in_the_out_folder_is_refused(tmp_path):
+    folder = tmp_path / "m"
+    folder.mkdir()
+    (folder / "summary.json").write_text(SQUARE.read_text())
+    link = tmp_path / "square.yaml"
+    link.symlink_to(folder / "summary.json")
+    result = run_bauv(["mission", str(link), "--out", str(folder)], cwd=tmp_path, timeout=60)
+    assert result.returncode == 2
+    assert f"the results would replace the input file {link}" in result.stderr
+
+
+@pytest.mark.parametrize("command", ["coeffs", "campaign"])
+def test_a_vehicle_or_campaign_in_the_out_folder_under_a_result_name_is_refused(tmp_path, command):
+    from bauv_cli.config.loading import builtin_vehicle_path
+
+    folder = tmp_path / "o"
+    folder.mkdir()
+    if command == "coeffs":
+        vehicle = folder / "coeffs.json"
+        vehicle.write_text(builtin_vehicle_path().read_text())
+        args = ["coeffs", "--vehicle", str(vehicle), "--out", str(folder)]
+    else:
+        vehicle = folder / "campaign.json"
+        vehicle.write_text((ROOT / "missions" / "campaign-guidance.yaml").read_text())
+        args = ["campaign", str(vehicle), "--out", str(folder)]
+    result = run_bauv(args, cwd=tmp_path, timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert f"the results would replace the input file {vehicle}" in result.stderr
+    assert sorted(p.name for p in folder.iterdir()) == [vehicle.name]
+
+
+def test_an_input_beside_the_results_under_its_own_name_is_fine(tmp_path):
+    from bauv_cli.io.files import check_output_dir
+
+    mission = tmp_path / "mission.yaml"
+    mission.write_text(SQUARE.read_text())
+    assert check_output_dir(tmp_path, inputs=(mission, None, "square")) == tmp_path
+
+
+@pytest.mark.parametrize("out", ["/", "/usr", "/etc", "/bin", "/lib", "/var", "/proc/bauv", "HOME"])
+def test_system_and_home_directories_are_refused_as_out(tmp_path, out):
+    home = tmp_path / "home"
+    home.mkdir()
+    target = str(home) if out == "HOME" else out
+    # a vehicle that does not exist: a bauv that took the folder would stop there, writing nothing
+    args = ["coeffs", "--vehicle", str(tmp_path / "none.yaml"), "--out", target]
+    result = run_bauv(args, cwd=tmp_path, env={"HOME": str(home)}, timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith(f"{target}: output directory is ")
+    assert not Path(target, "coeffs.json").exists()
+
+
+def test_a_folder_of_its_own_below_home_is_fine(tmp_path, monkeypatch):
+    from bauv_cli.io.files import check_output_dir
+
+    monkeypatch.setenv("HOME", str(tmp_path))
+    assert check_output_dir(tmp_path / "results" / "coeffs") == tmp_path / "results" / "coeffs"
+
+
+# -- a mission's run bound names its own field (questionable: "simulation.duration") ----------
+
+
+@pytest.mark.parametrize(
+    ("simulation", "message"),
+    [
+        ("{max_time: 100000}", "max_time + coast_time = 100005 s is more than the 100000 s a run may last"),
+        ("{max_time: 99999, coast_time: 50}", "max_time + coast_time = 100049 s is more than the 100000 s"),
+        (
+            "{max_time: 10000, coast_time: 0}",
+            "10000 s at dt = 0.004 s is 2.5e+06 steps, more than the 1,250,000",
+        ),
+    ],
+)
+def test_a_mission_too_long_is_refused_at_max_time(tmp_path, simulation, message):
+    mission = tmp_path / "m.yaml"
+    mission.write_text(SQUARE.read_text().replace("{max_time: 400.0, coast_time: 5.0}", simulation))
+    result = run_bauv(["validate", str(mission)], cwd=tmp_path, timeout=60)
+    assert result.returncode == 2
+    assert result.stderr.startswith(f"{mission}: simulation.max_time: {message}")

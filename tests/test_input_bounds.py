@@ -48,11 +48,11 @@ def test_a_huge_file_is_refused_before_it_is_parsed(tmp_path):
 def test_devices_and_pipes_are_refused(tmp_path):
     _refused(
         _run(["coeffs", "--vehicle", "/dev/zero", "--out", "o"], tmp_path),
-        "/dev/zero: not a regular file (a pipe, a device or a socket)",
+        "/dev/zero: is a character device, not a regular file",
     )
     os.mkfifo(tmp_path / "pipe.yaml")
     _refused(
         _run(["validate", "pipe.yaml"], tmp_path),
-        "pipe.yaml: not a regular file (a pipe, a device or a socket)",
+        "pipe.yaml: is a FIFO, not a regular file",
     )
     assert not (tmp_path / "o").exists()
