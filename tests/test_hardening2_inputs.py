@@ -461,3 +461,18 @@ def test_a_mission_too_long_is_refused_at_max_time(tmp_path, simulation, message
     result = run_bauv(["validate", str(mission)], cwd=tmp_path, timeout=60)
     assert result.returncode == 2
     assert result.stderr.startswith(f"{mission}: simulation.max_time: {message}")
+
+
+def test_a_read_only_cache_folder_is_left_alone(tmp_path, monkeypatch):
+    """numba does not use a folder it cannot write: its damaged files cannot fail a run."""
+    from bauv_cli.simulation import cache
+
+    module = _fake_module(tmp_path)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
+    folder = _mirrored_folder(tmp_path / "cache", module)
+    index, _ = _write_kernel_cache(folder, "kernels.rates_kernel-12.py311")
+    index.write_bytes(b"")
+    writable = os.access
+    monkeypatch.setattr(cache.os, "access", lambda p, mode: False if Path(p) == folder else writable(p, mode))
+    assert cache.repair_kernel_cache([module]).notice() is None
+    assert index.exists()

@@ -168,15 +168,21 @@ def repair_kernel_cache(module_files: Iterable[Path] | None = None) -> CacheRepa
     module_files
         The kernel modules' source files (default: :func:`kernel_module_files`).
 
+    A folder numba cannot write (a read-only install) is left alone: numba does not use it
+    (its locators fall back to the next folder).
+
     Raises
     ------
     InputError
-        A damaged file cannot be removed: the message names the folder to delete.
+        A damaged file in a folder numba uses cannot be removed (a shared cache folder with
+        the sticky bit, a folder in place of a file): the message names the folder to delete.
     """
     removed: dict[Path, list[Path]] = {}
     for module_file in kernel_module_files() if module_files is None else module_files:
         module = module_file.stem
         for folder in cache_folders(module_file):
+            if not os.access(folder, os.W_OK | os.X_OK):
+                continue  # missing or read-only: numba neither reads nor writes it
             for files in damaged_kernels(folder, module):
                 removed.setdefault(folder, []).extend(_remove(folder, files))
     return CacheRepair(removed)
