@@ -72,7 +72,10 @@ def _system_dir_problem(out_dir: Path) -> str | None:
         return f"output directory is {where} ({real}): give a folder of its own"
     if any(real.is_relative_to(name) for name in PSEUDO_FILE_SYSTEMS):
         return f"output directory is inside a system file system ({real})"
-    home = Path.home()
+    try:
+        home = Path.home()
+    except RuntimeError:  # no HOME and no password entry: no home folder to protect
+        return None
     if real in (home, _real(home)):
         return f"output directory is your home directory ({real}): give a folder of its own"
     return None
