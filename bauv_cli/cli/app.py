@@ -169,14 +169,25 @@ def _note(text: str) -> None:
     notice_console.print(visible(text), markup=False, highlight=False)
 
 
+def _repair_kernel_cache() -> None:
+    """Remove damaged files of numba's cache before the first kernel call, and say so."""
+    from bauv_cli.simulation.cache import repair_kernel_cache
+
+    notice = repair_kernel_cache().notice()
+    if notice:
+        notice_console.print(notice, markup=False, highlight=False)
+
+
 def _compile_notice(run: str = "swim") -> None:
     """Say so when this run will compile the simulation core (its kernels are not cached yet).
 
-    ``run`` is the kind of run (:func:`bauv_cli.simulation.warm.run_kernels`): only the
-    kernels it calls are checked, so the notice stops once they are cached.
+    Repairs a damaged cache first (a damaged file would fail the first kernel call). ``run``
+    is the kind of run (:func:`bauv_cli.simulation.warm.run_kernels`): only the kernels it
+    calls are checked, so the notice stops once they are cached.
     """
     from bauv_cli.simulation.warm import kernels_cached, run_kernels
 
+    _repair_kernel_cache()
     if not kernels_cached(run_kernels(run)):
         notice_console.print(
             "compiling the simulation core (first run on this machine, about 20 s; "
@@ -289,7 +300,7 @@ def coeffs(
         from bauv_cli.io.files import check_output_dir
         from bauv_cli.io.tables import coefficients_table, geometry_table
 
-        check_output_dir(out)
+        check_output_dir(out, inputs=(vehicle,))
         model = load_vehicle(vehicle)
         document = coeffs_document(model)
         paths = write_coeffs(out, document)  # files first: a closed pipe cannot lose them
@@ -447,7 +458,7 @@ def calibrate(
         from bauv_cli.simulation.checks import check_runnable
         from bauv_cli.simulation.stability import sway_yaw_stability
 
-        check_output_dir(out)
+        check_output_dir(out, inputs=(vehicle,))
         model = load_vehicle(vehicle)
         with _about(vehicle):
             _check_landscape_fins(model)
@@ -508,9 +519,9 @@ def sweep(
         from bauv_cli.simulation.checks import check_runnable
         from bauv_cli.simulation.sweep import run_sweep, sweep_plan
 
-        target = check_output_dir(out or Path("outputs/sweep") / mode.value)
+        target = check_output_dir(out or Path("outputs/sweep") / mode.value, inputs=(vehicle,))
         if plot:  # the figures' folder too, before a run that might take long
-            check_output_dir(target / "figures")
+            check_output_dir(target / "figures", inputs=(vehicle,))
         model = load_vehicle(vehicle)
         with _about(vehicle):
             check_runnable(model, controller=controller.value)
@@ -600,9 +611,11 @@ def openloop(
         from bauv_cli.io.trajectory import final_state_table, openloop_document, write_openloop
         from bauv_cli.simulation.openloop import run_open_loop
 
-        target = check_output_dir(out or Path("outputs/openloop") / scenario_file.stem)
+        target = check_output_dir(
+            out or Path("outputs/openloop") / scenario_file.stem, inputs=(scenario_file, vehicle)
+        )
         if plot:  # the figures' folder too, before a run that might take long
-            check_output_dir(target / "figures")
+            check_output_dir(target / "figures", inputs=(scenario_file, vehicle))
         scenario, model, vehicle_path, plant = _scenario_and_vehicle(scenario_file, vehicle)
         start = time.perf_counter()
         with _progress(scenario.simulation.duration, scenario.name) as advance, _about(vehicle_path):

@@ -313,7 +313,9 @@ def campaign(
             raise InputError(
                 None, "--scheduler", "empty address: give tcp://HOST:PORT, or leave the option out"
             )
-        target = check_output_dir(out or Path("outputs/campaign") / campaign_file.stem)
+        target = check_output_dir(
+            out or Path("outputs/campaign") / campaign_file.stem, inputs=(campaign_file, vehicle)
+        )
         if not campaign_file.exists():
             raise InputError(campaign_file, "", "file does not exist")
         prepared = prepare_campaign(campaign_file, vehicle)

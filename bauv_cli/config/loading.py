@@ -7,9 +7,9 @@ dotted field path and the problem; nothing here prints or exits.
 from __future__ import annotations
 
 import difflib
+import os
 import re
-import stat
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from importlib import resources
 from pathlib import Path
 from types import UnionType
@@ -19,6 +19,8 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.files import MAX_FILE_BYTES as MAX_FILE_BYTES  # re-exported: the input bound
+from bauv_cli.config.files import input_file_problem, read_input_text
 from bauv_cli.config.mission import Mission
 from bauv_cli.config.scenario import Scenario
 from bauv_cli.config.schema import Vehicle
@@ -33,8 +35,19 @@ class _Loader(yaml.SafeLoader):
     """PyYAML's safe loader, reading ``1e6`` and ``2.5E-3`` as numbers (as YAML 1.2 does).
 
     YAML 1.1, which PyYAML implements, needs a dot in a float (``1.0e6``) and reads ``1e6`` as
-    a string, which the schemas would then refuse.
+    a string, which the schemas would then refuse. It counts the uses of aliases
+    (``alias_uses``), which :class:`_NodeCheck` bounds.
     """
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self.alias_uses = 0
+
+    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node | None:
+        """Compose one node, counting it when it is an alias (``*name``)."""
+        if self.check_event(yaml.AliasEvent):
+            self.alias_uses += 1
+        return super().compose_node(parent, index)
 
 
 _Loader.add_implicit_resolver(
@@ -77,7 +90,7 @@ def builtin_missions() -> dict[str, Path]:
 
 def _resolve_builtin(path: str | Path, kind: str) -> Path:
     path = Path(path)
-    if path.exists():
+    if os.path.lexists(path):  # a file, or a link (even a broken one or a loop): never replaced
         return path
     builtin = _builtin_files(kind)
     name = path.stem if path.suffix in (".yaml", ".yml") else path.name
@@ -105,43 +118,29 @@ def resolve_mission_file(path: str | Path) -> Path:
 def resolve_any_file(path: str | Path) -> Path:
     """A file, else the built-in scenario or mission it names (scenarios first)."""
     resolved = resolve_scenario_file(path)
-    return resolved if resolved.exists() else resolve_mission_file(path)
+    return resolved if os.path.lexists(resolved) else resolve_mission_file(path)
+
+
+def _unreadable_error(path: str | Path, kind: str, names: Iterable[str]) -> InputError:
+    """What ``path`` is (a link loop, a FIFO, ...), or that it does not exist, with the built-ins."""
+    problem = input_file_problem(path) or "is not a regular file"
+    if problem == "file does not exist":
+        problem += f" (built-in {kind}: {', '.join(sorted(names))})"
+    return InputError(path, "", problem)
 
 
 def missing_scenario_error(path: str | Path) -> InputError:
-    """The error for a scenario that is neither a file nor a built-in name."""
-    names = ", ".join(sorted(builtin_scenarios()))
-    return InputError(path, "", f"file does not exist (built-in scenarios: {names})")
+    """The error for a scenario that is neither a readable file nor a built-in name."""
+    return _unreadable_error(path, "scenarios", builtin_scenarios())
 
 
 def missing_mission_error(path: str | Path) -> InputError:
-    """The error for a mission that is neither a file nor a built-in name."""
-    names = ", ".join(sorted(builtin_missions()))
-    return InputError(path, "", f"file does not exist (built-in missions: {names})")
+    """The error for a mission that is neither a readable file nor a built-in name."""
+    return _unreadable_error(path, "missions", builtin_missions())
 
 
-#: Largest input file read [bytes]: every bauv file is a few kB; a 1000-waypoint mission is
-#: about 40 kB.
-MAX_FILE_BYTES = 1 << 20
 #: Deepest nesting of mappings and lists in an input file (bauv's own files nest 3 deep).
 MAX_NESTING = 32
-
-
-def _check_regular_file(path: Path) -> None:
-    """Refuse, before opening it, what is not a regular file of a sane size.
-
-    A FIFO would block the read, a device (``/dev/zero``) never ends, and a huge file costs
-    memory and minutes before its first error.
-    """
-    info = path.stat()  # FileNotFoundError, NotADirectoryError: handled by the caller
-    if stat.S_ISDIR(info.st_mode):
-        raise IsADirectoryError(path)
-    if not stat.S_ISREG(info.st_mode):
-        raise InputError(path, "", "not a regular file (a pipe, a device or a socket)")
-    if info.st_size > MAX_FILE_BYTES:
-        raise InputError(
-            path, "", f"{info.st_size} bytes is more than the {MAX_FILE_BYTES} bytes an input file may have"
-        )
 
 
 def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
@@ -150,20 +149,11 @@ def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
     Raises
     ------
     InputError
-        The file is missing, unreadable, empty, not YAML, or not a mapping.
+        The file is missing, not a regular file (:func:`input_file_problem`), unreadable,
+        empty, not YAML, or not a mapping.
     """
     path = Path(path)
-    try:
-        _check_regular_file(path)
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(path, "", "file does not exist") from None
-    except NotADirectoryError:
-        raise InputError(path, "", "file does not exist (a parent is a file)") from None
-    except IsADirectoryError:
-        raise InputError(path, "", "is a directory, not a file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(path, "", f"cannot be read ({exc.__class__.__name__})") from None
+    text = read_input_text(path)
     try:
         data = _load_checked(path, text)
     except RecursionError:
@@ -181,45 +171,137 @@ def read_yaml_mapping(path: str | Path) -> dict[str, Any]:
 
 
 def _load_checked(path: Path, text: str) -> Any:
-    """Parse ``text`` once: compose the node tree, refuse duplicate keys, then construct it."""
+    """Parse ``text`` once: compose the node tree, check it (:class:`_NodeCheck`), construct it."""
     loader = _Loader(text)  # a SafeLoader subclass: safe
     try:
         node = loader.get_single_node()
-        _refuse_duplicate_keys(path, node)
+        if node is not None:
+            _NodeCheck(path, aliases=loader.alias_uses).walk(node, "", 0)
         return None if node is None else loader.construct_document(node)
     finally:
         loader.dispose()
 
 
-def _refuse_duplicate_keys(
-    path: Path, node: yaml.Node | None, where: str = "", seen_nodes: set[int] | None = None,
-    depth: int = 0,
-) -> None:  # fmt: skip
-    """Refuse a mapping that repeats a key (PyYAML would silently keep the last value).
+#: Most values a file may expand to through YAML aliases: bauv's own files hold a few
+#: hundred; a 1000-waypoint mission about 4000. Ten levels of ten aliases would be 10^10.
+MAX_EXPANDED_VALUES = 100_000
 
-    Each node is checked once, so aliases (even recursive ones) cost nothing more; nesting
-    deeper than :data:`MAX_NESTING` is refused.
+_INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+_BOOL_TAG, _STR_TAG = "tag:yaml.org,2002:bool", "tag:yaml.org,2002:str"
+_TIMESTAMP_TAG = "tag:yaml.org,2002:timestamp"
+#: YAML 1.1 booleans that YAML 1.2 (and every reader of ``mode: off``) takes as words.
+_WORD_BOOLEANS = {"yes", "no", "on", "off"}
+_OCTAL = re.compile(r"^[-+]?0[0-7_]+$")
+
+
+def _base60(text: str) -> int | float:
+    """The number YAML 1.1 reads ``15:00`` or ``1:30.5`` as (900, 90.5)."""
+    sign = -1 if text.startswith("-") else 1
+    value: int | float = 0
+    for part in text.lstrip("+-").replace("_", "").split(":"):
+        value = value * 60 + (float(part) if "." in part else int(part))
+    return sign * value
+
+
+def _scalar_problem(node: yaml.ScalarNode) -> str | None:
+    """What YAML 1.1 would read surprisingly in a plain scalar; the surprise-free ones are fixed.
+
+    ``yes``/``no``/``on``/``off`` and dates become strings (as in YAML 1.2); a base-60 number
+    (``15:00`` = 900) or a leading-zero octal one (``010`` = 8) is refused.
     """
-    seen_nodes = set() if seen_nodes is None else seen_nodes
-    if node is None or id(node) in seen_nodes:
-        return
-    if depth > MAX_NESTING:
-        raise InputError(path, where, f"nested deeper than {MAX_NESTING} levels")
-    seen_nodes.add(id(node))
-    if isinstance(node, yaml.MappingNode):
+    if node.style is not None:  # quoted or block text: a string, as written
+        return None
+    if (node.tag == _BOOL_TAG and node.value.lower() in _WORD_BOOLEANS) or node.tag == _TIMESTAMP_TAG:
+        node.tag = _STR_TAG
+    elif node.tag in (_INT_TAG, _FLOAT_TAG) and ":" in node.value:
+        return f"{node.value} looks like a base-60 number; write {_base60(node.value)} or quote it"
+    elif node.tag == _INT_TAG and _OCTAL.match(node.value):
+        digits = node.value.replace("_", "")
+        octal, decimal = int(digits, 8), int(digits, 10)
+        return (
+            f"{node.value} looks like an octal number ({octal} in YAML 1.1); "
+            f"write {octal}, or {decimal} without the leading zero"
+        )
+    return None
+
+
+class _NodeCheck:
+    """One walk of a composed YAML node tree, before anything is constructed from it.
+
+    It refuses duplicate keys (PyYAML would keep the last value silently), keys that are not
+    scalars, nesting deeper than :data:`MAX_NESTING`, an alias inside its own anchor, aliases
+    that expand to more than :data:`MAX_EXPANDED_VALUES` values (an "alias bomb": composing
+    shares the aliased nodes, but every reader of the data would expand them), and YAML 1.1's
+    surprising numbers (:func:`_scalar_problem`). Each node is walked once: its expanded size
+    and height are kept, so an alias costs one look-up.
+    """
+
+    def __init__(self, path: Path, aliases: int) -> None:
+        self.path = path
+        self.aliases = aliases
+        self.measured: dict[int, tuple[int, int]] = {}  # id(node) -> (expanded values, height)
+        self.open: set[int] = set()  # nodes being walked
+
+    def fail(self, where: str, message: str) -> None:
+        raise InputError(self.path, where, message)
+
+    def walk(self, node: yaml.Node, where: str, depth: int) -> tuple[int, int]:
+        """The values ``node`` expands to and its height; raises :class:`InputError`."""
+        known = self.measured.get(id(node))
+        if known is None:
+            if id(node) in self.open:
+                self.fail(where, "a YAML alias is used inside its own anchor: the data would never end")
+            if depth > MAX_NESTING:
+                self.fail(where, f"nested deeper than {MAX_NESTING} levels")
+            self.open.add(id(node))
+            known = self._measure(node, where, depth)
+            self.open.discard(id(node))
+            self.measured[id(node)] = known
+        size, height = known
+        if depth + height > MAX_NESTING:
+            self.fail(where, f"nested deeper than {MAX_NESTING} levels")
+        if self.aliases and size > MAX_EXPANDED_VALUES:
+            self.fail(
+                where,
+                f"too many YAML aliases: {self.aliases} uses expand this to more than "
+                f"{MAX_EXPANDED_VALUES} values",
+            )
+        return known
+
+    def _measure(self, node: yaml.Node, where: str, depth: int) -> tuple[int, int]:
+        if isinstance(node, yaml.ScalarNode):
+            problem = _scalar_problem(node)
+            if problem:
+                self.fail(where, problem)
+            return 1, 0
+        children = self._children(node, where, depth)
+        sizes = [self.walk(child, field, depth + 1) for field, child in children]
+        return 1 + sum(s for s, _ in sizes), 1 + max((h for _, h in sizes), default=0)
+
+    def _children(self, node: yaml.Node, where: str, depth: int) -> list[tuple[str, yaml.Node]]:
+        """The children of a collection with their dotted paths; mapping keys are checked."""
+
+        def join(part: object) -> str:
+            return f"{where}.{part}" if where else str(part)
+
+        if isinstance(node, yaml.SequenceNode):
+            return [(join(index), item) for index, item in enumerate(node.value)]
+        children: list[tuple[str, yaml.Node]] = []
         seen: set[str] = set()
         for key_node, value_node in node.value:
+            line = key_node.start_mark.line + 1
+            try:  # a key's size first: an alias bomb may be a key
+                self.walk(key_node, "", depth + 1)
+            except InputError as exc:
+                self.fail(where, f"the key at line {line}: {exc.message}")
+            if not isinstance(key_node, yaml.ScalarNode):
+                self.fail(where, f"the key at line {line} is a {key_node.id}: a key must be a name")
             key = str(key_node.value)
-            field = f"{where}.{key}" if where else key
             if key in seen:
-                line = key_node.start_mark.line + 1
-                raise InputError(path, field, f"duplicate key (again at line {line})")
+                self.fail(join(key), f"duplicate key (again at line {line})")
             seen.add(key)
-            _refuse_duplicate_keys(path, value_node, field, seen_nodes, depth + 1)
-    elif isinstance(node, yaml.SequenceNode):
-        for index, item in enumerate(node.value):
-            field = f"{where}.{index}" if where else str(index)
-            _refuse_duplicate_keys(path, item, field, seen_nodes, depth + 1)
+            children.append((join(key), value_node))
+        return children
 
 
 def _dotted(loc: tuple[int | str, ...]) -> str:
@@ -385,9 +467,14 @@ def scenario_vehicle_path(scenario: Scenario | Mission, scenario_path: str | Pat
     """The scenario's vehicle file resolved against the scenario's folder (None: built-in)."""
     if scenario.vehicle is None:
         return None
-    resolved = (Path(scenario_path).parent / scenario.vehicle).resolve()
-    if resolved.is_dir():
-        raise InputError(scenario_path, "vehicle", f"{resolved} is a directory, not a vehicle file")
-    if not resolved.is_file():
+    named = Path(scenario_path).parent / scenario.vehicle
+    try:
+        resolved = named.resolve()
+    except (OSError, RuntimeError):  # a symbolic-link loop (RuntimeError before Python 3.13)
+        resolved = Path(os.path.abspath(named))
+    problem = input_file_problem(resolved)
+    if problem == "file does not exist":
         raise InputError(scenario_path, "vehicle", f"vehicle file {resolved} does not exist")
+    if problem is not None:
+        raise InputError(scenario_path, "vehicle", f"{resolved} {problem}")
     return resolved
