@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from bauv_cli.config import Vehicle, load_vehicle
+from bauv_cli.config.overrides import replaced
 
 
 @pytest.fixture(scope="session")
@@ -21,5 +22,4 @@ def lighthill_vehicle(vehicle) -> Vehicle:
     pivot; the shipped fin adds the plate's crossflow drag and starts at the hull's end, so the
     closed-form checks run on this vehicle (docs/model.md, "Known limits").
     """
-    fin = vehicle.fin.model_copy(update={"crossflow_drag_coefficient": 0.0, "root": 0.0})
-    return Vehicle.model_validate({**vehicle.model_dump(), "fin": fin.model_dump()})
+    return replaced(vehicle, {"fin.crossflow_drag_coefficient": 0.0, "fin.root": 0.0})

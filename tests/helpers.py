@@ -3,20 +3,22 @@
 from __future__ import annotations
 
 from bauv_cli.config import Vehicle
+from bauv_cli.config.overrides import replaced
 
 
 def vehicle_with(base: Vehicle, **sections: dict) -> Vehicle:
-    """A copy of ``base`` with fields of some sections replaced, re-validated.
+    """A copy of ``base`` with fields of some sections replaced, re-validated (config.overrides.replaced).
 
-    Example: ``vehicle_with(v, mass={"B": 39.24}, hydrodynamics={"hf": 0.15})``.
+    Example: ``vehicle_with(v, mass={"B": 39.24}, hydrodynamics={"hf": 0.15})``; a section given
+    as something other than a mapping replaces the whole section.
     """
-    data = base.model_dump()
-    for section, changes in sections.items():
-        if isinstance(changes, dict):
-            data[section] = {**data[section], **changes}
+    changes = {}
+    for section, fields in sections.items():
+        if isinstance(fields, dict):
+            changes.update({f"{section}.{name}": value for name, value in fields.items()})
         else:
-            data[section] = changes
-    return Vehicle.model_validate(data)
+            changes[section] = fields
+    return replaced(base, changes)
 
 
 def run_bauv(

@@ -12,7 +12,6 @@ from pydantic import ValidationError
 from scipy.special import ndtr, ndtri
 
 from bauv_cli.campaign.design import Design, distinct_runs, run_key
-from bauv_cli.campaign.overrides import PathError, apply_overrides, check_path, parse_path
 from bauv_cli.campaign.runner import FAILED, REACHED, UNREACHED, run_case
 from bauv_cli.campaign.setup import prepare_campaign
 from bauv_cli.campaign.summary import group_summary, mean_interval, wilson_interval
@@ -20,6 +19,7 @@ from bauv_cli.cli.app import main
 from bauv_cli.config.campaign import Campaign, Range
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.mission import Mission
+from bauv_cli.config.overrides import PathError, apply_overrides, check_path, parse_path
 from bauv_cli.config.schema import Vehicle
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -17,6 +17,7 @@ import pytest
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.loading import builtin_missions, load_mission
 from bauv_cli.config.mission import Mission
+from bauv_cli.config.overrides import replaced
 from bauv_cli.config.scenario import Current
 from bauv_cli.config.settings import SimulationSettings
 from bauv_cli.dynamics.kernels import pack_current
@@ -85,9 +86,7 @@ def test_with_the_fin_off_the_vehicle_drifts_with_the_current(vehicle):
 def test_a_mission_flown_in_a_uniform_current_moves_as_in_still_water_relative_to_it(vehicle, controller):
     """Galilean invariance: the still-water mission's fin commands, flown in a current."""
     mission = load_mission(TABLE4)
-    mission = mission.model_copy(
-        update={"simulation": mission.simulation.model_copy(update={"limb_controller": controller})}
-    )
+    mission = replaced(mission, {"simulation.limb_controller": controller})
     flown = run_mission(vehicle, mission)
     assert flown.reached
     model = build_swim_model(vehicle, controller=controller)
@@ -131,9 +130,7 @@ def test_guidance_in_a_cross_current_reaches_the_waypoint(vehicle):
 
 def test_a_current_faster_than_the_vehicle_says_why_the_waypoint_was_not_reached(vehicle):
     mission = _mission_in({"speed": 1.0, "direction_deg": 0.0})
-    mission = mission.model_copy(
-        update={"simulation": mission.simulation.model_copy(update={"max_time": 30.0})}
-    )
+    mission = replaced(mission, {"simulation.max_time": 30.0})
     run = run_mission(vehicle, mission)
     assert not run.reached
     assert "current of 1 m/s toward 0 deg" in run.reason and "max_time = 30 s ran out" in run.reason

@@ -9,6 +9,7 @@ import pytest
 
 from bauv_cli.config.loading import builtin_missions, load_mission
 from bauv_cli.config.mission import Guidance, Mission
+from bauv_cli.config.overrides import replaced
 from bauv_cli.guidance.mission import run_mission
 from bauv_cli.metrics.legs import leg_table
 
@@ -105,5 +106,4 @@ def test_the_neighbours_are_those_of_the_shipped_defaults():
 @pytest.mark.parametrize(("field", "value"), NEIGHBOURS, ids=[f"{n}={v:g}" for n, v in NEIGHBOURS])
 def test_neighbouring_guidance_settings_still_reach_every_waypoint(vehicle, name, field, value):
     mission = load_mission(builtin_missions()[name])
-    guidance = mission.guidance.model_copy(update={field: value})
-    _reaches_every_waypoint(vehicle, mission.model_copy(update={"guidance": guidance}))
+    _reaches_every_waypoint(vehicle, replaced(mission, {f"guidance.{field}": value}))

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ndtr, ndtri
 
-from bauv_cli.campaign.overrides import Parts, parse_path
 from bauv_cli.config.campaign import Axis, Campaign
+from bauv_cli.config.overrides import Parts, parse_path
 
 #: One run's parameters: (dotted path, value) per axis, in the file's order.
 Overrides = tuple[tuple[str, object], ...]

@@ -23,9 +23,9 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.campaign.design import Overrides
-from bauv_cli.campaign.overrides import Parts, parse_path, validated
 from bauv_cli.config.errors import InputError, SimulationError
 from bauv_cli.config.mission import Mission
+from bauv_cli.config.overrides import Parts, parse_path, validated
 from bauv_cli.config.scenario import Scenario
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.dynamics.plant import PlantModel, build_plant

@@ -17,10 +17,10 @@ from pathlib import Path
 from typing import Any
 
 from bauv_cli.campaign.design import Design, distinct_runs
-from bauv_cli.campaign.overrides import PathError, check_path, parse_path, validated
 from bauv_cli.campaign.runner import BaseCase, split_overrides
 from bauv_cli.config.campaign import Axis, Campaign
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.overrides import PathError, check_path, parse_path, validated
 
 
 @dataclass(frozen=True)

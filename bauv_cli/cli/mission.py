@@ -92,8 +92,9 @@ def mission(
             if law not in GUIDANCE_LAWS:
                 known = ", ".join(GUIDANCE_LAWS)
                 raise InputError(None, "--law", f"{law!r} is not a guidance law: {known}")
-            guidance = plan.guidance.model_copy(update={"law": law})
-            plan = plan.model_copy(update={"guidance": guidance})
+            from bauv_cli.config.overrides import replaced
+
+            plan = replaced(plan, {"guidance.law": law}, str(mission_file))
         start = time.perf_counter()
         total = plan.simulation.max_time + plan.simulation.coast_time
         with _progress(total, plan.name) as advance, _about(vehicle_path):

@@ -19,7 +19,7 @@ axes:
 ```
 
 The paths themselves and the values are checked against the vehicle, mission and scenario
-schemas by :mod:`bauv_cli.campaign.overrides`; this module checks the file's own shape.
+schemas by :mod:`bauv_cli.config.overrides`; this module checks the file's own shape.
 """
 
 from __future__ import annotations

@@ -31,7 +31,8 @@ from scipy.optimize import brentq
 
 from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.nomenclature import TARGET_CRUISE_SPEED
-from bauv_cli.config.schema import CaudalFin, Vehicle
+from bauv_cli.config.overrides import replaced
+from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import DEFAULT_DT, SimulationSettings
 from bauv_cli.dynamics.plant import PlantModel, build_plant
 from bauv_cli.propulsion.flapping import flapping_case
@@ -97,9 +98,8 @@ class SwimMetrics:
 
 
 def with_fin(vehicle: Vehicle, **fields: float) -> Vehicle:
-    """The vehicle with some fin fields replaced (validated)."""
-    fin = CaudalFin.model_validate({**vehicle.fin.model_dump(), **fields})
-    return vehicle.model_copy(update={"fin": fin})
+    """The vehicle with some fin fields replaced, the whole vehicle re-validated (:func:`replaced`)."""
+    return replaced(vehicle, {f"fin.{name}": value for name, value in fields.items()})
 
 
 def _window_stats(time: np.ndarray, states: np.ndarray, t_from: float) -> tuple[float, float, float]:

@@ -1,4 +1,9 @@
-"""Axis paths: checked against the pydantic schemas, applied to a file's data, re-validated.
+"""Overrides: dotted paths into a file's schema, applied to its data, the whole file re-validated.
+
+The one way bauv changes a validated model: :func:`replaced` (``replaced(vehicle,
+{"fin.span": 0.07})``) for calibration, ``--law``, scripts and tests, and the axis paths of a
+campaign (:func:`check_path`, :func:`validated`). Nothing is copied past validation
+(``model_copy(update=...)`` would skip the cross-field checks).
 
 A path is ``ROOT.field.field...`` with ROOT ``vehicle`` or the base's kind (``mission`` or
 ``scenario``); a part that is a number indexes a list (``mission.initial_state.attitude_deg.2``
@@ -13,14 +18,18 @@ from __future__ import annotations
 import types
 import typing
 from collections.abc import Mapping, Sequence
-from typing import Any, Union, get_args, get_origin
+from typing import Any, TypeVar, Union, get_args, get_origin
 
 from pydantic import BaseModel
 
 from bauv_cli.config.errors import InputError
 
+ModelT = TypeVar("ModelT", bound=BaseModel)
+
 #: A parsed path: the root, then field names and list indexes.
 Parts = tuple[str | int, ...]
+#: The roots of a campaign's plan paths (a plan's own vehicle file is fixed there).
+PLAN_ROOTS = ("mission", "scenario")
 #: Plan fields that cannot be varied, and what to do instead.
 FIXED_FIELDS = {
     "vehicle": "the plan's vehicle file is fixed: set base.vehicle, or vary vehicle.* fields",
@@ -103,7 +112,7 @@ def check_path(parts: Parts, schemas: Mapping[str, type[BaseModel]]) -> None:
         raise PathError(f"a path starts with {' or '.join(f'{name}.' for name in schemas)}")
     if len(parts) < 2:
         raise PathError(f"names the whole {root} file, not a field of it")
-    if root != "vehicle" and parts[1] in FIXED_FIELDS:
+    if root in PLAN_ROOTS and parts[1] in FIXED_FIELDS:
         raise PathError(FIXED_FIELDS[str(parts[1])])
     annotation: Any = schemas[str(root)]
     for depth, part in enumerate(parts[1:], start=1):
@@ -162,3 +171,45 @@ def validated(
     except PathError as exc:
         raise InputError(file, "", str(exc)) from None
     return validate_mapping(schema, changed, file)
+
+
+def replaced(model: ModelT, changes: Mapping[str, Any], file: str | None = None) -> ModelT:
+    """A copy of ``model`` with the fields at dotted paths set, the whole model re-validated.
+
+    Parameters
+    ----------
+    model
+        A validated file model (a ``Vehicle``, ``Mission``, ``Scenario`` ...).
+    changes
+        Dotted path below the model's root (``"fin.span"``, ``"guidance.law"``,
+        ``"initial_state.attitude_deg.2"``) -> value, in the file's units.
+    file
+        The file the model came from, named by an error (None: the model alone).
+
+    Returns
+    -------
+    The new model; ``model`` is unchanged.
+
+    Raises
+    ------
+    InputError
+        A path that names no field of the schema, or a value the schema (or a cross-field
+        check) refuses, with the schema's own message.
+
+    Examples
+    --------
+    >>> from bauv_cli.config.loading import load_vehicle
+    >>> replaced(load_vehicle(), {"fin.span": 0.08}).fin.span
+    0.08
+    """
+    schema = type(model)
+    root = "model"
+    overrides: list[tuple[Parts, Any]] = []
+    for path, value in changes.items():
+        try:
+            parts = parse_path(f"{root}.{path}")
+            check_path(parts, {root: schema})
+        except PathError as exc:
+            raise InputError(file, path, str(exc)) from None
+        overrides.append((parts[1:], value))
+    return validated(schema, model.model_dump(), overrides, file)  # type: ignore[return-value]
