@@ -9,8 +9,12 @@ the end of the coast. Everything that changes it is an event of the integrator
 * ``update``: at t = t_next (every ``update_period``, and at each arrival) the rules of
   :mod:`bauv_cli.guidance.rules` choose the flapping parameters, requested from the generator
   (they take effect at the next neutral position of the running law);
-* ``arrival``: E_d - r crosses zero (Eq. 53), the crossing located by interpolation over the
-  step; or, with ``arrival_check_period`` > 0, E_d <= r checked only at those instants;
+* ``arrival``: E_d - r crosses zero (E_d the 3-D distance, Eq. 53 with the depth), the
+  crossing located by interpolation over the step; or, with ``arrival_check_period`` > 0,
+  E_d <= r checked only at those instants;
+* ``closest``: after an arrival, the first step end at which E_d to the waypoint just reached
+  grows again: the arrival pass's closest approach, at step resolution (the leg's
+  ``accuracy``, docs/model.md, "Waypoint missions");
 * after the last waypoint the fin stops (``off``) and the vehicle coasts for ``coast_time``;
 * ``max_time`` ends a mission that has not reached every waypoint.
 
@@ -43,7 +47,7 @@ from bauv_cli.propulsion.actuator import ActuatorReport
 from bauv_cli.propulsion.controller import TrackingReport
 from bauv_cli.propulsion.fin_load import FinFlowReport, fin_flow_report, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters, flapping_off
-from bauv_cli.simulation.events import EventOutcome, StateEvent
+from bauv_cli.simulation.events import EventOutcome, StateEvent, distance_3d
 from bauv_cli.simulation.integrator import TIME_TOLERANCE, simulate
 from bauv_cli.simulation.results import SimulationResult
 from bauv_cli.simulation.swim import (
@@ -85,6 +89,9 @@ class MissionState:
         Heading [rad, unwrapped] and time [s] of the last decision (mean yaw rate).
     yaw_rate
         The mean yaw rate the last decision used [rad/s].
+    passing
+        Index of the waypoint whose arrival pass is open (its closest approach not yet
+        found), -1 when none.
     coast_until
         End of the coast [s] (inf before the last arrival).
     decisions
@@ -101,6 +108,7 @@ class MissionState:
     coast_until: float = math.inf
     decisions: int = 0
     yaw_rate: float = 0.0
+    passing: int = -1
 
 
 @dataclass(frozen=True)
@@ -118,7 +126,12 @@ class Arrival:
     path_length
         Path length s from the start of the mission to the arrival [m] (Eq. 54).
     distance
-        E_d at arrival [m] (Eq. 53).
+        E_d at arrival, the switch [m] (3-D; the radius, by construction, with continuous
+        arrival).
+    closest
+        The closest approach on the arrival pass [m] (3-D; :func:`arrivals_from_log`).
+    closest_time
+        When it was [s].
     """
 
     leg: int
@@ -126,6 +139,8 @@ class Arrival:
     state: np.ndarray
     path_length: float
     distance: float
+    closest: float = math.nan
+    closest_time: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -238,10 +253,11 @@ class _Mission:
         due, so that periods that are not a whole number of steps do not drift); a decision
         at an arrival restarts it.
         """
-        x_d, y_d, _ = self.target(state).tolist()
+        x_d, y_d, z_d = self.target(state).tolist()
         error = heading_error(desired_heading(x[0], x[1], x_d, y_d), x[5])
         rate = self.mean_yaw_rate(t, x, state)
-        decided = decide(self.settings, error, distance_to(x[0], x[1], x_d, y_d), rate)
+        distance = distance_to(x[0], x[1], x[2], x_d, y_d, z_d)
+        decided = decide(self.settings, error, distance, rate)
         command = mirror_consistent(decided, state.command)
         generator = state.generator
         if command != state.command:
@@ -274,8 +290,10 @@ class _Mission:
         return EventOutcome(params=new, info=_requested(state, new))
 
     def arrive(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
+        """Waypoint ``state.leg`` reached: open its pass, head for the next or stop the fin."""
         leg = state.leg + 1
         info = {"leg": state.leg}
+        state = replace(state, passing=state.leg)
         if leg < self.n_waypoints:
             new = self.apply(t, x, replace(state, leg=leg))
             return EventOutcome(params=new, info={**info, **_requested(state, new)})
@@ -288,17 +306,28 @@ class _Mission:
         info = {**info, **_requested(state, new)}
         return EventOutcome(params=new, terminal=self.coast_time <= 0.0, info=info)
 
-    def arrival_target(self, state: MissionState) -> tuple[float, float, float] | None:
-        """The active waypoint (x_d, y_d) and radius r for the arrival crossing (Eq. 53)."""
+    def arrival_target(self, state: MissionState) -> tuple[float, float, float, float] | None:
+        """The active waypoint (x_d, y_d, z_d) and radius r for the arrival crossing (3-D)."""
         if state.leg >= self.n_waypoints or self.settings.arrival_check_period > 0.0:
             return None
-        x_d, y_d, _ = self.waypoints[state.leg].tolist()
-        return (x_d, y_d, self.settings.radius)
+        x_d, y_d, z_d = self.waypoints[state.leg].tolist()
+        return (x_d, y_d, z_d, self.settings.radius)
+
+    def passing_target(self, state: MissionState) -> tuple[float, float, float, float] | None:
+        """The waypoint whose arrival pass is open, for its closest approach (or None)."""
+        if state.passing < 0:
+            return None
+        x_d, y_d, z_d = self.waypoints[state.passing].tolist()
+        return (x_d, y_d, z_d, self.settings.radius)
+
+    def close_pass(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
+        """E_d to the waypoint just reached grows again: its pass ends (the ``closest`` event)."""
+        return EventOutcome(params=replace(state, passing=-1), info={"leg": state.passing})
 
     def check(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
-        x_d, y_d, _ = self.waypoints[state.leg].tolist()
+        x_d, y_d, z_d = self.waypoints[state.leg].tolist()
         next_check = max(state.next_check + self.settings.arrival_check_period, t + self.tolerance)
-        if math.hypot(x_d - x[0], y_d - x[1]) <= self.settings.radius:
+        if distance_3d(x, x_d, y_d, z_d) <= self.settings.radius:
             outcome = self.arrive(t, x, state)
             params = outcome.params
             if params.leg < self.n_waypoints:
@@ -314,6 +343,8 @@ class _Mission:
                 lambda p: p.next_update - tolerance,
                 self.update,
             ),
+            # before the arrival: an arrival on the same step opens the next pass
+            StateEvent.closest("closest", self.passing_target, self.close_pass),
             StateEvent.within("arrival", self.arrival_target, self.arrive),
             StateEvent.clock("arrival_check", lambda p: p.next_check - tolerance, self.check),
             StateEvent.clock("max_time", lambda p: self.max_time if p.leg < n else math.inf, terminal=True),
@@ -331,27 +362,45 @@ class _Mission:
         )
         leg = np.minimum(np.searchsorted(arrivals, result.time, side="right"), self.n_waypoints - 1)
         target = self.waypoints[leg]
-        x, y, psi = result.state("x"), result.state("y"), result.state("psi")
+        x, y, z, psi = (result.state(name) for name in ("x", "y", "z", "psi"))
         psi_d = np.arctan2(target[:, 1] - y, target[:, 0] - x)  # Eq. 51
         error = np.fmod(psi_d - psi + math.pi, 2.0 * math.pi)  # Eq. 52, wrapped to (-pi, pi]
         error = np.where(error <= 0.0, error + 2.0 * math.pi, error) - math.pi
-        distance = np.hypot(target[:, 0] - x, target[:, 1] - y)  # Eq. 53
+        dx, dy, dz = target[:, 0] - x, target[:, 1] - y, target[:, 2] - z
+        distance = np.sqrt(dx * dx + dy * dy + dz * dz)  # Eq. 53 with the depth
         return np.column_stack((leg + 1.0, psi_d, error, distance))
 
 
-def arrivals_from_log(result: SimulationResult, n_vehicle: int) -> tuple[Arrival, ...]:
-    """The waypoint arrivals recorded in a mission's event log."""
+def arrivals_from_log(result: SimulationResult, n_vehicle: int, waypoints: np.ndarray) -> tuple[Arrival, ...]:
+    """The waypoint arrivals recorded in a mission's event log, with their closest approach.
+
+    A waypoint's arrival pass runs from its arrival to its ``closest`` event (the first step
+    end at which E_d grew, located at the step end before), or else to the next arrival or
+    the end of the run, over which E_d only fell; ``closest`` is the smaller of E_d there and
+    E_d at the switch.
+    """
+    switches = [r for r in result.events if r.name in ("arrival", "arrival_check") and "leg" in r.info]
+    closest = {int(r.info["leg"]): r for r in result.events if r.name == "closest"}
     found = []
-    for record in result.events:
-        if record.name in ("arrival", "arrival_check") and "leg" in record.info:
-            state = record.state
-            found.append(
-                Arrival(
-                    leg=int(record.info["leg"]), time=record.located_time,
-                    state=state[:12].copy(), path_length=float(state[n_vehicle]),
-                    distance=-1.0,
-                )
-            )  # fmt: skip
+    for position, record in enumerate(switches):
+        leg = int(record.info["leg"])
+        x_d, y_d, z_d = waypoints[leg].tolist()
+        end = closest.get(leg)
+        if end is None and position + 1 < len(switches):
+            end = switches[position + 1]
+        end_time, end_state = (
+            (end.located_time, end.state) if end is not None else (result.final_time, result.final_state)
+        )
+        at_switch = distance_3d(record.state, x_d, y_d, z_d)
+        nearest = distance_3d(end_state, x_d, y_d, z_d)
+        found.append(
+            Arrival(
+                leg=leg, time=record.located_time, state=record.state[:12].copy(),
+                path_length=float(record.state[n_vehicle]), distance=at_switch,
+                closest=min(at_switch, nearest),
+                closest_time=record.located_time if at_switch <= nearest else float(end_time),
+            )
+        )  # fmt: skip
     return tuple(found)
 
 
@@ -409,10 +458,7 @@ def run_mission(
         result, outputs=np.column_stack((result.outputs, flight.mission_outputs(result))),
         output_names=(*SWIM_OUTPUT_NAMES, *MISSION_OUTPUT_NAMES),
     )  # fmt: skip
-    arrivals = tuple(
-        replace(a, distance=distance_to(a.state[0], a.state[1], *waypoints[a.leg][:2].tolist()))
-        for a in arrivals_from_log(result, model.n_states)
-    )  # fmt: skip
+    arrivals = arrivals_from_log(result, model.n_states, waypoints)
     reached = len(arrivals) == len(waypoints)
     reason = "" if reached else (
         f"max_time = {sim.max_time:g} s ran out with {len(arrivals)} of {len(waypoints)} "

@@ -149,9 +149,15 @@ def heading_error(psi_d: float, psi: float) -> float:
     return wrap_angle(psi_d - psi)
 
 
-def distance_to(x: float, y: float, x_d: float, y_d: float) -> float:
-    """E_d = sqrt((x_d - x)^2 + (y_d - y)^2) (Eq. 53) [m]."""
-    return math.hypot(x_d - x, y_d - y)
+def distance_to(x: float, y: float, z: float, x_d: float, y_d: float, z_d: float) -> float:
+    """E_d = sqrt((x_d - x)^2 + (y_d - y)^2 + (z_d - z)^2) [m].
+
+    Eq. 53 with the depth: the paper's waypoints all lie at z = 0 and its E_d is horizontal;
+    here arrival, E_d and the accuracy are 3-D, so that a waypoint the vehicle cannot dive to
+    is not reached (docs/model.md, "Waypoint missions").
+    """
+    dx, dy, dz = x_d - x, y_d - y, z_d - z
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 def inside_turning_circle(distance: float, error: float, turn_radius: float) -> bool:

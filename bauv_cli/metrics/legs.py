@@ -11,8 +11,12 @@ Per leg i (from the departure point to waypoint i):
   arrival, integrated with the states (ds/dt = |d(x, y, z)/dt|).
 * E_rel = I_D / R_D x 100 (Eq. 55). It can exceed 100 % on a straight leg: I_D runs to the
   waypoint's centre while the leg ends on the acceptance circle, up to r short of it.
-* E_d (Eq. 53) at the switch; for the last leg also after the coast (the paper computes E_d
-  "between the target and the vehicle's final position").
+* E_d (Eq. 53, here 3-D: with the depth): ``accuracy`` is the closest approach on the arrival
+  pass (from the switch until E_d grows again, at step resolution; docs/model.md, "Waypoint
+  missions"), ``accuracy_at_switch`` E_d at the switch itself (the radius, by construction,
+  with arrival detected at every step); for the last leg also ``accuracy_after_coast``, E_d
+  at the end of the run (the paper computes E_d "between the target and the vehicle's final
+  position").
 """
 
 from __future__ import annotations
@@ -43,7 +47,8 @@ class Leg:
     """One row of the leg table (SI; efficiency in percent).
 
     ``real_distance`` of a leg that was not reached is the path flown on it until the run
-    ended; its ``efficiency`` and ``arrival_time`` are None and ``accuracy`` is E_d at the end.
+    ended; its ``efficiency``, ``arrival_time`` and ``accuracy_at_switch`` are None and
+    ``accuracy`` is E_d at the end. Distances to the target are 3-D.
     """
 
     index: int
@@ -58,6 +63,7 @@ class Leg:
     departure_time: float
     arrival_time: float | None
     reached: bool
+    accuracy_at_switch: float | None = None
 
 
 @dataclass(frozen=True)
@@ -90,7 +96,7 @@ def leg_table(run: MissionRun) -> LegTable:
         from_departure = math.dist(depart_xyz, target)
         arrival = arrivals.get(index)
         if arrival is None:
-            e_end = math.hypot(target[0] - final[0], target[1] - final[1])
+            e_end = math.dist(target, final[:3])
             legs.append(
                 Leg(
                     index + 1, tuple(start), tuple(target), ideal, from_departure,
@@ -99,11 +105,12 @@ def leg_table(run: MissionRun) -> LegTable:
             )  # fmt: skip
             break
         real = arrival.path_length - depart_path
-        after = math.hypot(target[0] - final[0], target[1] - final[1]) if index == n - 1 else None
+        after = math.dist(target, final[:3]) if index == n - 1 else None
         legs.append(
             Leg(
                 index + 1, tuple(start), tuple(target), ideal, from_departure, real,
-                100.0 * ideal / real, arrival.distance, after, depart_time, arrival.time, True,
+                100.0 * ideal / real, arrival.closest, after, depart_time, arrival.time, True,
+                accuracy_at_switch=arrival.distance,
             )
         )  # fmt: skip
         depart_time, depart_path = arrival.time, arrival.path_length

@@ -30,14 +30,21 @@ from bauv_cli.simulation.kernels import (
     N_OUTPUTS,
     NOT_FINITE,
     OUT_OF_BOUNDS,
+    SURFACED,
+    WATCH_CLOSEST,
+    WATCH_WITHIN,
     advance_kernel,
     swim_outputs_kernel,
 )
 
 #: Fields of the chunk clock passed to the kernel.
 CLOCK_SIZE = 9
-#: Fields of the watched waypoint: active, x_d, y_d, radius, g before the chunk.
-WATCH_SIZE = 5
+#: Most events the kernel watches at once (an arrival and a closest approach).
+WATCH_ROWS = 2
+#: Fields of a watched waypoint: kind, x_d, y_d, z_d, radius, g before the chunk.
+WATCH_SIZE = 6
+#: The kernel's watch kind of a state event (``at_minimum``: the closest approach).
+WATCH_KINDS = {False: WATCH_WITHIN, True: WATCH_CLOSEST}
 
 
 def kernel_error(
@@ -54,6 +61,8 @@ def kernel_error(
     if code in (NOT_FINITE, OUT_OF_BOUNDS):
         index = int(status[1])
         return state_error(t_end, names[index], float(info[0]), float(bounds[index]))
+    if code == SURFACED:
+        return surfaced_error(t_end, float(info[0]), float(info[1]))
     cause = propulsion_kernel_error(status, info)
     if cause is None:  # pragma: no cover - every code is mapped
         cause = SimulationError(f"compiled kernel failed with status {code}")
@@ -66,6 +75,14 @@ def state_error(t: float, name: str, value: float, bound: float) -> SimulationEr
         return SimulationError(f"t = {t:.4f} s: state {name!r} = {value} is not finite")
     return SimulationError(
         f"t = {t:.4f} s: state {name!r} = {value:.6g} leaves its sane bound |{name}| <= {bound:g}"
+    )
+
+
+def surfaced_error(t: float, fraction: float, min_fraction: float) -> SimulationError:
+    """The hull is out of the water at time ``t`` [s] (both paths)."""
+    return SimulationError(
+        f"t = {t:.4f} s: only {100.0 * fraction:.3g} % of the hull volume is under water, below "
+        f"the {100.0 * min_fraction:g} % a swimming run accepts: the vehicle left the water"
     )
 
 
@@ -87,6 +104,8 @@ class CompiledSwim:
         The flapping generator in force for the integrator's ``params``.
     current
         The water's motion (:func:`~bauv_cli.dynamics.kernels.pack_current`).
+    min_fraction
+        Smallest submerged fraction of the hull volume a step may end with (0: unchecked).
     """
 
     plant: np.ndarray
@@ -97,6 +116,7 @@ class CompiledSwim:
     path_length: bool
     generator_of: Callable[[Any], FlappingGenerator]
     current: np.ndarray = field(default_factory=lambda: STILL_WATER)
+    min_fraction: float = 0.0
     _packed: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -148,12 +168,14 @@ class CompiledSwim:
         times, samples, outputs = sampled
         done, count = advance_kernel(
             self.plant, self.slices, self.mech, self.fin, self.generator_table(params), self.current,
-            self.n_propulsion, self.path_length, x, x_prev, clock, watch, bounds, times, samples,
-            outputs, count, status, info,
+            self.n_propulsion, self.path_length, x, x_prev, clock, watch, bounds, self.min_fraction,
+            times, samples, outputs, count, status, info,
         )  # fmt: skip
+        if status[0] == SURFACED:
+            info[1] = self.min_fraction
         if status[0] != 0:
             t_start, dt, first = clock[0], clock[1], int(clock[2])
-            step = first + done - (1 if status[0] in (NOT_FINITE, OUT_OF_BOUNDS) else 0)
+            step = first + done - (1 if status[0] in (NOT_FINITE, OUT_OF_BOUNDS, SURFACED) else 0)
             t_end = step_end(t_start, step, dt, int(clock[4]), clock[6])
             raise kernel_error(status, info, t_start + step * dt, t_end, names, bounds)
         return int(done), int(count)

@@ -13,7 +13,9 @@ its inputs. Two kinds of events, both evaluated at step ends (never inside an RK
   the chosen direction, e.g. g = distance to the waypoint - radius (direction -1). With
   ``locate`` the crossing time is estimated by linear interpolation of g over the step, and the
   state at that time by linear interpolation of x (both O(dt^2)); the action itself is
-  applied at the step end.
+  applied at the step end. A *closest-approach* event (:meth:`StateEvent.closest`) fires instead at
+  the first step end at which its g (a distance) has grown since the step end before; it is
+  located at that earlier step end, the smallest g at step resolution.
 
 An action returns an :class:`EventOutcome` (or ``None`` for "nothing to change"): a new
 ``params``, a new state (a reset), and/or ``terminal=True`` to end the run after this step.
@@ -140,8 +142,12 @@ class StateEvent:
         Set by :meth:`clock`: the time at which g = t - due(params) crosses zero, so that the
         compiled integrator can take the steps before it without calling Python.
     target
-        Set by :meth:`within`: the watched point and radius (x_d, y_d, r) [m] or ``None``,
-        which the compiled integrator checks after every step.
+        Set by :meth:`within` and :meth:`closest`: the watched point and radius
+        (x_d, y_d, z_d, r) [m] or ``None``, which the compiled integrator checks after every
+        step.
+    at_minimum
+        Set by :meth:`closest`: fire when g grows from one step end to the next (see the
+        module docstring) instead of at a sign change.
 
     A state event with neither is evaluated in Python after every step (the compiled
     integrator then takes one step at a time).
@@ -154,7 +160,8 @@ class StateEvent:
     terminal: bool = False
     locate: bool = True
     due: Callable[[Any], float] | None = None
-    target: Callable[[Any], tuple[float, float, float] | None] | None = None
+    target: Callable[[Any], tuple[float, float, float, float] | None] | None = None
+    at_minimum: bool = False
 
     def __post_init__(self) -> None:
         if self.direction not in (-1, 0, 1):
@@ -174,25 +181,54 @@ class StateEvent:
 
     @classmethod
     def within(
-        cls, name: str, target: Callable[[Any], tuple[float, float, float] | None],
+        cls, name: str, target: Callable[[Any], tuple[float, float, float, float] | None],
         action: EventAction | None = None, *, terminal: bool = False, locate: bool = True,
     ) -> StateEvent:  # fmt: skip
-        """An event when the horizontal distance to ``target(params)`` falls to its radius.
+        """An event when the 3-D distance to ``target(params)`` falls to its radius.
 
-        g = |(x_d, y_d) - (x, y)| - r (Eq. 53 minus the radius), +1 while there is no target.
+        g = |(x_d, y_d, z_d) - (x, y, z)| - r (E_d minus the radius), +1 while there is no
+        target.
         """
 
         def function(t: float, x: np.ndarray, params: Any) -> float:
             aim = target(params)
             if aim is None:
                 return 1.0
-            x_d, y_d, radius = aim
-            return math.hypot(x_d - x[0], y_d - x[1]) - radius
+            x_d, y_d, z_d, radius = aim
+            return distance_3d(x, x_d, y_d, z_d) - radius
 
         return cls(name, function, action, direction=-1, terminal=terminal, locate=locate, target=target)
 
+    @classmethod
+    def closest(
+        cls, name: str, target: Callable[[Any], tuple[float, float, float, float] | None],
+        action: EventAction | None = None,
+    ) -> StateEvent:  # fmt: skip
+        """An event at the first step end at which the 3-D distance to ``target(params)`` grows.
+
+        g = |(x_d, y_d, z_d) - (x, y, z)| (inf while there is no target; the target's fourth
+        number is ignored). The record's located time and state are those of the step end
+        before: the closest approach at step resolution.
+        """
+
+        def function(t: float, x: np.ndarray, params: Any) -> float:
+            aim = target(params)
+            if aim is None:
+                return math.inf
+            return distance_3d(x, aim[0], aim[1], aim[2])
+
+        return cls(name, function, action, locate=True, target=target, at_minimum=True)
+
+    def fraction(self, before: float, after: float) -> float:
+        """Where in the step (0 at its start, 1 at its end) a firing is located."""
+        if self.at_minimum:
+            return 0.0
+        return before / (before - after)
+
     def crossed(self, before: float, after: float) -> bool:
-        """Whether a sign change from ``before`` to ``after`` fires this event."""
+        """Whether g going from ``before`` to ``after`` over a step fires this event."""
+        if self.at_minimum:
+            return math.isfinite(before) and math.isfinite(after) and after > before
         rising = before < 0.0 <= after
         falling = before > 0.0 >= after
         if self.direction > 0:
@@ -200,6 +236,12 @@ class StateEvent:
         if self.direction < 0:
             return falling
         return rising or falling
+
+
+def distance_3d(x: np.ndarray, x_d: float, y_d: float, z_d: float) -> float:
+    """|(x_d, y_d, z_d) - (x, y, z)| for a state whose first three entries are x, y, z [m]."""
+    dx, dy, dz = x_d - float(x[0]), y_d - float(x[1]), z_d - float(x[2])
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,8 @@ from bauv_cli.config.settings import SimulationSettings
 from bauv_cli.dynamics.kinematics import PitchSingularityError
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
 from bauv_cli.simulation.compiled import (
+    WATCH_KINDS,
+    WATCH_ROWS,
     WATCH_SIZE,
     CompiledSwim,
     finite_bounds,
@@ -48,6 +50,10 @@ Rhs = Callable[[float, np.ndarray, Any], np.ndarray]
 
 #: Algebraic outputs sampled with the state: (t [s], x, params) -> values.
 OutputFunction = Callable[[float, np.ndarray, Any], Sequence[float] | np.ndarray]
+
+#: A check of every step's end state beyond its bounds, (t [s], x) -> None; raises
+#: SimulationError (the compiled kernels make the same check themselves).
+StateCheck = Callable[[float, np.ndarray], None]
 
 #: Fraction of a step under which two times are taken as equal (event times, the last step).
 TIME_TOLERANCE = 1e-9
@@ -118,6 +124,7 @@ def simulate(
     output_names: Sequence[str] = (),
     progress: Callable[[float], None] | None = None,
     compiled: CompiledSwim | None = None,
+    state_check: StateCheck | None = None,
 ) -> SimulationResult:
     """Integrate ``rhs`` from ``x0`` over ``settings.duration`` with fixed RK4 steps.
 
@@ -154,6 +161,9 @@ def simulate(
         Take the steps in compiled code (:mod:`bauv_cli.simulation.compiled`): every step
         on which no event can fire runs inside the kernel, the others here, so the result
         is the reference loop's step for step.
+    state_check
+        Called with every step's end (t, x) on the reference path, after the bounds (the
+        compiled kernels check the same themselves, ``CompiledSwim.min_fraction``).
 
     Raises
     ------
@@ -164,6 +174,7 @@ def simulate(
         On inconsistent arguments (sizes, names).
     """
     run = _Run(x0, settings, params, t_start, state_names, state_bounds, compiled)
+    run.state_check = state_check
     run.events(periodic_events, state_events, timed_events)
     run.output_function(compiled.outputs if compiled is not None else outputs, output_names)
     return run.execute(rhs, progress)
@@ -291,7 +302,7 @@ class _Run:
             before = self.g_previous[index]
             if event.crossed(before, g_now):
                 if event.locate:
-                    fraction = before / (before - g_now)
+                    fraction = event.fraction(before, g_now)
                     t_cross = t + fraction * h
                     x_cross = x_previous + fraction * (self.x - x_previous)
                 else:
@@ -320,7 +331,7 @@ class _Run:
 
     def chunk_end(self, step: int) -> int:
         """The last step of the chunk from ``step``: before it no event can fire."""
-        if self.opaque or len(self.watched) > 1:
+        if self.opaque or len(self.watched) > WATCH_ROWS:
             return step
         last = min(self.n_steps - 1, step + self.max_chunk - 1)
 
@@ -340,13 +351,13 @@ class _Run:
         """Advance through the chunk from ``step``; returns its last step and x before it."""
         last = self.chunk_end(step)
         clock[2], clock[3] = step, last - step + 1
-        watch[0] = 0.0
-        if self.watched:
-            index = self.watched[0]
-            aim = self.state_events[index].target(self.p)
+        watch[:, 0] = 0.0
+        for row, index in enumerate(self.watched):
+            event = self.state_events[index]
+            aim = event.target(self.p)
             if aim is not None:
-                watch[0], watch[4] = 1.0, self.g_previous[index]
-                watch[1:4] = aim
+                watch[row, 0], watch[row, 5] = WATCH_KINDS[event.at_minimum], self.g_previous[index]
+                watch[row, 1:5] = aim
         x_previous = np.empty(self.n_x)
         self.x = self.x.copy()  # events may hold the previous array
         done, self.count = self.compiled.advance(
@@ -366,7 +377,7 @@ class _Run:
         steps_taken = step = 0
         clock = np.array([self.t_start, self.dt, 0, 0, self.n_full, self.remainder, self.duration,
                           self.n_steps, self.every], dtype=float)  # fmt: skip
-        watch = np.zeros(WATCH_SIZE)
+        watch = np.zeros((WATCH_ROWS, WATCH_SIZE))
         while step < self.n_steps and not self.terminal_name:
             count_before = self.count
             if self.compiled is None:
@@ -374,6 +385,8 @@ class _Run:
                 self.x = _safe_step(rhs, t, self.x, self.dt if step < self.n_full else self.remainder, self.p)
                 if not np.all(np.abs(self.x) <= self.check_bounds):
                     raise _bound_violation(self.step_end(step), self.x, self.bounds, self.names)
+                if self.state_check is not None:
+                    self.state_check(self.step_end(step), self.x)
             else:
                 last, x_previous = self.compiled_chunk(step, clock, watch)
             steps_taken += last - step + 1

@@ -5,8 +5,9 @@
 (:mod:`bauv_cli.dynamics.kernels`), plus the optional path length ds/dt = |d(x, y, z)/dt|
 (Eq. 54). ``advance_kernel`` takes up to ``n_chunk`` classical RK4 steps, exactly as
 :func:`bauv_cli.simulation.integrator.rk4_step` does, checks every new state (finite and
-inside its bounds), writes the output samples that fall strictly inside the chunk and stops
-early after a step on which the watched waypoint distance crosses its radius. Events,
+inside its bounds, the hull not out of the water), writes the output samples that fall strictly
+inside the chunk and stops early after a step on which a watched waypoint distance crosses its
+radius or starts to grow (the closest approach). Events,
 decisions, errors and I/O stay in Python between chunks (:mod:`bauv_cli.simulation.compiled`).
 """
 
@@ -17,7 +18,16 @@ import math
 import numpy as np
 from numba import njit
 
-from bauv_cli.dynamics.kernels import KERNEL_OPTIONS, vehicle_rates_kernel
+from bauv_cli.dynamics.kernels import (
+    KERNEL_OPTIONS,
+    P_BPV,
+    P_BUOYANCY,
+    P_RMAX,
+    P_XMAX,
+    P_XMIN,
+    slice_sums_kernel,
+    vehicle_rates_kernel,
+)
 from bauv_cli.propulsion.kernels import (
     M_PIVOT,
     R_BETA,
@@ -35,6 +45,9 @@ from bauv_cli.propulsion.step_kernels import WORK_SIZE, propulsion_kernel
 # integrator status codes (after the plant's and the propulsion's)
 NOT_FINITE = 7  # status[1]: state index; info[0]: value
 OUT_OF_BOUNDS = 8  # status[1]: state index; info[0]: value
+SURFACED = 9  # info[0]: submerged fraction of the hull volume
+#: Watch kinds (a watch row: kind, x_d, y_d, z_d, radius, g before the chunk).
+WATCH_OFF, WATCH_WITHIN, WATCH_CLOSEST = 0, 1, 2
 #: Algebraic outputs of a swimming run, sampled with the states (swim_outputs_kernel's order).
 SWIM_OUTPUT_NAMES: tuple[str, ...] = (
     "beta", "beta_desired", "F_X", "F_Y", "F_Z", "K", "M", "N",
@@ -135,26 +148,58 @@ def rk4_step_kernel(
 
 @njit(**KERNEL_OPTIONS)
 def _watch_crossed(watch, x):
-    """Update the watched g and say whether it crossed its radius (falling) on this step."""
-    g = math.hypot(watch[1] - x[0], watch[2] - x[1]) - watch[3]
-    crossed = watch[4] > -WATCH_MARGIN and g <= WATCH_MARGIN
-    watch[4] = g
+    """Update each watched g and say whether one may have fired on this step.
+
+    A row of ``watch``: kind, x_d, y_d, z_d, radius, g before. WATCH_WITHIN: g = E_d - r
+    falling through zero; WATCH_CLOSEST: g = E_d growing (both within WATCH_MARGIN, so that
+    the caller's own evaluation decides).
+    """
+    crossed = False
+    for k in range(watch.shape[0]):
+        kind = watch[k, 0]
+        if kind == WATCH_OFF:
+            continue
+        dx, dy, dz = watch[k, 1] - x[0], watch[k, 2] - x[1], watch[k, 3] - x[2]
+        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if kind == WATCH_WITHIN:
+            g = distance - watch[k, 4]
+            crossed = crossed or (watch[k, 5] > -WATCH_MARGIN and g <= WATCH_MARGIN)
+        else:
+            g = distance
+            crossed = crossed or g > watch[k, 5] - WATCH_MARGIN
+        watch[k, 5] = g
     return crossed
+
+
+@njit(**KERNEL_OPTIONS)
+def _check_submerged(plant, slices, x, min_fraction, status, info):
+    """SURFACED when less than ``min_fraction`` of the hull volume is under water."""
+    if min_fraction <= 0.0:
+        return
+    st, ct = math.sin(x[4]), math.cos(x[4])
+    highest = max(plant[P_XMIN] * st, plant[P_XMAX] * st)
+    if x[2] - highest >= plant[P_RMAX] * ct:
+        return  # every slice submerged
+    volume = slice_sums_kernel(slices, x[2], st, ct)[0]
+    fraction = plant[P_BPV] * volume / plant[P_BUOYANCY]
+    if fraction < min_fraction:
+        status[0] = SURFACED
+        info[0] = fraction
 
 
 @njit(**KERNEL_OPTIONS)
 def advance_kernel(
     plant, slices, mech, fin, gen, current, n_p, path, x, x_prev, clock, watch, bounds,
-    times, samples, outputs, count, status, info,
+    min_fraction, times, samples, outputs, count, status, info,
 ):  # fmt: skip
     """Up to ``clock[3]`` RK4 steps from ``x`` (updated in place); returns (steps, count).
 
     ``clock``: t_start, dt, first step index, steps in the chunk, full steps, remainder,
-    duration, steps of the run, steps per output sample. ``watch``: active flag, x_d, y_d,
-    radius and g before the chunk (updated to g after the last step); a falling crossing of
-    g = |(x_d, y_d) - (x, y)| - r ends the chunk after its step (within WATCH_MARGIN, so that
-    the caller's own evaluation decides). Samples strictly inside the chunk are written at
-    ``count`` onwards; the chunk's last step is left to the caller.
+    duration, steps of the run, steps per output sample. ``watch``: rows of
+    :func:`_watch_crossed` (g updated to g after the last step); a step on which one may have
+    fired ends the chunk. ``bounds``: |x_i| <= bounds[i]; ``min_fraction``: the smallest
+    submerged fraction of the hull volume accepted (0: unchecked). Samples strictly inside
+    the chunk are written at ``count`` onwards; the chunk's last step is left to the caller.
     """
     t_start, dt = clock[0], clock[1]
     first, n_chunk, n_full = int(clock[2]), int(clock[3]), int(clock[4])
@@ -172,7 +217,9 @@ def advance_kernel(
         if status[0] != 0:
             return j, count
         _check_state(x, bounds, status, info)
-        if status[0] != 0 or (watch[0] != 0.0 and _watch_crossed(watch, x)) or j == n_chunk - 1:
+        if status[0] == 0:
+            _check_submerged(plant, slices, x, min_fraction, status, info)
+        if status[0] != 0 or _watch_crossed(watch, x) or j == n_chunk - 1:
             return j + 1, count
         if (step + 1) % every == 0 or step + 1 == n_steps:
             times[count] = t_end

@@ -47,9 +47,10 @@ from bauv_cli.propulsion.controller import (
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters
 from bauv_cli.propulsion.packing import compilable, pack_fin, pack_mechanism
-from bauv_cli.simulation.compiled import CompiledSwim
+from bauv_cli.dynamics.hydrostatics import fully_submerged, slice_sums
+from bauv_cli.simulation.compiled import CompiledSwim, surfaced_error
 from bauv_cli.simulation.events import EventOutcome, PeriodicEvent, StateEvent, TimedEvent
-from bauv_cli.simulation.integrator import simulate
+from bauv_cli.simulation.integrator import StateCheck, simulate
 from bauv_cli.simulation.kernels import SWIM_OUTPUT_NAMES
 from bauv_cli.simulation.results import SimulationResult
 
@@ -77,6 +78,32 @@ class SwimModel:
 #: Largest omega dt of the limb controller accepted for a run (RK4 is stable below 2.78; beyond
 #: about 1 its error grows quickly): omega_n = sqrt(kp) and the damping rate kv.
 MAX_CONTROLLER_STEP = 1.0
+#: Smallest fraction of the hull volume under water at which a swimming run goes on
+#: (docs/model.md, "Waypoint missions"): the paper's vehicle floats and cruises with its
+#: top out of the water, never below MEASURED_MIN_FRACTION; a vehicle with less under
+#: water has left it (a fin that throws it out), and the run fails with a reason.
+MIN_SUBMERGED_FRACTION = 0.5
+
+
+def submerged_check(plant: PlantModel, min_fraction: float = MIN_SUBMERGED_FRACTION) -> StateCheck:
+    """The reference path's check that a step ends with ``min_fraction`` of the hull under water.
+
+    The same test as the compiled kernels' (``CompiledSwim.min_fraction``): the cheap
+    every-slice-submerged test first, then the slices' volume (it depends on z and theta only).
+    """
+    slices = plant.slices
+    scale = plant.buoyancy_per_volume / plant.buoyancy
+
+    def check(t: float, x: np.ndarray) -> None:
+        z, theta = float(x[2]), float(x[4])
+        st, ct = math.sin(theta), math.cos(theta)
+        if fully_submerged(slices, z, st, ct):
+            return
+        fraction = scale * slice_sums(slices, z, st, ct)[0]
+        if fraction < min_fraction:
+            raise surfaced_error(t, fraction, min_fraction)
+
+    return check
 
 
 def check_step(propulsion: PropulsionModel, dt: float) -> None:
@@ -151,6 +178,7 @@ def compiled_swim(
         plant=plant, slices=slices, mech=pack_mechanism(propulsion),
         fin=pack_fin(propulsion.fin_load.model), n_propulsion=propulsion.n_states,
         path_length=path_length, generator_of=generator_of, current=current,
+        min_fraction=MIN_SUBMERGED_FRACTION,
     )  # fmt: skip
 
 
@@ -279,6 +307,7 @@ def run_swim(
         output_names=SWIM_OUTPUT_NAMES,
         progress=progress,
         compiled=compiled,
+        state_check=submerged_check(model.plant) if compiled is None else None,
     )
 
 
