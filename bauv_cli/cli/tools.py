@@ -94,7 +94,7 @@ def validate(
         if kind == "vehicle":
             model = load_vehicle(path)
             with _about(path):
-                check_runnable(model, dt=None)  # the step belongs to a scenario
+                check_runnable(model)  # at the default step, which every run without simulation.dt takes
             _say(f"{file}: valid vehicle file ({model.name})")
             for note in vehicle_advisories(model):
                 _print_warning(note)

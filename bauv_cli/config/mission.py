@@ -162,7 +162,7 @@ class Mission(FileModel):
                 raise ValueError(
                     f"waypoints.{index}: z = {point[2]:g} m lies above the surface (z is down, z >= 0)"
                 )
-            gap = math.dist(point[:2], previous[:2])
+            gap = math.dist(point, previous)  # 3-D, as arrival is
             if index == 0 and gap <= radius:
                 raise ValueError(
                     f"waypoints.0: the first waypoint lies {gap:.3g} m from the start, inside "
@@ -175,4 +175,8 @@ class Mission(FileModel):
                     "the vehicle could already be inside its circle on arriving at the previous one"
                 )
             previous = point
+        deepest = max(start[2], *(point[2] for point in self.waypoints))
+        problem = self.environment.current.reach_problem(deepest)
+        if problem is not None:
+            raise ValueError(problem)
         return self

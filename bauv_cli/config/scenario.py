@@ -107,6 +107,14 @@ class ScheduleEntry(FileModel):
         return CASE_ALIASES[self.mode][self.case] if isinstance(self.case, str) else self.case
 
 
+#: Largest current speed at any depth a run can reach [m/s] (``speed``'s bound at the surface).
+MAX_CURRENT_SPEED = 3.0
+#: Depth below a run's deepest point over which its current is bounded as well [m]: one hull
+#: length of a vehicle up to 1 m long (the paper's is 0.645 m; the file does not know its
+#: vehicle), room for the vehicle to sink or reach below the point (docs/model.md, "Currents").
+CURRENT_DEPTH_MARGIN = 1.0
+
+
 class Current(FileModel):
     """A horizontal ocean current, uniform or varying linearly with depth (earth frame).
 
@@ -114,7 +122,9 @@ class Current(FileModel):
     clockwise toward east, y) at ``speed + shear * z`` [m/s] (docs/model.md, "Currents").
     """
 
-    speed: Real = Field(0.0, ge=0.0, le=3.0, description="Current speed at the surface z = 0 [m/s].")
+    speed: Real = Field(
+        0.0, ge=0.0, le=MAX_CURRENT_SPEED, description="Current speed at the surface z = 0 [m/s]."
+    )
     direction_deg: Real = Field(
         0.0, ge=-360.0, le=360.0,
         description="Direction the water flows toward, from north (x) clockwise toward east (y) [deg].",
@@ -128,6 +138,22 @@ class Current(FileModel):
     def is_still(self) -> bool:
         """Whether the water does not move anywhere."""
         return self.speed == 0.0 and self.shear == 0.0
+
+    def reach_problem(self, deepest: float) -> str | None:
+        """What is wrong with this current over the depths a run can reach, or None.
+
+        The speed speed + shear z is linear in z, so its largest magnitude over the depths
+        from the surface to ``deepest`` [m] plus :data:`CURRENT_DEPTH_MARGIN` is at the bottom.
+        """
+        depth = max(deepest, 0.0) + CURRENT_DEPTH_MARGIN
+        speed = abs(self.speed + self.shear * depth)
+        if speed <= MAX_CURRENT_SPEED:
+            return None
+        return (
+            f"environment.current.shear: the current at z = {depth:g} m (the deepest point of "
+            f"the run plus {CURRENT_DEPTH_MARGIN:g} m) would be {speed:.3g} m/s, more than the "
+            f"{MAX_CURRENT_SPEED:g} m/s a current may have"
+        )
 
 
 class RunEnvironment(FileModel):
@@ -207,4 +233,11 @@ class Scenario(FileModel):
                 f"initial_state.position: every coordinate must lie within {bound:g} m of the "
                 "origin (the run's sane bound)"
             )
+        return self
+
+    @model_validator(mode="after")
+    def _current_bounded(self) -> Scenario:
+        problem = self.environment.current.reach_problem(self.initial_state.position[2])
+        if problem is not None:
+            raise ValueError(problem)
         return self

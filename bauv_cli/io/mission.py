@@ -20,7 +20,7 @@ MISSION_SCHEMA = "bauv.mission/1"
 MISSION_UNITS = {
     **UNITS, "psi_d": "rad", "heading_error": "rad", "E_d": "m", PATH_STATE: "m",
     "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",
-    "arrival_time": "s", "sim_time": "s", "wall_time": "s",
+    "accuracy_at_switch": "m", "accuracy_after_coast": "m", "arrival_time": "s", "sim_time": "s", "wall_time": "s",
 }  # fmt: skip
 
 
@@ -93,6 +93,19 @@ def _with_paper(value: float | None, paper: float | None, digits: int) -> str:
     return text if paper is None else f"{text} ({paper:.{digits}f})"
 
 
+#: The leg table's caption: what its E_d is, and the note under it.
+LEG_TABLE_CAPTION = (
+    "E_d: the closest 3-D approach to the waypoint on the pass that reached it (at the switch "
+    "itself E_d is the radius). \"E_d after the coast\": the distance to the last waypoint at "
+    "the end of the run, the fin stopped and the vehicle drifting on."
+)
+
+
+def _leg_points(leg: dict[str, Any]) -> str:
+    """The leg's start and target; a narrow table wraps between them, never inside one."""
+    return f"{_point(leg['start'])} → {_point(leg['target'])}"
+
+
 def leg_rich_table(document: dict[str, Any]) -> Table:
     """The leg table shaped like Table 5, the paper's values in brackets for paper missions."""
     paper = document.get("paper")
@@ -100,16 +113,21 @@ def leg_rich_table(document: dict[str, Any]) -> Table:
     status = "all waypoints reached" if document["completed"] else "NOT completed"
     table = Table(
         title=f"{literal(document['name'])}: {status} in {document['sim_time']:.1f} s "
-        f"(wall {document['wall_time']:.1f} s)"
+        f"(wall {document['wall_time']:.1f} s)",
+        caption=LEG_TABLE_CAPTION,
     )
-    for column in ("leg", "from→to m", f"I_D m{suffix}", f"R_D m{suffix}",
+    widest = max(
+        (len(_point(leg[end])) for leg in document["legs"] for end in ("start", "target")), default=1
+    )
+    for column in ("leg", "from → to m", f"I_D m{suffix}", f"R_D m{suffix}",
                    f"E_rel %{suffix}", f"E_d m{suffix}", "arrival s"):  # fmt: skip
-        table.add_column(column, justify="left" if column.startswith("from") else "right",
-                         overflow="fold")  # fmt: skip
+        points = column.startswith("from")
+        table.add_column(column, justify="left" if points else "right", overflow="fold",
+                         min_width=widest + 2 if points else None)  # fmt: skip
     for i, leg in enumerate(document["legs"]):
         row = paper[i] if paper else {}
         table.add_row(
-            str(leg["index"]), f"{_point(leg['start'])}→{_point(leg['target'])}",
+            str(leg["index"]), _leg_points(leg),
             _with_paper(leg["ideal_distance"], row.get("ideal_distance"), 4),
             _with_paper(leg["real_distance"], row.get("real_distance"), 4),
             _with_paper(leg["efficiency"], row.get("efficiency"), 2),
@@ -132,8 +150,8 @@ def mission_notes(document: dict[str, Any]) -> list[str]:
     notes = []
     if document.get("final_accuracy") is not None:
         notes.append(
-            f"E_d after the {document['coast_time']:g} s coast with the fin off: "
-            f"{document['final_accuracy']:.4f} m"
+            f"E_d after the {document['coast_time']:g} s coast with the fin off (the end of the "
+            f"run, drifted past the last waypoint): {document['final_accuracy']:.4f} m"
         )
     tracking = document.get("tracking", {})
     if "beta_peak_deg" in tracking:

@@ -47,6 +47,7 @@ class LegRow:
     accuracy: float | None
     arrival_time: float | None
     reached: bool
+    accuracy_at_switch: float | None = None
 
 
 @dataclass(frozen=True)
@@ -243,6 +244,7 @@ def _mission_fields(fields: _Fields) -> MissionFields:
                 accuracy=fields.number(f"{at}.accuracy", optional=True),
                 arrival_time=fields.number(f"{at}.arrival_time", optional=True),
                 reached=fields.flag(f"{at}.reached"),
+                accuracy_at_switch=fields.number(f"{at}.accuracy_at_switch", optional=True),
             )
         )
     waypoints = tuple(fields.point(f"waypoints.{k}") for k, _ in enumerate(fields.items("waypoints")))

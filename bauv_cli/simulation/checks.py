@@ -22,8 +22,10 @@ from bauv_cli.simulation.swim import check_step
 def check_runnable(vehicle: Vehicle, dt: float | None = DEFAULT_DT, controller: str = PD) -> PlantModel:
     """Refuse a vehicle that no run could fly at step ``dt`` with ``controller``.
 
-    ``dt=None`` leaves out the step check (a vehicle file alone has no step: a scenario's
-    ``simulation.dt`` may resolve faster limb gains).
+    ``bauv validate`` checks a vehicle file at the default step (the step of every command
+    that takes ``--vehicle`` alone, and of every scenario or mission without ``simulation.dt``)
+    and a scenario or mission at its own ``simulation.dt``. ``dt=None`` leaves out the step
+    check.
 
     Returns
     -------

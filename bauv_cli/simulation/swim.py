@@ -79,10 +79,11 @@ class SwimModel:
 #: about 1 its error grows quickly): omega_n = sqrt(kp) and the damping rate kv.
 MAX_CONTROLLER_STEP = 1.0
 #: Smallest fraction of the hull volume under water at which a swimming run goes on
-#: (docs/model.md, "Waypoint missions"): the paper's vehicle floats and cruises with its
-#: top out of the water, never below MEASURED_MIN_FRACTION; a vehicle with less under
-#: water has left it (a fin that throws it out), and the run fails with a reason.
-MIN_SUBMERGED_FRACTION = 0.5
+#: (docs/model.md, "Leaving the water"). The paper's vehicle floats with its top out of the
+#: water: half submerged when it starts at z = 0, W/B = 0.88 when cruising, never less than
+#: 0.5 over Tables 4-5, the square and both open-loop scenarios. A step that ends with less
+#: than a fifth of that under water (a fin that throws the vehicle out) fails the run.
+MIN_SUBMERGED_FRACTION = 0.1
 
 
 def submerged_check(plant: PlantModel, min_fraction: float = MIN_SUBMERGED_FRACTION) -> StateCheck:
