@@ -38,7 +38,7 @@ def _settings(**changes) -> GuidanceSettings:
 def test_desired_heading_and_distance_by_hand():
     # Table 4: from (1, 0) to (-5, 15): atan2(15, -6) = 111.80 deg, 16.1555 m
     assert desired_heading(1.0, 0.0, -5.0, 15.0) == pytest.approx(math.radians(111.8014), abs=1e-6)
-    assert distance_to(1.0, 0.0, -5.0, 15.0) == pytest.approx(16.1555, abs=1e-4)
+    assert distance_to(1.0, 0.0, 0.0, -5.0, 15.0, 0.0) == pytest.approx(16.1555, abs=1e-4)
     # heading -90 deg: the error is 201.8 deg, wrapped to -158.2 deg (a turn to port)
     assert heading_error(math.radians(111.8014), -math.pi / 2) == pytest.approx(
         math.radians(-158.1986), abs=1e-6

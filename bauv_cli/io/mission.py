@@ -20,7 +20,8 @@ MISSION_SCHEMA = "bauv.mission/1"
 MISSION_UNITS = {
     **UNITS, "psi_d": "rad", "heading_error": "rad", "E_d": "m", PATH_STATE: "m",
     "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",
-    "accuracy_at_switch": "m", "accuracy_after_coast": "m", "arrival_time": "s", "sim_time": "s", "wall_time": "s",
+    "accuracy_at_switch": "m", "accuracy_after_coast": "m", "arrival_time": "s",
+    "sim_time": "s", "wall_time": "s",
 }  # fmt: skip
 
 
@@ -96,7 +97,7 @@ def _with_paper(value: float | None, paper: float | None, digits: int) -> str:
 #: The leg table's caption: what its E_d is, and the note under it.
 LEG_TABLE_CAPTION = (
     "E_d: the closest 3-D approach to the waypoint on the pass that reached it (at the switch "
-    "itself E_d is the radius). \"E_d after the coast\": the distance to the last waypoint at "
+    'itself E_d is the radius). "E_d after the coast": the distance to the last waypoint at '
     "the end of the run, the fin stopped and the vehicle drifting on."
 )
 

@@ -27,6 +27,7 @@ from bauv_cli.config.errors import InputError
 from bauv_cli.config.scenario import Current
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import SimulationSettings
+from bauv_cli.dynamics.hydrostatics import fully_submerged, slice_sums
 from bauv_cli.dynamics.kernels import STILL_WATER, pack_current
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES, PlantModel, build_plant
 from bauv_cli.dynamics.reference import reference_vehicle_derivatives
@@ -47,7 +48,6 @@ from bauv_cli.propulsion.controller import (
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters
 from bauv_cli.propulsion.packing import compilable, pack_fin, pack_mechanism
-from bauv_cli.dynamics.hydrostatics import fully_submerged, slice_sums
 from bauv_cli.simulation.compiled import CompiledSwim, surfaced_error
 from bauv_cli.simulation.events import EventOutcome, PeriodicEvent, StateEvent, TimedEvent
 from bauv_cli.simulation.integrator import StateCheck, simulate
