@@ -23,6 +23,62 @@ from bauv_cli.metrics.legs import PAPER_TABLE4_ARRIVAL, PAPER_TABLE5, leg_table
 from bauv_cli.simulation.openloop import run_open_loop
 
 OUT = Path(__file__).resolve().parent.parent / "docs" / "results.md"
+#: The one regeneration of the mission golden in issue 15 (old -> new), kept as it was.
+GOLDEN_DIFF_ISSUE15 = """\
+| mission | leg | field | old | new | new − old |
+| --- | --- | --- | --- | --- | --- |
+| paper-table4 | 1 | arrival_time | 35.476741 | 35.481491 | +0.004750 |
+| paper-table4 | 1 | real_distance | 18.981121 | 18.984699 | +0.003579 |
+| paper-table4 | 1 | efficiency | 85.113491 | 85.097447 | -0.016045 |
+| paper-table4 | 1 | accuracy | 0.200000 | 0.076320 | -0.123679 |
+| paper-table4 | 1 | accuracy_at_switch | – | 0.199999 | – |
+| paper-table4 | 1 | accuracy_after_coast | 2.387416 | 2.388249 | +0.000833 |
+| paper-table4 | end | final_position | -4.7237, 17.3714, 0.0359 | -4.7226, 17.3718, 0.0359 | |
+| paper-table5 | 1 | arrival_time | 35.476741 | 35.481491 | +0.004750 |
+| paper-table5 | 1 | real_distance | 18.981121 | 18.984699 | +0.003579 |
+| paper-table5 | 1 | efficiency | 85.113491 | 85.097447 | -0.016045 |
+| paper-table5 | 1 | accuracy | 0.200000 | 0.076290 | -0.123710 |
+| paper-table5 | 1 | accuracy_at_switch | – | 0.199999 | – |
+| paper-table5 | 2 | arrival_time | 61.217728 | 61.223385 | +0.005656 |
+| paper-table5 | 2 | real_distance | 16.110699 | 16.110467 | -0.000231 |
+| paper-table5 | 2 | efficiency | 98.142163 | 98.143573 | +0.001409 |
+| paper-table5 | 2 | accuracy | 0.200000 | 0.043089 | -0.156911 |
+| paper-table5 | 2 | accuracy_at_switch | – | 0.200000 | – |
+| paper-table5 | 3 | arrival_time | 93.974083 | 93.980093 | +0.006010 |
+| paper-table5 | 3 | real_distance | 18.743249 | 18.743233 | -0.000015 |
+| paper-table5 | 3 | efficiency | 84.357780 | 84.357848 | +0.000068 |
+| paper-table5 | 3 | accuracy | 0.200000 | 0.040209 | -0.159791 |
+| paper-table5 | 3 | accuracy_at_switch | – | 0.200000 | – |
+| paper-table5 | 4 | arrival_time | 122.751779 | 122.764007 | +0.012228 |
+| paper-table5 | 4 | real_distance | 16.288855 | 16.291545 | +0.002690 |
+| paper-table5 | 4 | efficiency | 97.068754 | 97.052724 | -0.016030 |
+| paper-table5 | 4 | accuracy | 0.200000 | 0.164208 | -0.035792 |
+| paper-table5 | 4 | accuracy_at_switch | – | 0.200000 | – |
+| paper-table5 | 4 | accuracy_after_coast | 1.317496 | 1.319164 | +0.001668 |
+| paper-table5 | end | final_position | 0.3924, -1.2577, 0.0359 | 0.3947, -1.2582, 0.0359 | |
+| square | 1 | arrival_time | 17.270631 | 17.275325 | +0.004694 |
+| square | 1 | real_distance | 9.864819 | 9.868353 | +0.003535 |
+| square | 1 | efficiency | 101.370339 | 101.334029 | -0.036311 |
+| square | 1 | accuracy | 0.199999 | 0.070146 | -0.129854 |
+| square | 1 | accuracy_at_switch | – | 0.200000 | – |
+| square | 2 | arrival_time | 37.424214 | 37.429768 | +0.005554 |
+| square | 2 | real_distance | 11.143563 | 11.143507 | -0.000057 |
+| square | 2 | efficiency | 89.737904 | 89.738360 | +0.000456 |
+| square | 2 | accuracy | 0.200000 | 0.070959 | -0.129041 |
+| square | 2 | accuracy_at_switch | – | 0.200000 | – |
+| square | 3 | arrival_time | 59.099374 | 56.664685 | -2.434689 |
+| square | 3 | real_distance | 11.034757 | 10.895707 | -0.139051 |
+| square | 3 | efficiency | 90.622744 | 91.779270 | +1.156526 |
+| square | 3 | accuracy | 0.199999 | 0.045866 | -0.154133 |
+| square | 3 | accuracy_at_switch | – | 0.200000 | – |
+| square | 4 | arrival_time | 79.319633 | 76.416553 | -2.903080 |
+| square | 4 | real_distance | 10.701644 | 10.870111 | +0.168466 |
+| square | 4 | efficiency | 93.443582 | 91.995381 | -1.448201 |
+| square | 4 | accuracy | 0.199999 | 0.096093 | -0.103907 |
+| square | 4 | accuracy_at_switch | – | 0.200000 | – |
+| square | 4 | accuracy_after_coast | 1.935752 | 1.549791 | -0.385962 |
+| square | end | final_position | 0.3070, -1.9112, 0.0360 | -0.7859, -1.3352, 0.0359 | |
+"""
 MISSIONS = ("paper-table4", "paper-table5", "square")
 LAWS = ("paper", "proportional")
 
@@ -145,14 +201,32 @@ for a turning radius of about a metre. R_D differs by
   every 2 s with bang-bang bias; ours predict the heading error one lead time ahead (model.md,
   "Guidance"), which removes that wandering. E_rel can pass 100 %: I_D runs to the waypoint's
   centre while the leg ends on the 0.2 m circle.
-- **E_d.** Detected at every integration step with an interpolated crossing, E_d is 0.2000 m
-  on every leg by construction. Checked only every 0.25 s (`guidance.arrival_check_period:
-  0.25`), the same mission gives E_d = {", ".join(f"{leg.accuracy:.3f}" for leg in sampled.legs)}
-  m (mean {sampled.average_accuracy:.4f} m), the paper's spread (0.073–0.185 m, mean
-  0.1327 m): the paper's check was sampled, at about that period. E_d after the coast (the
-  "final position" of Section 2.6.2 taken literally) is
-  {fmt(t5.legs[-1].accuracy_after_coast, 3)} m for the last leg: the vehicle glides on for
-  {t5_run.coast_time:g} s with the fin off, so the paper's numbers are E_d at the switch.
+- **E_d** is 3-D, and the table's E_d (`accuracy`) is the closest approach on the arrival
+  pass (model.md, "3-D arrival"): {", ".join(f"{leg.accuracy:.3f}" for leg in t5.legs)} m,
+  {", ".join(f"{a.closest_time - a.time:.2f}" for a in t5_run.arrivals)} s after the switch
+  (the paper's 0.115, 0.158, 0.185, 0.073 m). It never falls below 0.036 m: the floating
+  vehicle's centre rides that far below the waypoints' z = 0. At the switch itself, detected at
+  every integration step with an interpolated crossing, E_d (`accuracy_at_switch`) is
+  0.2000 m on every leg by construction. Checked only every 0.25 s
+  (`guidance.arrival_check_period: 0.25`), E_d at the switch is
+  {", ".join(f"{leg.accuracy_at_switch:.3f}" for leg in sampled.legs)} m (mean
+  {np.mean([leg.accuracy_at_switch for leg in sampled.legs]):.4f} m), within the paper's
+  spread (0.073–0.185 m, mean 0.1327 m). E_d after the coast (the "final position" of
+  Section 2.6.2 taken literally) is {fmt(t5.legs[-1].accuracy_after_coast, 3)} m for the last
+  leg: the vehicle glides on for {t5_run.coast_time:g} s with the fin off.
+
+## The mission golden of issue 15 (3-D arrival and E_d)
+
+`tests/golden/mission_regression.json` was regenerated once for issue 15: arrival and E_d
+became 3-D, `accuracy` the closest approach on the arrival pass and `accuracy_at_switch` (the
+old `accuracy`) a compared field. The floating vehicle's centre rides 0.036 m below the
+waypoints' z = 0, so each arrival comes 5–12 ms later (about 1e-4 of the time) and the path
+changes in the fourth digit. The square's legs 3 and 4 move more (2.4 and 2.9 s earlier): its
+leg 2 ends 5.6 ms later, which shifts every later decision by as much, and leg 3's turn
+comes out 0.14 m shorter (measured: the same with a horizontal decision distance, so it is
+the decision clock, not the 3-D distance). The sweep golden did not move.
+
+{GOLDEN_DIFF_ISSUE15}
 
 ## Both guidance laws on the three missions
 
