@@ -117,7 +117,10 @@ def test_waypoint_spacing_is_3d(tmp_path):
 
 def test_the_leg_table_wraps_between_points_at_80_columns(tmp_path):
     file = _mission(
-        tmp_path / "rotated.yaml", (1.991, 17.99, 0.0), [(9.659, 17.649, 0.0), (1.991, 17.99, 0.0)], max_time=5.0
+        tmp_path / "rotated.yaml",
+        (1.991, 17.99, 0.0),
+        [(9.659, 17.649, 0.0), (1.991, 17.99, 0.0)],
+        max_time=5.0,
     )
     done = run_bauv(["mission", str(file), "--out", str(tmp_path / "out")], cwd=tmp_path, columns=80)
     assert done.returncode == 1, done.stderr
@@ -160,7 +163,14 @@ def test_a_vehicle_that_leaves_the_water_fails_on_both_paths(vehicle):
     messages = []
     for use_compiled in (True, False):
         with pytest.raises(SimulationError) as error:
-            run_swim(model, eta0, np.zeros(6), schedule, SimulationSettings(duration=4.0), use_compiled=use_compiled)
+            run_swim(
+                model,
+                eta0,
+                np.zeros(6),
+                schedule,
+                SimulationSettings(duration=4.0),
+                use_compiled=use_compiled,
+            )
         messages.append(str(error.value))
     assert messages[0] == messages[1]
     assert "left the water" in messages[0]
@@ -171,7 +181,9 @@ def test_a_leaping_vehicle_does_not_arrive(vehicle, tmp_path):
 
     data = _leaping_vehicle(vehicle).model_dump(mode="json")
     path = _write(tmp_path / "leaping.yaml", yaml.safe_dump(data))
-    done = run_bauv(["mission", "paper-table4", "--vehicle", str(path), "--out", str(tmp_path / "o")], cwd=tmp_path)
+    done = run_bauv(
+        ["mission", "paper-table4", "--vehicle", str(path), "--out", str(tmp_path / "o")], cwd=tmp_path
+    )
     assert done.returncode == 1, done.stdout + done.stderr
     assert "left the water" in done.stdout + done.stderr
     assert "Traceback" not in done.stderr

@@ -44,14 +44,15 @@ def leg_line(leg: LegRow) -> str:
     state = f"at {leg.arrival_time:.1f} s" if leg.arrival_time is not None else "not reached"
     return (
         f"leg {leg.index}: $I_D$ {leg.ideal_distance:.2f} m, $R_D$ {_number(leg.real_distance, 2, 'm')}, "
-        f"$E_{{rel}}$ {_number(leg.efficiency, 1, '%')}, $E_d$ {_number(leg.accuracy, 3, 'm')}, {state}"
+        f"$E_{{rel}}$ {_number(leg.efficiency, 1, '%')}, "
+        f"closest $E_d$ {_number(leg.accuracy, 3, 'm')}, {state}"
     )
 
 
 def _means(fields: MissionFields) -> str:
     status = "all waypoints reached" if fields.completed else "not completed"
     efficiency = _number(fields.average_efficiency, 1, "%")
-    return f"{status}; mean E_rel {efficiency}, mean E_d {_number(fields.average_accuracy, 3, 'm')}"
+    return f"{status}; mean E_rel {efficiency}, mean closest E_d {_number(fields.average_accuracy, 3, 'm')}"
 
 
 def top_view(result: ResultSet) -> Figure:
@@ -109,7 +110,7 @@ def distance(result: ResultSet) -> Figure:
     figure = new_figure()
     axes = figure.subplots()
     series = result.series
-    plot_series(axes, series["t"], series["E_d"], color=PATH, label=r"$E_d$ to the current waypoint")
+    plot_series(axes, series["t"], series["E_d"], color=PATH, label=r"$E_d$ (3-D) to the current waypoint")
     axes.axhline(fields.radius, color=DESIRED, linestyle="--", label=f"radius {fields.radius:g} m")
     time_marks(axes, _arrivals(fields), "waypoint reached")
     axes.set_xlabel(LABELS["t"])

@@ -27,7 +27,12 @@ GOLDEN = Path(__file__).with_name("sweep_regression.json")
 MISSION_GOLDEN = Path(__file__).with_name("mission_regression.json")
 #: Compared fields of a leg.
 LEG_FIELDS = (
-    "arrival_time", "real_distance", "efficiency", "accuracy", "accuracy_at_switch", "accuracy_after_coast",
+    "arrival_time",
+    "real_distance",
+    "efficiency",
+    "accuracy",
+    "accuracy_at_switch",
+    "accuracy_after_coast",
 )
 MODES = ("sideways", "dorsoventral")
 
