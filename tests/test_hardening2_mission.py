@@ -195,8 +195,17 @@ def test_validate_checks_a_vehicles_gains_at_the_default_step(vehicle, tmp_path)
     data = vehicle_with(vehicle, mechanism={"kp": 2.5e7}).model_dump(mode="json")
     path = _write(tmp_path / "stiff.yaml", yaml.safe_dump(data))
     done = run_bauv(["validate", str(path)], cwd=tmp_path)
-    assert done.returncode == 2
-    assert "mechanism.kp" in done.stderr and len(done.stderr.strip().splitlines()) == 1
+    # a vehicle file has no step of its own: valid (a file may set a fine enough simulation.dt),
+    # but told that every run at the default step refuses it
+    assert done.returncode == 0, done.stderr
+    said = done.stdout + done.stderr
+    assert "mechanism.kp" in said and "default step" in said and "0.0002" in said
+    # gains that no step a file may set can resolve are an error
+    data = vehicle_with(vehicle, mechanism={"kv": 1.0e6}).model_dump(mode="json")  # kv MIN_DT = 10
+    hopeless = _write(tmp_path / "hopeless.yaml", yaml.safe_dump(data))
+    done = run_bauv(["validate", str(hopeless)], cwd=tmp_path)
+    assert done.returncode == 2 and "mechanism.kv" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
     # a mission that sets a step fine enough for those gains is valid (its own step)
     fine = _mission(
         tmp_path / "fine.yaml", (1.0, 0.0, 0.0), [(-5.0, 15.0, 0.0)],

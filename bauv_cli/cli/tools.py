@@ -86,6 +86,7 @@ def validate(
 
     def action() -> None:
         from bauv_cli.config.loading import load_vehicle, read_yaml_mapping, resolve_any_file
+        from bauv_cli.config.settings import MIN_DT
         from bauv_cli.simulation.checks import check_runnable, vehicle_advisories
 
         path = resolve_any_file(file)  # a built-in scenario or mission may be named
@@ -94,7 +95,7 @@ def validate(
         if kind == "vehicle":
             model = load_vehicle(path)
             with _about(path):
-                check_runnable(model)  # at the default step, which every run without simulation.dt takes
+                check_runnable(model, dt=MIN_DT)  # no step could fly it; the default: a warning
             _say(f"{file}: valid vehicle file ({model.name})")
             for note in vehicle_advisories(model):
                 _print_warning(note)

@@ -22,10 +22,10 @@ from bauv_cli.simulation.swim import check_step
 def check_runnable(vehicle: Vehicle, dt: float | None = DEFAULT_DT, controller: str = PD) -> PlantModel:
     """Refuse a vehicle that no run could fly at step ``dt`` with ``controller``.
 
-    ``bauv validate`` checks a vehicle file at the default step (the step of every command
-    that takes ``--vehicle`` alone, and of every scenario or mission without ``simulation.dt``)
-    and a scenario or mission at its own ``simulation.dt``. ``dt=None`` leaves out the step
-    check.
+    ``bauv validate`` checks a vehicle file at the smallest step a file may set (MIN_DT: gains
+    no step can resolve are an error) and warns when the default step cannot resolve them
+    (:func:`vehicle_advisories`); a scenario or mission is checked at its own
+    ``simulation.dt``. ``dt=None`` leaves out the step check.
 
     Returns
     -------
@@ -60,6 +60,14 @@ def vehicle_advisories(vehicle: Vehicle) -> list[str]:
         )
     elif z_g == 0.0:
         notes.append("the CG is at the CB's depth (z_g = 0): no hydrostatic roll or pitch stiffness")
+    try:
+        check_step(build_propulsion_model(vehicle, no_fin_load), DEFAULT_DT)
+    except InputError as exc:
+        notes.append(
+            f"{exc.field}: every run at the default step dt = {DEFAULT_DT:g} s refuses this "
+            "vehicle (sweep, calibrate, and scenarios or missions without simulation.dt): "
+            f"{exc.message}"
+        )
     if vehicle.mass.W > vehicle.mass.B:
         notes.append(
             f"W = {vehicle.mass.W:g} N exceeds B = {vehicle.mass.B:g} N: the vehicle sinks when the fin stops"
