@@ -31,6 +31,7 @@ import numpy as np
 
 from bauv_cli.config import load_vehicle
 from bauv_cli.config.loading import builtin_missions, load_mission
+from bauv_cli.config.overrides import replaced
 from bauv_cli.config.settings import SimulationSettings
 from bauv_cli.guidance.mission import run_mission
 from bauv_cli.propulsion.flapping import FlappingGenerator, flapping_case
@@ -81,9 +82,7 @@ def mission_factors(vehicle, reference_time: float | None) -> tuple[float, float
     compiled = best_wall(lambda: runs.append(run_mission(vehicle, mission)), 5)
     simulated = runs[-1].result.final_time
     if reference_time is not None:
-        mission = mission.model_copy(
-            update={"simulation": mission.simulation.model_copy(update={"max_time": reference_time})}
-        )
+        mission = replaced(mission, {"simulation.max_time": reference_time})
     reference_runs = []
     wall = best_wall(lambda: reference_runs.append(run_mission(vehicle, mission, use_compiled=False)), 1)
     return reference_runs[-1].result.final_time / wall, simulated / compiled, simulated

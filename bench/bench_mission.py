@@ -11,6 +11,7 @@ import time
 
 from bauv_cli.config import load_vehicle
 from bauv_cli.config.loading import builtin_missions, load_mission
+from bauv_cli.config.overrides import replaced
 from bauv_cli.guidance.mission import run_mission
 
 
@@ -18,9 +19,7 @@ def main() -> None:
     vehicle = load_vehicle()
     mission = load_mission(builtin_missions()["paper-table5"])
     for controller in ("pd", "ideal"):
-        plan = mission.model_copy(
-            update={"simulation": mission.simulation.model_copy(update={"limb_controller": controller})}
-        )
+        plan = replaced(mission, {"simulation.limb_controller": controller})
         best, simulated = float("inf"), 0.0
         for _ in range(3):
             start = time.perf_counter()

@@ -18,6 +18,7 @@ import numpy as np
 
 from bauv_cli.config import load_vehicle
 from bauv_cli.config.loading import builtin_missions, builtin_scenarios, load_mission, load_scenario
+from bauv_cli.config.overrides import replaced
 from bauv_cli.guidance.mission import run_mission
 from bauv_cli.metrics.legs import PAPER_TABLE4_ARRIVAL, PAPER_TABLE5, leg_table
 from bauv_cli.simulation.openloop import run_open_loop
@@ -86,7 +87,7 @@ LAWS = ("paper", "proportional")
 def fly(vehicle, name: str, **guidance):
     mission = load_mission(builtin_missions()[name])
     if guidance:
-        mission = mission.model_copy(update={"guidance": mission.guidance.model_copy(update=guidance)})
+        mission = replaced(mission, {f"guidance.{name}": value for name, value in guidance.items()})
     run = run_mission(vehicle, mission)
     return run, leg_table(run)
 
