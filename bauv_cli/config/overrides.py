@@ -23,6 +23,7 @@ from typing import Any, TypeVar, Union, get_args, get_origin
 from pydantic import BaseModel
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.validation import validate_mapping
 
 ModelT = TypeVar("ModelT", bound=BaseModel)
 
@@ -164,8 +165,6 @@ def validated(
     schema: type[BaseModel], data: Mapping[str, Any], overrides: Sequence[tuple[Parts, Any]], file: str | None
 ) -> BaseModel:
     """``data`` with the overrides applied, validated by ``schema`` (raises :class:`InputError`)."""
-    from bauv_cli.config.loading import validate_mapping
-
     try:
         changed = apply_overrides(data, overrides)
     except PathError as exc:
