@@ -131,3 +131,29 @@ CASE_ALIASES: dict[str, dict[str, int]] = {
 GUIDANCE_LAWS = ("paper", "proportional")
 #: Default cruise target of the fin calibration [m/s] (docs/calibration.md, "Target").
 TARGET_CRUISE_SPEED = 0.75
+
+
+# -- states, outputs and wrench: the names of the trajectory files' columns ---------------------
+#: The vehicle's 12 states: earth-frame position and Euler angles (eta, Eq. 1), then the body
+#: velocities (nu): x, y, z [m], phi, theta, psi [rad], u, v, w [m/s], p, q, r [rad/s].
+VEHICLE_STATE_NAMES: tuple[str, ...] = (
+    "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+)  # fmt: skip
+#: The pd limb controller's 4 propulsion states (rad, rad/s), appended to the vehicle's.
+PROPULSION_STATE_NAMES: tuple[str, ...] = ("alpha", "beta_M", "alpha_dot", "beta_M_dot")
+#: The propulsion wrench on the body about the centre of buoyancy [N, N m] (interface contract).
+WRENCH_NAMES: tuple[str, ...] = ("F_X", "F_Y", "F_Z", "K", "M", "N")
+#: Algebraic outputs of a swimming run, sampled with the states (the compiled
+#: ``swim_outputs_kernel`` writes them in this order): beta, beta_desired [rad], the wrench,
+#: limb lengths d_i [m], speeds d_dot_i [m/s], forces F_i [N], desired lengths d_D_i [m], the
+#: fin's axial flow [m/s].
+SWIM_OUTPUT_NAMES: tuple[str, ...] = (
+    "beta", "beta_desired", *WRENCH_NAMES,
+    "d_1", "d_2", "d_3", "d_dot_1", "d_dot_2", "d_dot_3", "F_1", "F_2", "F_3",
+    "d_D_1", "d_D_2", "d_D_3", "fin_axial_flow",
+)  # fmt: skip
+#: Mission columns sampled after the swimming outputs (interface contract): the active
+#: waypoint's index, psi_d and the heading error [rad] (Eqs. 51-52), E_d [m] (Eq. 53, 3-D).
+MISSION_OUTPUT_NAMES: tuple[str, ...] = ("waypoint", "psi_d", "heading_error", "E_d")
+#: The appended path-length state s [m] of a mission (Eq. 54), last column of its trajectory.
+PATH_STATE = "path_length"

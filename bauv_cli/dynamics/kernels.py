@@ -29,9 +29,9 @@ from bauv_cli.dynamics.kinematics import PITCH_SINGULARITY_COS
 #: integrator's finiteness check) instead of exceptions.
 KERNEL_OPTIONS = {"cache": True, "error_model": "numpy", "nogil": True}
 
-#: Status codes shared by every kernel (0: fine).
-OK = 0
-PITCH_SINGULARITY = 1
+# status codes: one table for every kernel (kernel_status.py)
+from bauv_cli.dynamics.kernel_status import OK as OK  # noqa: E402
+from bauv_cli.dynamics.kernel_status import PITCH_SINGULARITY as PITCH_SINGULARITY  # noqa: E402
 
 # offsets in the packed plant constants
 P_MASS, P_XG, P_YG, P_ZG, P_IXX, P_IYY, P_IZZ = 0, 1, 2, 3, 4, 5, 6

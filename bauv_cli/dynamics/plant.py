@@ -25,6 +25,7 @@ import numpy as np
 
 from bauv_cli.coefficients import compute_coefficients
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.nomenclature import VEHICLE_STATE_NAMES as VEHICLE_STATE_NAMES  # re-exported
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.dynamics.hydrostatics import (
     DEFAULT_NODES_PER_SECTION,
@@ -72,22 +73,6 @@ HYDRO_ORDER: tuple[str, ...] = (
     "N_uv",
     "N_wp",
     "N_pq",
-)
-
-#: Names of the 12 vehicle states, in state-vector order (earth pose, then body velocities).
-VEHICLE_STATE_NAMES: tuple[str, ...] = (
-    "x",
-    "y",
-    "z",
-    "phi",
-    "theta",
-    "psi",
-    "u",
-    "v",
-    "w",
-    "p",
-    "q",
-    "r",
 )
 
 

@@ -31,6 +31,12 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from bauv_cli.config.mission import Mission
+
+#: Mission columns sampled after the swimming outputs (interface contract).
+from bauv_cli.config.nomenclature import MISSION_OUTPUT_NAMES as MISSION_OUTPUT_NAMES
+
+#: Name of the appended path-length state (Eq. 54).
+from bauv_cli.config.nomenclature import PATH_STATE as PATH_STATE
 from bauv_cli.config.scenario import Current
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.dynamics.plant import PlantModel
@@ -62,11 +68,6 @@ from bauv_cli.simulation.swim import (
     swim_outputs,
     swim_rhs,
 )
-
-#: Mission columns sampled after the swimming outputs (interface contract).
-MISSION_OUTPUT_NAMES = ("waypoint", "psi_d", "heading_error", "E_d")
-#: Name of the appended path-length state (Eq. 54).
-PATH_STATE = "path_length"
 
 
 @dataclass(frozen=True)

@@ -27,14 +27,13 @@ import math
 
 from numba import njit
 
+# status codes: one table for every kernel
+from bauv_cli.dynamics.kernel_status import DEGENERATE_LIMB as DEGENERATE_LIMB
+from bauv_cli.dynamics.kernel_status import FIN_LOAD_NOT_FINITE as FIN_LOAD_NOT_FINITE
+from bauv_cli.dynamics.kernel_status import SINGULAR_POSE as SINGULAR_POSE
+from bauv_cli.dynamics.kernel_status import SINGULAR_SYSTEM as SINGULAR_SYSTEM
+from bauv_cli.dynamics.kernel_status import WORKSPACE as WORKSPACE
 from bauv_cli.dynamics.kernels import KERNEL_OPTIONS
-
-# status codes (0 OK and 1 PITCH_SINGULARITY are the plant's)
-WORKSPACE = 2  # info: t, alpha, beta_M
-SINGULAR_POSE = 3  # info: alpha, beta_M, gamma, condition number
-SINGULAR_SYSTEM = 4  # info: determinant
-DEGENERATE_LIMB = 5  # info: d, alpha, beta_M, gamma
-FIN_LOAD_NOT_FINITE = 6
 
 #: Largest |alpha|, |beta_M| of the platform [rad] (controller.WORKSPACE_LIMIT).
 WORKSPACE_LIMIT = math.radians(60.0)

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.config.errors import SimulationError
-from bauv_cli.propulsion.fin_load import NOT_FINITE_MESSAGE, CaudalFinLoad, FinLoadModel
+from bauv_cli.propulsion.fin_load import NOT_FINITE_MESSAGE, CaudalFinLoad
 from bauv_cli.propulsion.flapping import FlappingGenerator, pack_generator
 from bauv_cli.propulsion.kernels import (
     DEGENERATE_LIMB,
@@ -46,7 +46,6 @@ from bauv_cli.propulsion.transmission import CARDAN
 __all__ = [
     "compilable",
     "kernel_step",
-    "pack_fin",
     "pack_generator",
     "pack_mechanism",
     "propulsion_kernel_error",
@@ -56,11 +55,6 @@ __all__ = [
 def _frozen(array: np.ndarray) -> np.ndarray:
     array.flags.writeable = False
     return array
-
-
-def pack_fin(model: FinLoadModel) -> np.ndarray:
-    """The fin-load constants (F1, F3, F8) as the kernels read them (FIN_SIZE,)."""
-    return model.packed
 
 
 def compilable(model: Any) -> bool:

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.config.errors import SimulationError
+from bauv_cli.config.nomenclature import SWIM_OUTPUT_NAMES
 from bauv_cli.config.settings import SimulationSettings
 from bauv_cli.dynamics.kinematics import PitchSingularityError
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
@@ -42,7 +43,6 @@ from bauv_cli.simulation.events import (
     StateEvent,
     TimedEvent,
 )
-from bauv_cli.simulation.kernels import SWIM_OUTPUT_NAMES
 from bauv_cli.simulation.results import SimulationResult
 
 #: Right-hand side of the ODE: (t [s], x, params) -> dx/dt.

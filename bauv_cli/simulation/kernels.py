@@ -18,6 +18,11 @@ import math
 import numpy as np
 from numba import njit
 
+# status codes: one table for every kernel
+from bauv_cli.config.nomenclature import SWIM_OUTPUT_NAMES as SWIM_OUTPUT_NAMES  # the names alone
+from bauv_cli.dynamics.kernel_status import NOT_FINITE as NOT_FINITE
+from bauv_cli.dynamics.kernel_status import OUT_OF_BOUNDS as OUT_OF_BOUNDS
+from bauv_cli.dynamics.kernel_status import SURFACED as SURFACED
 from bauv_cli.dynamics.kernels import (
     KERNEL_OPTIONS,
     P_BPV,
@@ -42,18 +47,8 @@ from bauv_cli.propulsion.kernels import (
 )  # fmt: skip
 from bauv_cli.propulsion.step_kernels import WORK_SIZE, propulsion_kernel
 
-# integrator status codes (after the plant's and the propulsion's)
-NOT_FINITE = 7  # status[1]: state index; info[0]: value
-OUT_OF_BOUNDS = 8  # status[1]: state index; info[0]: value
-SURFACED = 9  # info[0]: submerged fraction of the hull volume
 #: Watch kinds (a watch row: kind, x_d, y_d, z_d, radius, g before the chunk).
 WATCH_OFF, WATCH_WITHIN, WATCH_CLOSEST = 0, 1, 2
-#: Algebraic outputs of a swimming run, sampled with the states (swim_outputs_kernel's order).
-SWIM_OUTPUT_NAMES: tuple[str, ...] = (
-    "beta", "beta_desired", "F_X", "F_Y", "F_Z", "K", "M", "N",
-    "d_1", "d_2", "d_3", "d_dot_1", "d_dot_2", "d_dot_3", "F_1", "F_2", "F_3",
-    "d_D_1", "d_D_2", "d_D_3", "fin_axial_flow",
-)  # fmt: skip
 N_OUTPUTS = len(SWIM_OUTPUT_NAMES)
 #: |g| below which a watched crossing is left to Python's own evaluation [m].
 WATCH_MARGIN = 1e-9

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bauv_cli.config.nomenclature import WRENCH_NAMES as WRENCH_NAMES
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import DEFAULT_DT, SimulationSettings
 from bauv_cli.propulsion.actuator import ActuatorReport
@@ -47,7 +48,7 @@ SETTLED_WINDOW = 2.0
 #: Output rate of a sweep [Hz]: 250 Hz keeps >= 70 samples per period at 3.5 Hz.
 SWEEP_OUTPUT_RATE = 250.0
 
-WRENCH_NAMES = ("F_X", "F_Y", "F_Z", "K", "M", "N")
+
 OUTPUT_NAMES = SWIM_OUTPUT_NAMES
 
 

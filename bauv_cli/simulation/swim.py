@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.nomenclature import PROPULSION_STATE_NAMES as PROPULSION_STATE_NAMES
 from bauv_cli.config.scenario import Current
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import SimulationSettings
@@ -47,14 +48,11 @@ from bauv_cli.propulsion.controller import (
 )
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters
-from bauv_cli.propulsion.packing import compilable, pack_fin, pack_mechanism
 from bauv_cli.simulation.compiled import CompiledSwim, surfaced_error
 from bauv_cli.simulation.events import EventOutcome, PeriodicEvent, StateEvent, TimedEvent
 from bauv_cli.simulation.integrator import StateCheck, simulate
 from bauv_cli.simulation.kernels import SWIM_OUTPUT_NAMES
 from bauv_cli.simulation.results import SimulationResult
-
-PROPULSION_STATE_NAMES = ("alpha", "beta_M", "alpha_dot", "beta_M_dot")
 
 
 @dataclass(frozen=True)
@@ -172,12 +170,12 @@ def compiled_swim(
     (:func:`~bauv_cli.propulsion.packing.compilable`).
     """
     propulsion = model.propulsion
-    if not compilable(propulsion):
+    if propulsion.packed is None:  # not compilable: the reference path
         return None
     plant, slices = model.plant.packed
-    return CompiledSwim(
-        plant=plant, slices=slices, mech=pack_mechanism(propulsion),
-        fin=pack_fin(propulsion.fin_load.model), n_propulsion=propulsion.n_states,
+    return CompiledSwim(  # every model packed itself once, when it was built
+        plant=plant, slices=slices, mech=propulsion.packed,
+        fin=propulsion.fin_load.model.packed, n_propulsion=propulsion.n_states,
         path_length=path_length, generator_of=generator_of, current=current,
         min_fraction=MIN_SUBMERGED_FRACTION,
     )  # fmt: skip
