@@ -53,7 +53,7 @@ from bauv_cli.propulsion.actuator import ActuatorReport
 from bauv_cli.propulsion.controller import TrackingReport
 from bauv_cli.propulsion.fin_load import FinFlowReport, fin_flow_report, fin_load_model
 from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters, flapping_off
-from bauv_cli.simulation.events import EventOutcome, StateEvent, distance_3d
+from bauv_cli.simulation.events import EventOutcome, StateEvent
 from bauv_cli.simulation.integrator import TIME_TOLERANCE, simulate
 from bauv_cli.simulation.results import SimulationResult
 from bauv_cli.simulation.swim import (
@@ -68,6 +68,7 @@ from bauv_cli.simulation.swim import (
     swim_outputs,
     swim_rhs,
 )
+from bauv_cli.simulation.waypoints import distance_from_state
 
 
 @dataclass(frozen=True)
@@ -328,7 +329,7 @@ class _Mission:
     def check(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
         x_d, y_d, z_d = self.waypoints[state.leg].tolist()
         next_check = max(state.next_check + self.settings.arrival_check_period, t + self.tolerance)
-        if distance_3d(x, x_d, y_d, z_d) <= self.settings.radius:
+        if distance_from_state(x, x_d, y_d, z_d) <= self.settings.radius:
             outcome = self.arrive(t, x, state)
             params = outcome.params
             if params.leg < self.n_waypoints:
@@ -364,11 +365,9 @@ class _Mission:
         leg = np.minimum(np.searchsorted(arrivals, result.time, side="right"), self.n_waypoints - 1)
         target = self.waypoints[leg]
         x, y, z, psi = (result.state(name) for name in ("x", "y", "z", "psi"))
-        psi_d = np.arctan2(target[:, 1] - y, target[:, 0] - x)  # Eq. 51
-        error = np.fmod(psi_d - psi + math.pi, 2.0 * math.pi)  # Eq. 52, wrapped to (-pi, pi]
-        error = np.where(error <= 0.0, error + 2.0 * math.pi, error) - math.pi
-        dx, dy, dz = target[:, 0] - x, target[:, 1] - y, target[:, 2] - z
-        distance = np.sqrt(dx * dx + dy * dy + dz * dz)  # Eq. 53 with the depth
+        psi_d = desired_heading(x, y, target[:, 0], target[:, 1])  # Eq. 51
+        error = heading_error(psi_d, psi)  # Eq. 52
+        distance = distance_to(x, y, z, target[:, 0], target[:, 1], target[:, 2])  # Eq. 53
         return np.column_stack((leg + 1.0, psi_d, error, distance))
 
 
@@ -392,8 +391,8 @@ def arrivals_from_log(result: SimulationResult, n_vehicle: int, waypoints: np.nd
         end_time, end_state = (
             (end.located_time, end.state) if end is not None else (result.final_time, result.final_state)
         )
-        at_switch = distance_3d(record.state, x_d, y_d, z_d)
-        nearest = distance_3d(end_state, x_d, y_d, z_d)
+        at_switch = distance_from_state(record.state, x_d, y_d, z_d)
+        nearest = distance_from_state(end_state, x_d, y_d, z_d)
         found.append(
             Arrival(
                 leg=leg, time=record.located_time, state=record.state[:12].copy(),

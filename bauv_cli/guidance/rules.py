@@ -31,6 +31,7 @@ from bauv_cli.propulsion.flapping import (
     FlappingParameters,
     flapping_case,
 )
+from bauv_cli.simulation.waypoints import desired_heading, distance_to, heading_error, wrap_angle
 
 #: Table 3's half-span case whose bias is positive (centre to starboard).
 POSITIVE_BIAS_CASE = 2
@@ -129,35 +130,6 @@ def turn_sign(fin: FinLoadModel, frequency: float) -> float:
     if moment == 0.0:
         raise ValueError("the biased fin gives no yaw moment: the vehicle cannot be steered")
     return 1.0 if moment > 0.0 else -1.0
-
-
-def desired_heading(x: float, y: float, x_d: float, y_d: float) -> float:
-    """psi_d = atan2(y_d - y, x_d - x) (Eq. 51) [rad], in [-pi, pi]."""
-    return math.atan2(y_d - y, x_d - x)
-
-
-def wrap_angle(angle: float) -> float:
-    """``angle`` wrapped to (-pi, pi] [rad]."""
-    wrapped = math.fmod(angle + math.pi, 2.0 * math.pi)
-    if wrapped <= 0.0:
-        wrapped += 2.0 * math.pi
-    return wrapped - math.pi
-
-
-def heading_error(psi_d: float, psi: float) -> float:
-    """Heading error e = psi_d - psi (Eq. 52), wrapped to (-pi, pi] [rad] (psi itself is not wrapped)."""
-    return wrap_angle(psi_d - psi)
-
-
-def distance_to(x: float, y: float, z: float, x_d: float, y_d: float, z_d: float) -> float:
-    """E_d = sqrt((x_d - x)^2 + (y_d - y)^2 + (z_d - z)^2) [m].
-
-    Eq. 53 with the depth: the paper's waypoints all lie at z = 0 and its E_d is horizontal;
-    here arrival, E_d and the accuracy are 3-D, so that a waypoint the vehicle cannot dive to
-    is not reached (docs/model.md, "Waypoint missions").
-    """
-    dx, dy, dz = x_d - x, y_d - y, z_d - z
-    return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 def inside_turning_circle(distance: float, error: float, turn_radius: float) -> bool:
@@ -278,3 +250,6 @@ def decide(
     if settings.law == "proportional":
         return proportional_rule(settings, error, mean_yaw_rate)
     return paper_rule(settings, error, distance, mean_yaw_rate)
+
+
+__all__ = ["desired_heading", "distance_to", "heading_error", "wrap_angle"]  # Eqs. 51-53, re-exported

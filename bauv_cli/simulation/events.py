@@ -31,6 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from bauv_cli.simulation.waypoints import distance_from_state
+
 
 class _Unchanged:
     """Marker: the event leaves ``params`` as it is."""
@@ -195,7 +197,7 @@ class StateEvent:
             if aim is None:
                 return 1.0
             x_d, y_d, z_d, radius = aim
-            return distance_3d(x, x_d, y_d, z_d) - radius
+            return distance_from_state(x, x_d, y_d, z_d) - radius
 
         return cls(name, function, action, direction=-1, terminal=terminal, locate=locate, target=target)
 
@@ -215,7 +217,7 @@ class StateEvent:
             aim = target(params)
             if aim is None:
                 return math.inf
-            return distance_3d(x, aim[0], aim[1], aim[2])
+            return distance_from_state(x, aim[0], aim[1], aim[2])
 
         return cls(name, function, action, locate=True, target=target, at_minimum=True)
 
@@ -236,12 +238,6 @@ class StateEvent:
         if self.direction < 0:
             return falling
         return rising or falling
-
-
-def distance_3d(x: np.ndarray, x_d: float, y_d: float, z_d: float) -> float:
-    """|(x_d, y_d, z_d) - (x, y, z)| for a state whose first three entries are x, y, z [m]."""
-    dx, dy, dz = x_d - float(x[0]), y_d - float(x[1]), z_d - float(x[2])
-    return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 @dataclass(frozen=True)
