@@ -7,6 +7,8 @@ module they only parse, call and print; what they run is imported when they run.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -16,7 +18,6 @@ from bauv_cli.cli.app import (
     VehicleOption,
     _about,
     _compile_notice,
-    _fields,
     _guarded,
     _print_actuator,
     _print_warning,
@@ -127,6 +128,73 @@ def validate(
     _guarded(ctx, action)
 
 
+@contextmanager
+def _reported(file: Path) -> Iterator[None]:
+    """A result file the tables cannot print (a missing, mistyped or extreme field) is bad input."""
+    try:
+        yield
+    except (LookupError, AttributeError, TypeError, ValueError, ArithmeticError) as exc:
+        raise InputError(file, "", f"incomplete or altered result file ({str(exc)[:200]!r})") from None
+
+
+def _report_swim(summary: Path) -> None:
+    """The tables of a mission's or an open-loop run's ``summary.json``."""
+    from bauv_cli.io.files import read_json
+
+    document = read_json(summary)
+    schema = document.get("schema")
+    if schema == "bauv.mission/1":
+        from bauv_cli.cli.mission import print_mission
+
+        with _reported(summary):
+            print_mission(document)
+        return
+    if schema != "bauv.openloop/1":
+        raise InputError(summary, "schema", f"{str(schema)[:80]} cannot be reported yet")
+    from bauv_cli.io.trajectory import final_state_table
+    from bauv_cli.propulsion.fin_load import FinFlowReport
+
+    with _reported(summary):
+        console.print(final_state_table(document))
+        _print_actuator(document["actuator"])
+        if "fin_flow" in document:
+            _print_warning(FinFlowReport(**document["fin_flow"]).warning())
+
+
+def _report_document(summary: Path) -> None:
+    """The tables of a sweep, coefficients, campaign or calibration summary."""
+    from bauv_cli.io.files import read_json
+
+    if summary.name == "sweep.json":
+        from bauv_cli.io.sweep import sweep_table
+
+        document = read_json(summary, "bauv.sweep/")
+        with _reported(summary):
+            console.print(sweep_table(document))
+            _print_actuator(document["actuator"])
+    elif summary.name == "coeffs.json":
+        from bauv_cli.io.tables import coefficients_table, geometry_table
+
+        document = read_json(summary, "bauv.coeffs/")
+        with _reported(summary):
+            console.print(coefficients_table(document))
+            console.print(geometry_table(document))
+    elif summary.name == "campaign.json":
+        from bauv_cli.cli.campaign import print_campaign
+        from bauv_cli.io.results import check_campaign_counts
+
+        document = read_json(summary, "bauv.campaign/")
+        check_campaign_counts(summary, document)
+        with _reported(summary):
+            print_campaign(document)
+    else:
+        from bauv_cli.io.calibration import calibration_table
+
+        document = read_json(summary, "bauv.calibration/2")
+        with _reported(summary):
+            console.print(calibration_table(document))
+
+
 @app.command()
 def report(
     ctx: typer.Context,
@@ -134,73 +202,26 @@ def report(
 ) -> None:
     """Print the tables of a result directory again (no files written).
 
+    Reads only regular files inside DIR, each no larger than the size its summary recorded
+    (and at most 1 GiB); a damaged, altered or hostile file is refused with one line, exit 2.
+
     Example: bauv report outputs/coeffs
     """
 
     def action() -> None:  # each kind of result imports only its own tables
-        from bauv_cli.io.files import read_json
+        from bauv_cli.io.results import check_result_directory, summary_of
 
-        if not directory.is_dir():
-            raise InputError(directory, "", "directory does not exist")
-        summary, sweep_json, coeffs_json = (
-            directory / name for name in ("summary.json", "sweep.json", "coeffs.json")
-        )
-        if summary.is_file():
-            document = read_json(summary)
-            if document["schema"] == "bauv.mission/1":
-                from bauv_cli.cli.mission import print_mission
-
-                with _fields(summary):
-                    print_mission(document)
-                return
-            if document["schema"] != "bauv.openloop/1":
-                raise InputError(summary, "schema", f"{document['schema']} cannot be reported yet")
-            from bauv_cli.io.trajectory import final_state_table
-            from bauv_cli.propulsion.fin_load import FinFlowReport
-
-            with _fields(summary):
-                console.print(final_state_table(document))
-                _print_actuator(document["actuator"])
-                if "fin_flow" in document:
-                    _print_warning(FinFlowReport(**document["fin_flow"]).warning())
-            return
-        if sweep_json.is_file():
-            document = read_json(sweep_json, "bauv.sweep/")
-            from bauv_cli.io.sweep import sweep_table
-
-            with _fields(sweep_json):
-                console.print(sweep_table(document))
-                _print_actuator(document["actuator"])
-            return
-        if coeffs_json.is_file():
-            document = read_json(coeffs_json, "bauv.coeffs/")
-            from bauv_cli.io.tables import coefficients_table, geometry_table
-
-            with _fields(coeffs_json):
-                console.print(coefficients_table(document))
-                console.print(geometry_table(document))
-            return
-        campaign_json = directory / "campaign.json"
-        if campaign_json.is_file():
-            document = read_json(campaign_json, "bauv.campaign/")
-            from bauv_cli.cli.campaign import print_campaign
-
-            with _fields(campaign_json):
-                print_campaign(document)
-            return
-        calibration_json = directory / "calibration.json"
-        if calibration_json.is_file():
-            document = read_json(calibration_json, "bauv.calibration/2")
-            from bauv_cli.io.calibration import calibration_table
-
-            with _fields(calibration_json):
-                console.print(calibration_table(document))
-            return
-        raise InputError(
-            directory,
-            "",
-            "no bauv result file here (summary.json, sweep.json, coeffs.json, calibration.json or "
-            "campaign.json)",
-        )
+        summary = summary_of(check_result_directory(directory))
+        if summary is None:
+            raise InputError(
+                directory,
+                "",
+                "no bauv result file here (summary.json, sweep.json, coeffs.json, calibration.json or "
+                "campaign.json)",
+            )
+        if summary.name == "summary.json":
+            _report_swim(summary)
+        else:
+            _report_document(summary)
 
     _guarded(ctx, action)

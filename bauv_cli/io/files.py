@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.io.reading import file_digest, load_json_document, member_path, read_result_bytes
 
 
 def _current_umask() -> int:
@@ -222,23 +223,33 @@ def publish_result_set(
 def verify_result_set(summary_path: Path, document: Mapping[str, Any]) -> None:
     """Check that the files a summary names are there and are the ones it was written with.
 
+    Each name must be a plain file name, each file a regular file inside the summary's folder
+    whose size is the recorded one (checked before a byte is read), then its SHA-256 is
+    compared, read in chunks (:mod:`bauv_cli.io.reading`).
+
     Raises
     ------
     InputError
-        A member is missing or its size or checksum differs (a mixed or damaged set).
+        A name is not a plain file name, a member is missing, not a regular file, a link
+        out of the folder, or its size or checksum differs (a mixed or damaged set).
     """
     files = document.get("files", {})
     if not isinstance(files, Mapping):
         raise InputError(summary_path, "files", "damaged: not a mapping of file names")
+    directory = Path(summary_path).parent
     for name, expected in files.items():
-        path = Path(summary_path).parent / str(name)
-        try:
-            data = path.read_bytes()
-        except OSError:
-            raise InputError(
-                summary_path, "files", f"{name} is missing: the result set is incomplete"
-            ) from None
-        if not isinstance(expected, Mapping) or _digest(data) != dict(expected):
+        path = member_path(summary_path, name)
+        size = expected.get("bytes") if isinstance(expected, Mapping) else None
+        if (
+            isinstance(size, bool)
+            or not isinstance(size, int)
+            or size < 0
+            or set(expected) != {"bytes", "sha256"}
+        ):
+            raise InputError(summary_path, f"files.{name}", "damaged: not a size in bytes and a sha256")
+        if not path.exists() and not path.is_symlink():
+            raise InputError(summary_path, "files", f"{name} is missing: the result set is incomplete")
+        if file_digest(path, directory, size) != expected["sha256"]:
             raise InputError(
                 summary_path, "files", f"{name} does not match this summary (another run's, or altered)"
             )
@@ -261,31 +272,20 @@ def write_series_and_summary(
     return publish_result_set(json_path.parent, json_path.name, document, members)
 
 
-class _NonFiniteError(ValueError):
-    """A JSON constant NaN, Infinity or -Infinity (not JSON, though Python's parser takes it)."""
-
-
-def _refuse_constant(name: str) -> float:
-    raise _NonFiniteError(name)
-
-
 def read_json(path: Path, schema_prefix: str = "bauv.") -> dict[str, Any]:
-    """Read a bauv JSON result file.
+    """Read a bauv JSON result file, bounded, and check the files of its set.
+
+    The file is read under the rules of :mod:`bauv_cli.io.reading` (a regular file inside
+    its folder, of bounded size; bounded nesting; finite, bounded numbers).
 
     Raises
     ------
     InputError
-        The file is unreadable, not JSON, or not a bauv result (its ``schema`` field).
+        The file is unreadable, not JSON, damaged, or not a bauv result (its ``schema``
+        field), or a file of its set is missing, damaged or another run's.
     """
     path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"), parse_constant=_refuse_constant)
-    except _NonFiniteError as exc:
-        raise InputError(path, "", f"damaged: {exc} is not a finite number (bauv never writes it)") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(path, "", f"cannot be read ({exc.__class__.__name__})") from None
-    except json.JSONDecodeError as exc:
-        raise InputError(path, "", f"not JSON (line {exc.lineno}, column {exc.colno})") from None
+    data = load_json_document(path, read_result_bytes(path, path.parent))
     if not isinstance(data, dict) or not str(data.get("schema", "")).startswith(schema_prefix):
         raise InputError(path, "schema", "not a bauv result file")
     verify_result_set(path, data)

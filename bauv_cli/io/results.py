@@ -13,16 +13,18 @@ reads results through it without reaching the physics.
 
 from __future__ import annotations
 
+import io
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
 from bauv_cli.config.errors import InputError
 from bauv_cli.io.files import read_json
+from bauv_cli.io.reading import MAX_MAGNITUDE, open_result_file
 
 #: Columns every swimming run's trajectory.csv has (interface contract).
 SWIM_COLUMNS = ("t", "x", "y", "z", "phi", "theta", "psi", "beta", "F_X", "F_Y", "F_Z", "K", "M", "N")
@@ -30,6 +32,27 @@ SWIM_COLUMNS = ("t", "x", "y", "z", "phi", "theta", "psi", "beta", "F_X", "F_Y",
 MISSION_COLUMNS = (*SWIM_COLUMNS, "waypoint", "psi_d", "heading_error", "E_d")
 #: Columns of sweep.csv that the figures draw.
 SWEEP_COLUMNS = ("t", "beta", "F_X", "F_Y", "F_Z", "K", "M", "N")
+#: The summary documents that make a directory a bauv result directory, in the order read.
+SUMMARY_NAMES = ("summary.json", "sweep.json", "coeffs.json", "campaign.json", "calibration.json")
+#: The same, in the order ``bauv plot`` looks for them (those with figures first).
+FIGURE_SUMMARY_NAMES = ("summary.json", "sweep.json", "campaign.json", "coeffs.json", "calibration.json")
+
+#: Most samples of a time series: a run takes at most 1 250 000 steps (``MAX_STEPS`` of
+#: config/settings.py) and samples at most once per step, plus the sample at its start.
+MAX_SAMPLES = 1_250_001
+#: Longest line of a time series [bytes]: 36 columns of at most 18 bytes (``%.10g`` and a
+#: comma) make a 648-byte row; the header is shorter.
+MAX_LINE_BYTES = 4096
+#: Largest |x|, |y|, |z| a run can reach [m]: the largest ``max_distance`` a run may be given
+#: (config/settings.py); beyond its bound a run stops with an error and writes no result.
+MAX_POSITION = 1.0e7
+#: Largest |coordinate| of a mission's start and waypoints [m] (``MAX_COORDINATE`` of
+#: config/mission.py).
+MAX_COORDINATE = 5000.0
+#: Most runs of a campaign (``MAX_RUNS`` of config/campaign.py): a bound on every count.
+MAX_RUNS = 10_000_000
+#: Time-series columns that are positions, bounded by :data:`MAX_POSITION`.
+POSITION_COLUMNS = ("x", "y", "z")
 
 Point = tuple[float, float, float]
 
@@ -196,36 +219,75 @@ class _Fields:
         if not isinstance(value, list) or len(value) != 3:
             raise self._refuse(path, "a point [x, y, z]")
         x, y, z = (self.real(f"{path}.{k}") for k in range(3))
+        if max(abs(x), abs(y), abs(z)) > MAX_COORDINATE:
+            raise InputError(
+                self.file, path, f"a coordinate beyond the ±{MAX_COORDINATE:g} m a mission may have"
+            )
         return (x, y, z)
 
 
-def read_series(path: Path, required: Sequence[str]) -> dict[str, np.ndarray]:
+def _bounded_lines(handle: IO[str], path: Path) -> Iterator[str]:
+    """The lines of a time series, each refused when longer than :data:`MAX_LINE_BYTES`."""
+    while line := handle.readline(MAX_LINE_BYTES + 1):
+        if len(line) > MAX_LINE_BYTES:
+            raise InputError(path, "", f"damaged: a line longer than {MAX_LINE_BYTES} characters")
+        yield line
+
+
+def _check_columns(path: Path, table: np.ndarray, required: Sequence[str]) -> None:
+    if table.shape[0] < 2:
+        raise InputError(path, "", "fewer than two samples: nothing to draw")
+    if table.shape[0] > MAX_SAMPLES:
+        raise InputError(path, "", f"more than the {MAX_SAMPLES} samples a run can have")
+    for k, name in enumerate(required):
+        column = table[:, k]
+        if not np.all(np.isfinite(column)):
+            raise InputError(path, name, "holds a value that is not a finite number")
+        bound = MAX_POSITION if name in POSITION_COLUMNS else MAX_MAGNITUDE
+        if np.max(np.abs(column)) > bound:
+            raise InputError(path, name, f"holds a value beyond ±{bound:g}, outside what a run can produce")
+
+
+def read_series(path: Path, required: Sequence[str], expected: int | None = None) -> dict[str, np.ndarray]:
     """The ``required`` columns of a bauv CSV time series, checked.
+
+    The file is opened under the rules of :func:`~bauv_cli.io.reading.open_result_file`
+    (a regular file inside its folder, of the recorded size ``expected`` when given, at most
+    the stated maximum), with at most :data:`MAX_SAMPLES` rows of :data:`MAX_LINE_BYTES`.
 
     Raises
     ------
     InputError
-        The file cannot be read, lacks a column, has fewer than two rows, or holds a value
-        that is not a finite number.
+        The file cannot be read, lacks a column, has fewer than two rows or too many, or
+        holds a value that is not a finite number or beyond what a run can produce.
     """
+    path = Path(path)
     try:
-        with open(path, encoding="utf-8") as handle:
-            header = handle.readline().strip().split(",")
+        with (
+            open_result_file(path, path.parent, expected) as raw,
+            io.TextIOWrapper(raw, encoding="utf-8") as handle,
+        ):
+            lines = _bounded_lines(handle, path)
+            header = next(lines, "").strip().split(",")
             missing = [name for name in required if name not in header]
             if missing:
                 raise InputError(path, "", f"no column {', '.join(missing)} (not a bauv time series)")
             columns = [header.index(name) for name in required]
-            table = np.loadtxt(handle, delimiter=",", usecols=columns, ndmin=2)
+            table = np.loadtxt(lines, delimiter=",", usecols=columns, ndmin=2, max_rows=MAX_SAMPLES + 1)
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(path, "", f"cannot be read ({exc.__class__.__name__})") from None
     except ValueError as exc:
-        raise InputError(path, "", f"damaged: not a table of numbers ({exc})") from None
-    if table.shape[0] < 2:
-        raise InputError(path, "", "fewer than two samples: nothing to draw")
-    for k, name in enumerate(required):
-        if not np.all(np.isfinite(table[:, k])):
-            raise InputError(path, name, "holds a value that is not a finite number")
+        raise InputError(path, "", f"damaged: not a table of numbers ({str(exc)[:120]})") from None
+    _check_columns(path, table, required)
     return {name: table[:, k].copy() for k, name in enumerate(required)}
+
+
+def recorded_size(document: Mapping[str, Any], name: str) -> int | None:
+    """The size [bytes] a summary recorded for its member ``name`` (``None`` if it has none)."""
+    files = document.get("files")
+    entry = files.get(name) if isinstance(files, Mapping) else None
+    size = entry.get("bytes") if isinstance(entry, Mapping) else None
+    return size if isinstance(size, int) and not isinstance(size, bool) else None
 
 
 def _mission_fields(fields: _Fields) -> MissionFields:
@@ -341,8 +403,89 @@ def _campaign_fields(fields: _Fields) -> CampaignFields:
     return CampaignFields(fields.text("kind"), metric, axes, maps, counts)
 
 
+def check_result_directory(directory: Path) -> Path:
+    """``directory`` if it is a directory; otherwise an :class:`InputError` saying what it is.
+
+    A file is named as a file (and, when its folder is a result directory, the folder is
+    suggested): ``bauv report`` and ``bauv plot`` take the directory a run wrote.
+    """
+    directory = Path(directory)
+    if directory.is_dir():
+        return directory
+    if not directory.exists() and not directory.is_symlink():
+        raise InputError(directory, "", "directory does not exist")
+    if not directory.exists():
+        raise InputError(directory, "", "is a broken link, not a result directory")
+    hint = ""
+    parent = directory.parent
+    if directory.name in SUMMARY_NAMES or any(_present(parent / name) for name in SUMMARY_NAMES):
+        hint = f"; {parent} holds a result"
+    raise InputError(
+        directory, "", f"is a file, not a result directory (give the directory a run wrote{hint})"
+    )
+
+
+def _present(path: Path) -> bool:
+    """Whether anything is at ``path``: a file, a FIFO, a device, or a link (even a broken one)."""
+    return path.is_symlink() or path.exists()
+
+
+def summary_of(directory: Path, names: Sequence[str] = SUMMARY_NAMES) -> Path | None:
+    """The first summary document of ``names`` present in ``directory`` (of any file type)."""
+    return next((directory / name for name in names if _present(directory / name)), None)
+
+
+COUNT_KEYS = ("runs", "failed", "completed", "reached", "unreached")
+
+
+def _check_count(file: Path, where: str, value: Any) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= MAX_RUNS:
+        raise InputError(file, where, f"not a count of runs (an integer from 0 to {MAX_RUNS})")
+
+
+def check_campaign_counts(file: Path, document: Mapping[str, Any]) -> None:
+    """Every count of ``campaign.json`` a whole number of runs from 0 to :data:`MAX_RUNS`.
+
+    Raises
+    ------
+    InputError
+        A count (``counts``, a point's runs, failed, completed, reached, unreached, a map's
+        runs) is not such a number, named by its dotted path.
+    """
+    counts = document.get("counts")
+    for key, value in counts.items() if isinstance(counts, Mapping) else ():
+        _check_count(file, f"counts.{key}", value)
+    axes = document.get("axes")
+    for path, axis in axes.items() if isinstance(axes, Mapping) else ():
+        points = axis.get("points") if isinstance(axis, Mapping) else None
+        for k, point in enumerate(points if isinstance(points, list) else ()):
+            for key in COUNT_KEYS:
+                if isinstance(point, Mapping) and key in point:
+                    _check_count(file, f"axes.{path}.points.{k}.{key}", point[key])
+    maps = document.get("maps")
+    for k, entry in enumerate(maps if isinstance(maps, list) else ()):
+        rows = entry.get("runs") if isinstance(entry, Mapping) else None
+        for row_index, row in enumerate(rows if isinstance(rows, list) else ()):
+            for column, value in enumerate(row if isinstance(row, list) else ()):
+                _check_count(file, f"maps.{k}.runs.{row_index}.{column}", value)
+
+
+def _swim_result(directory: Path, summary: Path) -> ResultSet:
+    document = read_json(summary)
+    fields = _Fields(summary, document)
+    schema = document.get("schema")
+    kind = {"bauv.mission/1": "mission", "bauv.openloop/1": "openloop"}.get(str(schema))
+    if kind is None:
+        raise InputError(summary, "schema", f"{str(schema)[:80]} has no figures")
+    name = fields.text("name")
+    mission = _mission_fields(fields) if kind == "mission" else None
+    columns = MISSION_COLUMNS if kind == "mission" else SWIM_COLUMNS
+    series = read_series(directory / "trajectory.csv", columns, recorded_size(document, "trajectory.csv"))
+    return ResultSet(kind, name, directory, series, mission=mission)
+
+
 def read_result_directory(directory: Path) -> ResultSet:
-    """Read a mission, open-loop or sweep result directory for drawing (module docstring).
+    """Read a mission, open-loop, sweep or campaign result directory for drawing (module docstring).
 
     Raises
     ------
@@ -350,37 +493,25 @@ def read_result_directory(directory: Path) -> ResultSet:
         ``directory`` is not a directory, holds no such result, or its files are damaged,
         incomplete, mixed with another run's or altered.
     """
-    directory = Path(directory)
-    if not directory.is_dir():
-        what = "is a file, not a result directory" if directory.exists() else "directory does not exist"
-        raise InputError(directory, "", what)
-    summary, sweep = directory / "summary.json", directory / "sweep.json"
-    if summary.is_file():
-        document = read_json(summary)
-        fields = _Fields(summary, document)
-        kind = {"bauv.mission/1": "mission", "bauv.openloop/1": "openloop"}.get(str(document["schema"]))
-        if kind is None:
-            raise InputError(summary, "schema", f"{document['schema']} has no figures")
-        name = fields.text("name")
-        mission = _mission_fields(fields) if kind == "mission" else None
-        columns = MISSION_COLUMNS if kind == "mission" else SWIM_COLUMNS
-        series = read_series(directory / "trajectory.csv", columns)
-        return ResultSet(kind, name, directory, series, mission=mission)
-    if sweep.is_file():
-        fields = _Fields(sweep, read_json(sweep, "bauv.sweep/"))
-        sweep_fields = _sweep_fields(fields)
-        series = read_series(directory / "sweep.csv", SWEEP_COLUMNS)
+    directory = check_result_directory(directory)
+    summary = summary_of(directory, FIGURE_SUMMARY_NAMES)
+    if summary is None:
+        raise InputError(
+            directory,
+            "",
+            "no mission, open-loop, sweep or campaign result here "
+            "(summary.json, sweep.json or campaign.json)",
+        )
+    if summary.name == "summary.json":
+        return _swim_result(directory, summary)
+    if summary.name == "sweep.json":
+        document = read_json(summary, "bauv.sweep/")
+        sweep_fields = _sweep_fields(_Fields(summary, document))
+        series = read_series(directory / "sweep.csv", SWEEP_COLUMNS, recorded_size(document, "sweep.csv"))
         return ResultSet("sweep", directory.resolve().name, directory, series, sweep=sweep_fields)
-    if (directory / "campaign.json").is_file():
-        path = directory / "campaign.json"
-        document = read_json(path, "bauv.campaign/")
-        fields = _Fields(path, document)
+    if summary.name == "campaign.json":
+        document = read_json(summary, "bauv.campaign/")
+        check_campaign_counts(summary, document)
+        fields = _Fields(summary, document)
         return ResultSet("campaign", fields.text("name"), directory, {}, campaign=_campaign_fields(fields))
-    others = [name for name in ("coeffs.json", "calibration.json") if (directory / name).is_file()]
-    if others:
-        raise InputError(directory / others[0], "", "this result has no figures (only tables: bauv report)")
-    raise InputError(
-        directory,
-        "",
-        "no mission, open-loop, sweep or campaign result here (summary.json, sweep.json or campaign.json)",
-    )
+    raise InputError(summary, "", "this result has no figures (only tables: bauv report)")
