@@ -89,21 +89,59 @@ def write_openloop(out_dir: Path, run: OpenLoopResult, document: dict[str, Any])
     )
 
 
+#: Width of the final-state table [columns]: its caption's lines fit, and 80 columns hold it.
+TABLE_WIDTH = 40
+#: States that are angles without bound in a run (roll and yaw; pitch stays within ±90°).
+WRAPPED_ANGLES = ("phi", "psi")
+
+
+def wrapped_degrees(angle: float) -> tuple[float, int]:
+    """An angle [rad] as degrees in (-180°, 180°] and the whole turns taken off it.
+
+    Example: 1599.8° is 159.8° after 4 turns, ``(159.8, 4)``; -180° is ``(180.0, -1)``.
+    """
+    degrees = math.degrees(angle)
+    turns = math.ceil((degrees - 180.0) / 360.0)
+    return degrees - 360.0 * turns, turns
+
+
+def _angle_text(angle: float) -> tuple[str, bool]:
+    """The shown value of an unbounded angle [rad], and whether it was wrapped."""
+    shown, turns = wrapped_degrees(angle)
+    if turns == 0:
+        return f"{shown:.4f}", False
+    return f"{shown:.4f} ({turns:+d} turn{'s' if abs(turns) != 1 else ''})", True
+
+
 def final_state_table(document: dict[str, Any]) -> Table:
     """Final pose and velocity of a run (angles in degrees), one state per row.
 
-    A row per state keeps the table 40 columns wide, so no number is cut at 80 columns or in a
-    pipe.
+    A row per state keeps the table :data:`TABLE_WIDTH` columns wide, so no number is cut at 80 columns
+    or in a pipe; the title is short enough to fit that width, the distance and the wall time
+    go in the caption. Roll and yaw are shown wrapped to (-180°, 180°] with the whole turns
+    taken off (``159.8000 (+4 turns)``); the document keeps the raw angle (it is a result).
     """
-    table = Table(
-        title=f"{literal(document['name'])}: state after {document['sim_time']:.1f} s "
-        f"({document['distance_travelled']:.2f} m travelled, wall {document['wall_time']:.1f} s)"
-    )
-    for column, justify in (("state", "left"), ("value", "right"), ("unit", "left")):
-        table.add_column(column, justify=justify, overflow="fold")
+    wrapped = False
+    rows = []
     for name in VEHICLE_STATE_NAMES:
         value = document["final_state"][name]
         unit = UNITS[name]
-        shown = math.degrees(value) if "rad" in unit else value
-        table.add_row(name, f"{shown:.4f}", unit.replace("rad", "°"))
+        if name in WRAPPED_ANGLES:
+            text, turned = _angle_text(value)
+            wrapped = wrapped or turned
+        else:
+            text = f"{math.degrees(value) if 'rad' in unit else value:.4f}"
+        rows.append((name, text, unit.replace("rad", "°")))
+    notes = [f"{document['distance_travelled']:.2f} m travelled, wall {document['wall_time']:.1f} s"]
+    if wrapped:
+        notes += ["phi, psi wrapped to (-180°, 180°];", "summary.json keeps the raw angles"]
+    table = Table(
+        title=f"{literal(document['name'])}: state after {document['sim_time']:.1f} s",
+        caption="\n".join(notes),
+        min_width=TABLE_WIDTH,
+    )
+    for column, justify in (("state", "left"), ("value", "right"), ("unit", "left")):
+        table.add_column(column, justify=justify, overflow="fold")
+    for row in rows:
+        table.add_row(*row)
     return table
