@@ -164,8 +164,8 @@ def test_the_size_is_checked_against_the_summary_before_reading(made, tmp_path):
     with open(out / "trajectory.csv", "a") as handle:
         handle.write("0,0\n")
     recorded = json.loads((out / "summary.json").read_text())["files"]["trajectory.csv"]["bytes"]
-    line = _refused(run_bauv(["report", str(out)], timeout=60), "trajectory.csv")
-    assert f"is {recorded + 4} bytes, not the {recorded} its summary recorded" in line
+    line = _refused(run_bauv(["report", str(out)], timeout=60), "summary.json", "trajectory.csv")
+    assert f"{recorded + 4} bytes, not the {recorded} it recorded" in line
 
 
 def test_a_series_beyond_the_stated_maximum_is_refused_unread(made, tmp_path):
@@ -406,10 +406,9 @@ def _damage_member(draw, out: Path, summary: str, member: str) -> None:
     elif action == "link":
         path.unlink()
         path.symlink_to(draw(st.sampled_from(["/dev/zero", "/etc/hostname", summary, member, "missing"])))
-    elif action == "extra":
-        (out / draw(st.sampled_from(["extra.csv", "trajectory.csv", "sweep.json", "notes"]))).write_text(
-            "x,y\n1,2\n"
-        )
+    elif action == "extra":  # a stray file, perhaps one another kind of result would read
+        names = [name for name in ("extra.csv", "trajectory.csv", "sweep.json", "notes") if name != summary]
+        (out / draw(st.sampled_from(names))).write_text("x,y\n1,2\n")
     if action != "link" and path.is_file() and draw(st.booleans()):
         _restamp(out, summary, member)  # a forger who recomputes the checksum
 

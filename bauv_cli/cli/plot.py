@@ -55,7 +55,8 @@ def plot(
     """Draw the paper-style figures of a result directory into DIR/figures/.
 
     Reads only the result files (summary.json and trajectory.csv, sweep.json and sweep.csv,
-    or campaign.json), checked against the summary's checksums; a directory it cannot read is
+    or campaign.json), checked against the summary's checksums: regular files inside DIR only,
+    each of the size its summary recorded and at most 1 GiB. A directory it cannot read is
     refused with one line and exit 2, and gets no figures. Every figure is 1200 x 780 px in
     PNG; long series are decimated for drawing only.
 

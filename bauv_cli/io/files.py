@@ -30,7 +30,13 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.config.errors import InputError
-from bauv_cli.io.reading import file_digest, load_json_document, member_path, read_result_bytes
+from bauv_cli.io.reading import (
+    file_digest,
+    load_json_document,
+    member_path,
+    read_result_bytes,
+    regular_status,
+)
 
 
 def _current_umask() -> int:
@@ -249,6 +255,14 @@ def verify_result_set(summary_path: Path, document: Mapping[str, Any]) -> None:
             raise InputError(summary_path, f"files.{name}", "damaged: not a size in bytes and a sha256")
         if not path.exists() and not path.is_symlink():
             raise InputError(summary_path, "files", f"{name} is missing: the result set is incomplete")
+        found = regular_status(path, directory).st_size
+        if found != size:
+            raise InputError(
+                summary_path,
+                "files",
+                f"{name} does not match this summary: {found} bytes, not the {size} it recorded "
+                "(another run's, or altered; not read)",
+            )
         if file_digest(path, directory, size) != expected["sha256"]:
             raise InputError(
                 summary_path, "files", f"{name} does not match this summary (another run's, or altered)"

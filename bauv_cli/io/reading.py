@@ -94,6 +94,33 @@ def _check_size(path: Path, size: int, expected: int | None) -> None:
         raise InputError(path, "", f"is {size} bytes, more than the {limit} a bauv result file may have")
 
 
+def regular_status(path: Path, directory: Path) -> os.stat_result:
+    """``stat`` of a result file that is a regular file inside ``directory`` (links resolved).
+
+    Raises
+    ------
+    InputError
+        The file is missing, not a regular file (a FIFO, a device, a directory), or a link
+        that is broken, loops, or leads outside ``directory``.
+    """
+    path = Path(path)
+    try:
+        mode = path.lstat().st_mode
+    except FileNotFoundError:
+        raise InputError(path, "", "is missing") from None
+    except OSError as exc:
+        raise InputError(path, "", f"cannot be read ({exc.strerror or exc})") from None
+    if stat.S_ISLNK(mode):
+        _inside(path, directory)
+    try:
+        status = path.stat()
+    except OSError as exc:
+        raise InputError(path, "", f"cannot be read ({exc.strerror or exc})") from None
+    if not stat.S_ISREG(status.st_mode):
+        raise InputError(path, "", f"is {_describe(status.st_mode)}, not a regular file (refused)")
+    return status
+
+
 def open_result_file(path: Path, directory: Path, expected: int | None = None) -> IO[bytes]:
     """Open a result file for reading after the checks of the module docstring.
 
@@ -113,20 +140,7 @@ def open_result_file(path: Path, directory: Path, expected: int | None = None) -
         wrong size or too large.
     """
     path = Path(path)
-    try:
-        mode = path.lstat().st_mode
-    except FileNotFoundError:
-        raise InputError(path, "", "is missing") from None
-    except OSError as exc:
-        raise InputError(path, "", f"cannot be read ({exc.strerror or exc})") from None
-    if stat.S_ISLNK(mode):
-        _inside(path, directory)
-    try:
-        status = path.stat()
-    except OSError as exc:
-        raise InputError(path, "", f"cannot be read ({exc.strerror or exc})") from None
-    if not stat.S_ISREG(status.st_mode):
-        raise InputError(path, "", f"is {_describe(status.st_mode)}, not a regular file (refused)")
+    status = regular_status(path, directory)
     _check_size(path, status.st_size, expected)
     try:
         descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
