@@ -383,7 +383,8 @@ def damaged_summaries(draw, document):
         if action == "delete" and isinstance(parent, dict):
             del parent[path[-1]]
         else:
-            parent[path[-1]] = "@DEEP@" if action == "deep" else draw(st.sampled_from(HOSTILE))
+            value = "@DEEP@" if action == "deep" else draw(st.sampled_from(HOSTILE))
+            parent[path[-1]] = copy.deepcopy(value)  # never a shared object of HOSTILE
     return _summary_text(document)
 
 
@@ -442,3 +443,19 @@ def test_damaged_result_directories_never_crash_report_or_plot(made, tmp_path, m
         assert code in (0, 2), (command, code, captured.err)
         if code == 2:
             assert len(captured.err.strip().splitlines()) == 1, captured.err
+
+
+@pytest.mark.parametrize("where", ["point", "interval", "map"])
+def test_campaign_success_rates_lie_between_0_and_1(made, tmp_path, where):
+    out = _copy(made, "campaign", tmp_path)
+    summary = out / "campaign.json"
+    document = json.loads(summary.read_text())
+    point = next(iter(document["axes"].values()))["points"][0]
+    if where == "point":
+        point["success_rate"] = 1.5
+    elif where == "interval":
+        point["success_ci"] = [-0.5, 0.5]
+    else:
+        document["maps"][0]["success_rate"][0][0] = 42.0
+    summary.write_text(json.dumps(document))
+    _refused(run_bauv(["plot", str(out)], timeout=120), "campaign.json", "outside 0 to 1")

@@ -366,12 +366,27 @@ def _optional(value: Any) -> float | None:
     return None if value is None else float(value)
 
 
+def _fraction(value: Any) -> float | None:
+    """A success rate or one bound of its interval: None, or a number from 0 to 1."""
+    number = _optional(value)
+    if number is not None and not 0.0 <= number <= 1.0:
+        raise ValueError(f"a success rate of {number:g}, outside 0 to 1")
+    return number
+
+
+def _fraction_pair(value: Any) -> tuple[float, float] | None:
+    pair = _pair(value)
+    for bound in pair or ():
+        _fraction(bound)
+    return pair
+
+
 def _campaign_point(point: Mapping[str, Any]) -> CampaignPoint:
     value = point["value"]
     number = float(value) if isinstance(value, int | float) and not isinstance(value, bool) else None
     return CampaignPoint(
         label=_label(value), value=number, runs=int(point["runs"]),
-        success_rate=_optional(point["success_rate"]), success_ci=_pair(point["success_ci"]),
+        success_rate=_fraction(point["success_rate"]), success_ci=_fraction_pair(point["success_ci"]),
         mean=_optional(point["mean"]), mean_ci=_pair(point["mean_ci"]),
     )  # fmt: skip
 
@@ -380,10 +395,19 @@ def _campaign_map(entry: Mapping[str, Any]) -> CampaignMap:
     def grid(key: str) -> np.ndarray:
         return np.array([[np.nan if v is None else float(v) for v in row] for row in entry[key]], dtype=float)
 
+    x_labels, y_labels = (
+        tuple(_label(v) for v in entry["x_values"]),
+        tuple(_label(v) for v in entry["y_values"]),
+    )
+    rates, means = grid("success_rate"), grid("mean")
+    for values in (rates, means):
+        if values.shape != (len(y_labels), len(x_labels)):
+            raise ValueError(f"a map of shape {values.shape} for {len(y_labels)} x {len(x_labels)} points")
+    if np.any((rates < 0.0) | (rates > 1.0)):
+        raise ValueError("a map's success rate outside 0 to 1")
     return CampaignMap(
-        x=str(entry["x"]), y=str(entry["y"]), x_labels=tuple(_label(v) for v in entry["x_values"]),
-        y_labels=tuple(_label(v) for v in entry["y_values"]), success_rate=grid("success_rate"),
-        mean=grid("mean"),
+        x=str(entry["x"]), y=str(entry["y"]), x_labels=x_labels, y_labels=y_labels,
+        success_rate=rates, mean=means,
     )  # fmt: skip
 
 
