@@ -306,21 +306,22 @@ def test_the_final_state_table_fits_80_columns_and_wraps_yaw(made, tmp_path):
     document = json.loads((out / "summary.json").read_text())
     document["final_state"]["psi"] = math.radians(1599.8)  # 4 turns and 159.8 degrees
     document["final_state"]["phi"] = math.radians(-200.0)  # one turn the other way, 160 degrees
+    document["name"] = "a dorsoventral trial, 2 Hz"  # a title of 44 characters
     (out / "summary.json").write_text(json.dumps(document))  # the summary itself is not hashed
     done = run_bauv(["report", str(out)], columns=80, timeout=120)
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     title = next(k for k, line in enumerate(lines) if "state after" in line)
-    assert "short: state after 0.5 s" in lines[title]
+    assert "a dorsoventral trial, 2 Hz: state after 0.5 s" in lines[title]
     assert lines[title + 1].lstrip().startswith("┏")  # the title takes one line
     psi = next(line for line in lines if line.startswith("│ psi"))
     assert "159.8000 (+4 turns)" in psi and "1599.8" not in psi
     phi = next(line for line in lines if line.startswith("│ phi"))
     assert "160.0000 (-1 turn)" in phi
     assert "summary.json keeps the raw angles" in done.stdout
-    table = lines[title : title + 20]  # title, 17 lines of table, 3 of caption
-    assert table[-1].strip() == "summary.json keeps the raw angles"
-    assert all(len(line) <= 80 for line in table)
+    end = next(k for k, line in enumerate(lines) if "summary.json keeps the raw angles" in line)
+    assert end - title == 20  # title, 16 lines of table, 4 of caption: no line wrapped
+    assert all(len(line) <= 80 for line in lines[title : end + 1])
 
 
 def test_wrapped_degrees_of_known_angles():

@@ -5,7 +5,10 @@ a mission or open-loop directory (``summary.json`` and ``trajectory.csv``) or a 
 directory (``sweep.json`` and ``sweep.csv``), checks the set with :func:`read_json` (the
 summary's checksums of its members), and takes out every field and column a figure needs,
 so that a damaged, incomplete or altered directory is refused as bad input
-(:class:`~bauv_cli.config.errors.InputError`) before anything is drawn.
+(:class:`~bauv_cli.config.errors.InputError`) before anything is drawn. Every file is read
+bounded (:mod:`bauv_cli.io.reading`: regular files inside the directory, of the recorded size
+and a stated maximum), and every value within what a run can produce (:data:`MAX_POSITION`,
+:data:`MAX_COORDINATE`, :data:`MAX_RUNS`, :data:`MAX_SAMPLES`).
 
 It imports only the file helpers and the configuration's error type: the figures layer above
 reads results through it without reaching the physics.

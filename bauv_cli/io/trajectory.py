@@ -8,11 +8,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from rich.markup import escape
 from rich.table import Table
 
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
 from bauv_cli.io.files import write_series_and_summary
-from bauv_cli.io.text import literal
+from bauv_cli.io.text import visible
 from bauv_cli.propulsion.actuator import ActuatorReport
 from bauv_cli.propulsion.controller import TrackingReport
 from bauv_cli.propulsion.fin_load import FinFlowReport
@@ -89,8 +90,6 @@ def write_openloop(out_dir: Path, run: OpenLoopResult, document: dict[str, Any])
     )
 
 
-#: Width of the final-state table [columns]: its caption's lines fit, and 80 columns hold it.
-TABLE_WIDTH = 40
 #: States that are angles without bound in a run (roll and yaw; pitch stays within ±90°).
 WRAPPED_ANGLES = ("phi", "psi")
 
@@ -113,35 +112,48 @@ def _angle_text(angle: float) -> tuple[str, bool]:
     return f"{shown:.4f} ({turns:+d} turn{'s' if abs(turns) != 1 else ''})", True
 
 
-def final_state_table(document: dict[str, Any]) -> Table:
-    """Final pose and velocity of a run (angles in degrees), one state per row.
+#: Widest the final-state table grows to hold its title on one line [columns].
+TITLE_WIDTH = 60
 
-    A row per state keeps the table :data:`TABLE_WIDTH` columns wide, so no number is cut at 80 columns
-    or in a pipe; the title is short enough to fit that width, the distance and the wall time
-    go in the caption. Roll and yaw are shown wrapped to (-180°, 180°] with the whole turns
-    taken off (``159.8000 (+4 turns)``); the document keeps the raw angle (it is a result).
-    """
-    wrapped = False
-    rows = []
+
+def _final_rows(final: dict[str, float]) -> tuple[list[tuple[str, str, str]], bool]:
+    """(state, shown value, unit) per state, and whether an angle was wrapped."""
+    rows, wrapped = [], False
     for name in VEHICLE_STATE_NAMES:
-        value = document["final_state"][name]
-        unit = UNITS[name]
+        value, unit = final[name], UNITS[name]
         if name in WRAPPED_ANGLES:
             text, turned = _angle_text(value)
             wrapped = wrapped or turned
         else:
             text = f"{math.degrees(value) if 'rad' in unit else value:.4f}"
         rows.append((name, text, unit.replace("rad", "°")))
-    notes = [f"{document['distance_travelled']:.2f} m travelled, wall {document['wall_time']:.1f} s"]
+    return rows, wrapped
+
+
+def final_state_table(document: dict[str, Any]) -> Table:
+    """Final pose and velocity of a run (angles in degrees), one state per row.
+
+    A row per state keeps the table about 30 columns wide, so no number is cut at 80 columns
+    or in a pipe; the unit column widens so that the title ("NAME: state after T s") holds on
+    one line up to :data:`TITLE_WIDTH` columns, and the distance and the wall time go in the
+    caption, a short line each. Roll and yaw are shown wrapped to (-180°, 180°] with the whole
+    turns taken off (``159.8000 (+4 turns)``); the document keeps the raw angle (a result).
+    """
+    rows, wrapped = _final_rows(document["final_state"])
+    title = f"{visible(document['name'])}: state after {document['sim_time']:.1f} s"
+    notes = [f"{document['distance_travelled']:.2f} m travelled", f"wall time {document['wall_time']:.1f} s"]
     if wrapped:
         notes += ["phi, psi wrapped to (-180°, 180°];", "summary.json keeps the raw angles"]
-    table = Table(
-        title=f"{literal(document['name'])}: state after {document['sim_time']:.1f} s",
-        caption="\n".join(notes),
-        min_width=TABLE_WIDTH,
-    )
-    for column, justify in (("state", "left"), ("value", "right"), ("unit", "left")):
-        table.add_column(column, justify=justify, overflow="fold")
+    table = Table(title=escape(title), caption="\n".join(notes))
+    value_width = max(len("value"), *(len(row[1]) for row in rows))
+    natural = 4 + (len("theta") + 2) + (value_width + 2) + (len("unit") + 2)  # borders and padding
+    unit_width = len("unit") + max(0, min(len(title), TITLE_WIDTH) - natural)
+    for column, justify, width in (
+        ("state", "left", None),
+        ("value", "right", None),
+        ("unit", "left", unit_width),
+    ):
+        table.add_column(column, justify=justify, overflow="fold", min_width=width)
     for row in rows:
         table.add_row(*row)
     return table
