@@ -58,7 +58,8 @@ def size_limit(path: Path) -> int:
     return MAX_FILE_BYTES.get(Path(path).suffix.lower(), GIB)
 
 
-def _describe(mode: int) -> str:
+def describe_file_type(mode: int) -> str:
+    """What a file that is not a regular file is, in words (from its ``st_mode``)."""
     if stat.S_ISFIFO(mode):
         return "a FIFO (named pipe)"
     if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
@@ -117,7 +118,7 @@ def regular_status(path: Path, directory: Path) -> os.stat_result:
     except OSError as exc:
         raise InputError(path, "", f"cannot be read ({exc.strerror or exc})") from None
     if not stat.S_ISREG(status.st_mode):
-        raise InputError(path, "", f"is {_describe(status.st_mode)}, not a regular file (refused)")
+        raise InputError(path, "", f"is {describe_file_type(status.st_mode)}, not a regular file (refused)")
     return status
 
 

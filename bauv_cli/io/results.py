@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import io
 import math
+import stat
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,7 +28,7 @@ import numpy as np
 
 from bauv_cli.config.errors import InputError
 from bauv_cli.io.files import read_json
-from bauv_cli.io.reading import MAX_MAGNITUDE, open_result_file
+from bauv_cli.io.reading import MAX_MAGNITUDE, describe_file_type, open_result_file
 
 #: Columns every swimming run's trajectory.csv has (interface contract).
 SWIM_COLUMNS = ("t", "x", "y", "z", "phi", "theta", "psi", "beta", "F_X", "F_Y", "F_Z", "K", "M", "N")
@@ -443,12 +444,12 @@ def check_result_directory(directory: Path) -> Path:
         raise InputError(directory, "", "directory does not exist")
     if not directory.exists():
         raise InputError(directory, "", "is a broken link, not a result directory")
-    hint = ""
+    mode = directory.stat().st_mode
+    what = "a file" if stat.S_ISREG(mode) else describe_file_type(mode)
     parent = directory.parent
-    if directory.name in SUMMARY_NAMES or any(_present(parent / name) for name in SUMMARY_NAMES):
-        hint = f"; {parent} holds a result"
+    hint = f"; {parent} holds a result" if any(_present(parent / name) for name in SUMMARY_NAMES) else ""
     raise InputError(
-        directory, "", f"is a file, not a result directory (give the directory a run wrote{hint})"
+        directory, "", f"is {what}, not a result directory (give the directory a run wrote{hint})"
     )
 
 
