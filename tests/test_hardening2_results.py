@@ -460,3 +460,9 @@ def test_campaign_success_rates_lie_between_0_and_1(made, tmp_path, where):
         document["maps"][0]["success_rate"][0][0] = 42.0
     summary.write_text(json.dumps(document))
     _refused(run_bauv(["plot", str(out)], timeout=120), "campaign.json", "outside 0 to 1")
+
+
+def test_a_fifo_or_device_given_as_the_directory_says_what_it_is(tmp_path):
+    os.mkfifo(tmp_path / "pipe")
+    _refused(run_bauv(["report", str(tmp_path / "pipe")], timeout=60), "is a FIFO (named pipe), not a result")
+    _refused(run_bauv(["plot", "/dev/null"], timeout=60), "/dev/null: is a device, not a result directory")
