@@ -29,6 +29,7 @@ def run_bauv(
     columns: int = 200,
     env: dict | None = None,
     input: str | None = None,
+    preexec_fn=None,
 ):
     """Run ``python -m bauv_cli ARGS`` in a subprocess; returns the CompletedProcess (text mode).
 
@@ -48,4 +49,31 @@ def run_bauv(
         env=full_env,
         timeout=timeout,
         input=input,
+        preexec_fn=preexec_fn,
     )
+
+
+def call_bauv(args: list[str]) -> int:
+    """Run ``bauv ARGS`` in this process (for tests that patch something); its exit code.
+
+    The in-process twin of :func:`run_bauv`: ``sys.argv`` and the SIGINT/SIGTERM handlers that
+    ``main`` installs are restored afterwards.
+    """
+    import signal
+    import sys
+
+    from bauv_cli.cli.app import main
+
+    saved_argv = sys.argv
+    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    sys.argv = ["bauv", *args]
+    try:
+        main()
+    except SystemExit as stop:
+        code = stop.code
+        return code if isinstance(code, int) else (0 if code is None else 1)
+    finally:
+        sys.argv = saved_argv
+        for sig, handler in saved.items():
+            signal.signal(sig, handler)
+    return 0

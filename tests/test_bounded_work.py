@@ -2,15 +2,11 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-from pathlib import Path
-
 import pytest
 from pydantic import ValidationError
 
 from bauv_cli.config.settings import MAX_STEPS, MIN_DT, SimulationSettings
+from tests.helpers import run_bauv
 
 SCENARIO = (
     "name: s\ninitial_state: {{position: [0, 0, 0]}}\n"
@@ -19,19 +15,12 @@ SCENARIO = (
 )
 
 
-def _run(args: list[str], cwd: Path, timeout: float = 120) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args], cwd=cwd, capture_output=True, text=True,
-        env={**os.environ, "COLUMNS": "200"}, timeout=timeout,
-    )  # fmt: skip
-
-
 @pytest.mark.parametrize(("dt", "words"), [("1.0e-300", "greater than or equal to 0.00001"),
                                           ("1.0e-7", "greater than or equal to 0.00001")])  # fmt: skip
 def test_a_vanishing_step_is_refused(tmp_path, dt, words):
     (tmp_path / "s.yaml").write_text(SCENARIO.format(duration=60.0, dt=dt))
     for command in ("validate", "openloop"):
-        result = _run([command, "s.yaml"], tmp_path)
+        result = run_bauv([command, "s.yaml"], tmp_path)
         assert result.returncode == 2
         assert result.stderr.strip() == f"s.yaml: simulation.dt: Input should be {words}"
     assert not (tmp_path / "outputs").exists()
@@ -39,7 +28,7 @@ def test_a_vanishing_step_is_refused(tmp_path, dt, words):
 
 def test_too_many_steps_are_refused_with_their_count(tmp_path):
     (tmp_path / "s.yaml").write_text(SCENARIO.format(duration=60.0, dt=2.0e-5))
-    result = _run(["openloop", "s.yaml"], tmp_path)
+    result = run_bauv(["openloop", "s.yaml"], tmp_path)
     assert result.returncode == 2
     assert "is 3e+06 steps, more than the 1,250,000 a run may take" in result.stderr
     assert not (tmp_path / "outputs").exists()
@@ -61,6 +50,6 @@ def test_a_long_schedule_costs_one_comparison_per_step(tmp_path):
         "  - {t: 0.0, mode: sideways, case: full, frequency: 2.0}\n" + entries
         + "simulation: {duration: 2.5}\n"
     )  # fmt: skip
-    result = _run(["openloop", "long.yaml", "--out", "o"], tmp_path, timeout=120)
+    result = run_bauv(["openloop", "long.yaml", "--out", "o"], tmp_path, timeout=120)
     assert result.returncode == 0, result.stderr
     assert (tmp_path / "o" / "summary.json").is_file()

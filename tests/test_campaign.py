@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 import textwrap
 from pathlib import Path
 
@@ -15,12 +14,12 @@ from bauv_cli.campaign.design import Design, distinct_runs, run_key
 from bauv_cli.campaign.runner import FAILED, REACHED, UNREACHED, run_case
 from bauv_cli.campaign.setup import prepare_campaign
 from bauv_cli.campaign.summary import group_summary, mean_interval, wilson_interval
-from bauv_cli.cli.app import main
 from bauv_cli.config.campaign import Campaign, Range
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.mission import Mission
 from bauv_cli.config.overrides import PathError, apply_overrides, check_path, parse_path
 from bauv_cli.config.schema import Vehicle
+from tests.helpers import call_bauv
 
 ROOT = Path(__file__).resolve().parent.parent
 SCHEMAS = {"vehicle": Vehicle, "mission": Mission}
@@ -36,13 +35,6 @@ def _write(tmp_path: Path, text: str) -> Path:
     path = tmp_path / "campaign.yaml"
     path.write_text(textwrap.dedent(text))
     return path
-
-
-def _cli(args: list[str], monkeypatch) -> int:
-    monkeypatch.setattr(sys, "argv", ["bauv", *args])
-    with pytest.raises(SystemExit) as stop:
-        main()
-    return stop.value.code
 
 
 # -- the file -----------------------------------------------------------------------------------
@@ -190,16 +182,16 @@ def test_a_bad_axis_exits_2_with_one_line_before_any_run(axis, message, tmp_path
     monkeypatch.setattr(engine, "local_client", no_cluster)
     file = _write(tmp_path, f"name: bad\nbase: {{mission: paper-table4}}\naxes:\n  - path: {axis}\n")
     out = tmp_path / "out"
-    assert _cli(["campaign", str(file), "--out", str(out)], monkeypatch) == 2
+    assert call_bauv(["campaign", str(file), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"{file}: ") and message in err[0], err
     assert not out.exists()
-    assert _cli(["validate", str(file)], monkeypatch) == 2
+    assert call_bauv(["validate", str(file)]) == 2
     assert message in capsys.readouterr().err
 
 
 def test_the_shipped_campaign_validates(monkeypatch, capsys):
-    assert _cli(["validate", str(ROOT / "missions" / "campaign-guidance.yaml")], monkeypatch) == 0
+    assert call_bauv(["validate", str(ROOT / "missions" / "campaign-guidance.yaml")]) == 0
     out = capsys.readouterr().out
     assert "valid campaign file (campaign-guidance, grid design, 270 runs over 3 axes" in out
 

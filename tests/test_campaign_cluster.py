@@ -27,7 +27,7 @@ from bauv_cli.config.loading import builtin_missions, load_mission
 from bauv_cli.guidance.mission import run_mission
 from bauv_cli.io.campaign import CampaignStore
 from bauv_cli.metrics.legs import leg_table
-from tests.helpers import vehicle_with
+from tests.helpers import run_bauv, vehicle_with
 
 pytestmark = pytest.mark.slow
 
@@ -166,7 +166,5 @@ def test_a_campaign_stopped_by_sigint_resumes_with_every_run_once(tmp_path):
     assert [p["value"] for p in points] == [2.5, 5.0, 7.5, 10.0, 15.0, 20.0] and sum(
         p["runs"] for p in points
     ) == 18
-    report = subprocess.run(
-        [sys.executable, "-m", "bauv_cli", "report", str(out)], capture_output=True, text=True, timeout=120
-    )
+    report = run_bauv(["report", str(out)])
     assert report.returncode == 0 and "mission.guidance.deadband_deg" in report.stdout, report.stderr

@@ -4,29 +4,17 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
 
 import pytest
 
 from bauv_cli.config.nomenclature import COEFFICIENT_NAMES
+from tests.helpers import run_bauv
 
 GOLDEN_PATH = os.path.join(os.path.dirname(__file__), "golden", "paper_appendix_b.json")
 
 
-def _bauv(args, cwd):
-    return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        env={**os.environ, "COLUMNS": "200"},
-        timeout=120,
-    )
-
-
 def test_coeffs_without_arguments_outside_the_checkout(tmp_path):
-    result = _bauv(["coeffs"], tmp_path)
+    result = run_bauv(["coeffs"], tmp_path)
     assert result.returncode == 0, result.stderr
     doc = json.loads((tmp_path / "outputs" / "coeffs" / "coeffs.json").read_text())
     assert doc["schema"] == "bauv.coeffs/1"
@@ -55,7 +43,7 @@ def test_coeffs_marks_overrides(tmp_path):
     text = builtin_vehicle_path().read_text().replace("overrides: {}", "overrides: {N_rr: -0.5}")
     vehicle = tmp_path / "v.yaml"
     vehicle.write_text(text)
-    result = _bauv(["coeffs", "--vehicle", str(vehicle), "--out", "o"], tmp_path)
+    result = run_bauv(["coeffs", "--vehicle", str(vehicle), "--out", "o"], tmp_path)
     assert result.returncode == 0, result.stderr
     doc = json.loads((tmp_path / "o" / "coeffs.json").read_text())
     assert doc["overridden"] == ["N_rr"] and doc["coefficients"]["N_rr"] == -0.5
@@ -63,7 +51,7 @@ def test_coeffs_marks_overrides(tmp_path):
 
 
 def test_report_reprints_the_tables(tmp_path):
-    assert _bauv(["coeffs", "--out", "c"], tmp_path).returncode == 0
-    result = _bauv(["report", "c"], tmp_path)
+    assert run_bauv(["coeffs", "--out", "c"], tmp_path).returncode == 0
+    result = run_bauv(["report", "c"], tmp_path)
     assert result.returncode == 0
     assert "X_udot" in result.stdout

@@ -13,16 +13,14 @@ import copy
 import json
 import math
 import shutil
-import sys
 from pathlib import Path
 
-import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from bauv_cli.cli.app import main
 from bauv_cli.config.loading import builtin_missions, builtin_scenarios, builtin_vehicle_path
+from tests.helpers import call_bauv
 
 BASES = {
     "vehicle": yaml.safe_load(builtin_vehicle_path().read_text()),
@@ -77,13 +75,6 @@ def mutated(draw):
     return kind, data
 
 
-def _cli(args: list[str], monkeypatch) -> int:
-    monkeypatch.setattr(sys, "argv", ["bauv", *args])
-    with pytest.raises(SystemExit) as stop:
-        main()
-    return stop.value.code
-
-
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(mutated())
 def test_generated_files_never_crash_the_cli(tmp_path, monkeypatch, capsys, example):
@@ -94,7 +85,7 @@ def test_generated_files_never_crash_the_cli(tmp_path, monkeypatch, capsys, exam
         path.write_text(yaml.safe_dump(data, allow_unicode=True))
     except yaml.YAMLError:
         return
-    code = _cli(["validate", str(path)], monkeypatch)
+    code = call_bauv(["validate", str(path)])
     checked = capsys.readouterr()
     assert code in (0, 2) and "Traceback" not in checked.err
     out = Path(f"out-{kind}")
@@ -104,7 +95,7 @@ def test_generated_files_never_crash_the_cli(tmp_path, monkeypatch, capsys, exam
         "scenario": ["openloop", str(path), "--out", str(out)],
         "mission": ["mission", str(path), "--out", str(out)],
     }[kind]
-    code = _cli(run, monkeypatch)
+    code = call_bauv(run)
     captured = capsys.readouterr()
     assert "Traceback" not in captured.err
     assert code in (0, 1, 2), captured.err

@@ -5,12 +5,12 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import yaml
 
 from bauv_cli.config.loading import builtin_vehicle_path
+from tests.helpers import run_bauv
 
 BASE = yaml.safe_load(builtin_vehicle_path().read_text())
 
@@ -25,18 +25,6 @@ def _with(path: tuple[str, ...], value=None, delete: bool = False) -> dict:
     else:
         node[path[-1]] = value
     return data
-
-
-def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
-    env = {**os.environ, "COLUMNS": "200"}
-    return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=120,
-    )
 
 
 CASES = {
@@ -84,7 +72,7 @@ def test_bad_vehicle_file_is_refused(tmp_path, case):
     bad = tmp_path / "bad.yaml"
     bad.write_text(text)
     out = tmp_path / "out"
-    result = _run(["coeffs", "--vehicle", str(bad), "--out", str(out)], tmp_path)
+    result = run_bauv(["coeffs", "--vehicle", str(bad), "--out", str(out)], tmp_path)
     assert result.returncode == 2, result.stderr
     assert result.stderr.count("\n") == 1 and result.stderr.endswith("\n"), result.stderr
     line = result.stderr.rstrip("\n")
@@ -99,7 +87,7 @@ def test_bad_vehicle_file_is_refused(tmp_path, case):
 
 def test_missing_file_is_refused(tmp_path):
     missing = tmp_path / "nowhere.yaml"
-    result = _run(["coeffs", "--vehicle", str(missing), "--out", str(tmp_path / "o")], tmp_path)
+    result = run_bauv(["coeffs", "--vehicle", str(missing), "--out", str(tmp_path / "o")], tmp_path)
     assert result.returncode == 2
     assert result.stderr.strip() == f"{missing}: file does not exist"
     assert not (tmp_path / "o").exists()
@@ -108,13 +96,13 @@ def test_missing_file_is_refused(tmp_path):
 def test_validate_reports_the_same_line(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(_with(("hull", "b"), -0.3)))
-    result = _run(["validate", str(bad)], tmp_path)
+    result = run_bauv(["validate", str(bad)], tmp_path)
     assert result.returncode == 2
     assert result.stderr.startswith(f"{bad}: hull.b: ")
 
 
 def test_validate_accepts_the_paper_vehicle(tmp_path):
-    result = _run(["validate", str(builtin_vehicle_path())], tmp_path)
+    result = run_bauv(["validate", str(builtin_vehicle_path())], tmp_path)
     assert result.returncode == 0
     assert "valid vehicle file" in result.stdout
 
@@ -122,7 +110,7 @@ def test_validate_accepts_the_paper_vehicle(tmp_path):
 def test_debug_flag_shows_the_traceback(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("")
-    result = _run(["--debug", "validate", str(bad)], tmp_path)
+    result = run_bauv(["--debug", "validate", str(bad)], tmp_path)
     assert result.returncode == 2
     assert "Traceback" in result.stderr
 
@@ -138,7 +126,7 @@ def test_debug_flag_shows_the_traceback(tmp_path):
     ],
 )
 def test_usage_errors_are_one_line(tmp_path, args, words):
-    result = _run(args, tmp_path)
+    result = run_bauv(args, tmp_path)
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(words), result.stderr
@@ -148,7 +136,7 @@ def test_usage_errors_are_one_line(tmp_path, args, words):
 def test_non_finite_numbers_are_refused(tmp_path):
     bad = tmp_path / "nan.yaml"
     bad.write_text(yaml.safe_dump(_with(("mass", "cg"), [0.24195, float("nan"), 0.05])))
-    result = _run(["coeffs", "--vehicle", str(bad), "--out", str(tmp_path / "o")], tmp_path)
+    result = run_bauv(["coeffs", "--vehicle", str(bad), "--out", str(tmp_path / "o")], tmp_path)
     assert result.returncode == 2
     assert result.stderr.strip() == f"{bad}: mass.cg.1: Input should be a finite number"
     assert not (tmp_path / "o").exists()
@@ -163,7 +151,7 @@ def test_a_vehicle_whose_mass_matrix_is_not_positive_definite_is_bad_input(tmp_p
         "schedule: [{t: 0.0, mode: sideways, case: full, frequency: 2.0}]\n"
         "simulation: {duration: 1.0}\n"
     )
-    result = _run(["openloop", str(scenario)], tmp_path)
+    result = run_bauv(["openloop", str(scenario)], tmp_path)
     assert result.returncode == 2
     assert result.stderr.strip().startswith(f"{vehicle}: hydrodynamics.overrides: mass matrix")
     assert not (tmp_path / "outputs").exists()
@@ -179,7 +167,7 @@ def test_a_vehicle_whose_mass_matrix_is_not_positive_definite_is_bad_input(tmp_p
 )
 def test_report_refuses_broken_result_files(tmp_path, text, words):
     (tmp_path / "coeffs.json").write_text(text)
-    result = _run(["report", str(tmp_path)], tmp_path)
+    result = run_bauv(["report", str(tmp_path)], tmp_path)
     assert result.returncode == 2
     assert result.stderr.strip() == f"{tmp_path / 'coeffs.json'}: {words}" or words in result.stderr
     assert "Traceback" not in result.stderr
@@ -189,17 +177,17 @@ def test_a_vehicle_file_alone_is_not_judged_by_a_step_it_does_not_have(tmp_path)
     """Fast limb gains need a small simulation.dt, which only a scenario sets."""
     fast = tmp_path / "fast.yaml"
     fast.write_text(yaml.safe_dump(_with(("mechanism", "kp"), 1.0e5)))  # sqrt(kp) dt = 1.26
-    assert _run(["validate", str(fast)], tmp_path).returncode == 0
+    assert run_bauv(["validate", str(fast)], tmp_path).returncode == 0
     scenario = tmp_path / "s.yaml"
     scenario.write_text(
         "name: s\nvehicle: fast.yaml\ninitial_state: {position: [0, 0, 0]}\n"
         "schedule: [{t: 0.0, mode: sideways, case: full, frequency: 2.0}]\n"
         "simulation: {duration: 1.0, dt: 0.004}\n"
     )
-    result = _run(["validate", str(scenario)], tmp_path)
+    result = run_bauv(["validate", str(scenario)], tmp_path)
     assert result.returncode == 2 and f"{fast}: mechanism.kp: " in result.stderr
     scenario.write_text(scenario.read_text().replace("dt: 0.004", "dt: 0.001"))
-    assert _run(["validate", str(scenario)], tmp_path).returncode == 0
+    assert run_bauv(["validate", str(scenario)], tmp_path).returncode == 0
 
 
 def test_a_closed_pipe_keeps_the_results_and_exits_quietly(tmp_path):
@@ -223,7 +211,7 @@ def test_a_closed_pipe_keeps_the_results_and_exits_quietly(tmp_path):
 def test_validate_refuses_a_vehicle_that_no_run_could_fly(tmp_path, path, value, field, words):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(_with(path, value)))
-    result = _run(["validate", str(bad)], tmp_path)
+    result = run_bauv(["validate", str(bad)], tmp_path)
     assert result.returncode == 2
     assert result.stderr.startswith(f"{bad}: {field}: ") and words in result.stderr
     assert result.stderr.count("\n") == 1, result.stderr
@@ -233,7 +221,7 @@ def test_an_output_directory_that_cannot_be_made_is_bad_input(tmp_path):
     blocker = tmp_path / "afile"
     blocker.write_text("")
     out = blocker / "sub"
-    result = _run(["coeffs", "--out", str(out)], tmp_path)
+    result = run_bauv(["coeffs", "--out", str(out)], tmp_path)
     assert result.returncode == 2
     assert result.stderr == f"{out}: output directory is not a directory ({blocker} is a file)\n"
     assert result.stdout == ""
@@ -259,9 +247,9 @@ def test_validate_warns_about_a_legal_but_unstable_or_sinking_vehicle(tmp_path):
     data = _with(("mass", "cg"), [0.24195, 0.0, -0.01])  # 10 mm above the CB (z = 0)
     data["mass"]["W"] = 50.0  # above B = 44.54 N
     odd.write_text(yaml.safe_dump(data))
-    result = _run(["validate", str(odd)], tmp_path)
+    result = run_bauv(["validate", str(odd)], tmp_path)
     assert result.returncode == 0, result.stderr
     # warnings go to stderr (issue 15: results on stdout, warnings and notices on stderr)
     assert "10.0 mm above the CB" in result.stderr and "sinks when the fin stops" in result.stderr
-    plain = _run(["validate", str(builtin_vehicle_path())], tmp_path)
+    plain = run_bauv(["validate", str(builtin_vehicle_path())], tmp_path)
     assert "warning" not in plain.stdout + plain.stderr

@@ -2,24 +2,14 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-from pathlib import Path
-
-
-def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args], cwd=cwd, capture_output=True, text=True,
-        env={**os.environ, "COLUMNS": "80"}, timeout=300,
-    )  # fmt: skip
+from tests.helpers import run_bauv
 
 
 def test_sweep_tables_are_whole_at_80_columns(tmp_path):
-    result = _run(["sweep", "--out", "s"], tmp_path)
+    result = run_bauv(["sweep", "--out", "s"], tmp_path, columns=80)
     assert result.returncode == 0, result.stderr
     assert "…" not in result.stdout, result.stdout
-    assert "583.0" in _run(["report", "s"], tmp_path).stdout  # full range 2 Hz, mN
+    assert "583.0" in run_bauv(["report", "s"], tmp_path, columns=80).stdout  # full range 2 Hz, mN
 
 
 def test_open_loop_and_coefficient_tables_are_whole_at_80_columns(tmp_path):
@@ -29,8 +19,8 @@ def test_open_loop_and_coefficient_tables_are_whole_at_80_columns(tmp_path):
         "simulation: {duration: 1.0}\n"
     )
     for args in (["openloop", "s.yaml", "--out", "o"], ["report", "o"], ["coeffs", "--out", "c"]):
-        result = _run(args, tmp_path)
+        result = run_bauv(args, tmp_path, columns=80)
         assert result.returncode == 0, result.stderr
         assert "…" not in result.stdout, result.stdout
-    report = _run(["report", "o"], tmp_path).stdout
+    report = run_bauv(["report", "o"], tmp_path, columns=80).stdout
     assert "│ psi   │ -90." in report  # the final state, one row per state, in degrees

@@ -3,27 +3,19 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 from importlib.metadata import version
 from pathlib import Path
 
 import pytest
 
+from tests.helpers import run_bauv
+
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 
 
-def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
-    env = {**os.environ, "COLUMNS": "200"}
-    return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args], cwd=cwd, capture_output=True, text=True,
-        env=env, timeout=120,
-    )  # fmt: skip
-
-
 def test_version():
-    result = _run(["--version"], Path.cwd())
+    result = run_bauv(["--version"], Path.cwd())
     assert result.returncode == 0
     assert result.stdout.strip() == f"bauv {version('bauv')}"
 
@@ -32,21 +24,21 @@ def test_debug_works_after_the_subcommand_too(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("")
     for args in (["--debug", "validate", str(bad)], ["validate", str(bad), "--debug"]):
-        result = _run(args, tmp_path)
+        result = run_bauv(args, tmp_path)
         assert result.returncode == 2 and "Traceback" in result.stderr, args
-    assert "anywhere on the line" in " ".join(_run(["--help"], tmp_path).stdout.split())
+    assert "anywhere on the line" in " ".join(run_bauv(["--help"], tmp_path).stdout.split())
 
 
 @pytest.mark.parametrize("args", [["--out", ""], ["--out="]])
 def test_an_empty_output_directory_is_refused(tmp_path, args):
-    result = _run(["coeffs", *args], tmp_path)
+    result = run_bauv(["coeffs", *args], tmp_path)
     assert result.returncode == 2
     assert result.stderr.strip() == "bauv: --out: an empty path is not an output directory"
     assert list(tmp_path.iterdir()) == []
 
 
 def test_one_schedule_entry_is_singular(tmp_path):
-    result = _run(["validate", "sideways"], tmp_path)
+    result = run_bauv(["validate", "sideways"], tmp_path)
     assert result.returncode == 0
     assert "1 schedule entry," in result.stdout
 
@@ -54,23 +46,23 @@ def test_one_schedule_entry_is_singular(tmp_path):
 def test_report_shows_a_calibration_and_names_every_result_file(tmp_path):
     (tmp_path / "cal").mkdir()
     (tmp_path / "cal" / "calibration.json").write_text((DOCS / "calibration.json").read_text())
-    result = _run(["report", "cal"], tmp_path)
+    result = run_bauv(["report", "cal"], tmp_path)
     assert result.returncode == 0, result.stderr
     assert "span s = 0.0593 m" in " ".join(result.stdout.split())
-    empty = _run(["report", "."], tmp_path)
+    empty = run_bauv(["report", "."], tmp_path)
     assert empty.returncode == 2
     for name in ("summary.json", "sweep.json", "coeffs.json", "calibration.json"):
         assert name in empty.stderr
 
 
 def test_report_says_a_hand_edited_nan_is_damage(tmp_path):
-    ok = _run(["coeffs", "--out", "c"], tmp_path)
+    ok = run_bauv(["coeffs", "--out", "c"], tmp_path)
     assert ok.returncode == 0
     path = tmp_path / "c" / "coeffs.json"
     document = json.loads(path.read_text())
     text = json.dumps(document).replace(str(document["coefficients"]["X_uu"]), "NaN", 1)
     path.write_text(text)
-    result = _run(["report", "c"], tmp_path)
+    result = run_bauv(["report", "c"], tmp_path)
     assert result.returncode == 2
     assert (
         result.stderr.strip()
@@ -80,13 +72,10 @@ def test_report_says_a_hand_edited_nan_is_damage(tmp_path):
 
 def test_warm_fills_an_empty_cache_and_says_so(tmp_path):
     """`bauv warm` compiles into an empty numba cache; a run afterwards says nothing about it."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "COLUMNS": "200"}
+    env = {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
 
-    def bauv(*args: str) -> subprocess.CompletedProcess:
-        return subprocess.run(
-            [sys.executable, "-m", "bauv_cli", *args], cwd=tmp_path, capture_output=True, text=True,
-            env=env, timeout=600,
-        )  # fmt: skip
+    def bauv(*args: str) -> subprocess.CompletedProcess:  # run_bauv in an empty numba cache
+        return run_bauv(list(args), tmp_path, env=env, timeout=600)
 
     first = bauv("warm")
     assert first.returncode == 0, first.stderr

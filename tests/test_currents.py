@@ -8,8 +8,6 @@ the motion relative to the water must be the still-water motion (Galilean invari
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -26,6 +24,7 @@ from bauv_cli.dynamics.reference import reference_vehicle_derivatives
 from bauv_cli.guidance.mission import run_mission
 from bauv_cli.propulsion.flapping import flapping_case, flapping_off
 from bauv_cli.simulation.swim import build_swim_model, current_array, run_swim
+from tests.helpers import run_bauv
 
 TABLE4 = builtin_missions()["paper-table4"]
 
@@ -153,8 +152,6 @@ def test_bad_currents_are_refused_with_their_field(tmp_path, current, field):
     with pytest.raises(InputError) as error:
         load(path)
     assert error.value.field == field
-    result = subprocess.run(
-        [sys.executable, "-m", "bauv_cli", "validate", str(path)], capture_output=True, text=True, timeout=120
-    )
+    result = run_bauv(["validate", str(path)])
     assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1
     assert field in result.stderr

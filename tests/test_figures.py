@@ -4,17 +4,16 @@ from __future__ import annotations
 
 import json
 import shutil
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 from matplotlib.image import imread
 
-from bauv_cli.cli import main
 from bauv_cli.figures import FIGURES, PIXELS
 from bauv_cli.figures.style import MAX_POINTS, envelope, stride
 from bauv_cli.io.files import json_text
+from tests.helpers import call_bauv
 
 # The run's name is user text: mathtext and rich markup in it must be drawn as typed (an
 # unknown TeX command would stop matplotlib if the title were read as mathtext).
@@ -39,27 +38,15 @@ simulation: {max_time: 15.0, coast_time: 1.0}
 MIN_VARIANCE = 1e-3
 
 
-def bauv(*args: str) -> int:
-    """Run the command line in-process; its exit code."""
-    saved = sys.argv
-    sys.argv = ["bauv", *args]
-    try:
-        with pytest.raises(SystemExit) as stop:
-            main()
-    finally:
-        sys.argv = saved
-    return stop.value.code
-
-
 def _run_dir(tmp_path_factory, kind: str) -> Path:
     base = tmp_path_factory.mktemp(kind)
     out = base / "result"
     if kind == "sweep":
-        assert bauv("sweep", "--out", str(out), "--plot") == 0
+        assert call_bauv(["sweep", "--out", str(out), "--plot"]) == 0
     else:
         plan = base / "plan.yaml"
         plan.write_text(MISSION if kind == "mission" else SCENARIO)
-        assert bauv(kind, str(plan), "--out", str(out), "--plot") in (0, 1)
+        assert call_bauv([kind, str(plan), "--out", str(out), "--plot"]) in (0, 1)
     return out
 
 
@@ -102,19 +89,19 @@ def test_plot_flag_draws_every_figure_after_the_run(kind, results):
 def test_bauv_plot_draws_every_figure_and_changes_no_data(kind, results, tmp_path, capsys):
     directory = _copy_without_figures(results(kind), tmp_path)
     data = {p.name: p.read_bytes() for p in directory.iterdir()}
-    assert bauv("plot", str(directory)) == 0
+    assert call_bauv(["plot", str(directory)]) == 0
     assert f"wrote {len(FIGURES[kind])} figures" in capsys.readouterr().out
     for name in FIGURES[kind]:
         _check_png(directory / "figures" / f"{name}.png")
     assert {p.name: p.read_bytes() for p in directory.iterdir() if p.is_file()} == data
     assert not [p for p in (directory / "figures").iterdir() if p.name.startswith(".")]  # no temporaries
-    assert bauv("report", str(directory)) in (0, 1)  # the set still verifies
+    assert call_bauv(["report", str(directory)]) in (0, 1)  # the set still verifies
 
 
 @pytest.mark.parametrize(("fmt", "magic"), [("svg", b"<?xml"), ("pdf", b"%PDF-")])
 def test_other_formats_have_their_magic_bytes(fmt, magic, results, tmp_path):
     directory = _copy_without_figures(results("openloop"), tmp_path)
-    assert bauv("plot", str(directory), "--format", fmt) == 0
+    assert call_bauv(["plot", str(directory), "--format", fmt]) == 0
     for name in FIGURES["openloop"]:
         data = (directory / "figures" / f"{name}.{fmt}").read_bytes()
         assert data.startswith(magic) and len(data) > 1000, name
@@ -168,7 +155,7 @@ def test_a_damaged_directory_is_refused_with_one_line_and_no_figures(how, result
     directory = _copy_without_figures(results("mission"), tmp_path)
     target = _damage(directory, how, tmp_path)
     capsys.readouterr()
-    assert bauv("plot", str(target)) == 2
+    assert call_bauv(["plot", str(target)]) == 2
     captured = capsys.readouterr()
     assert len(captured.err.strip().splitlines()) == 1, captured.err
     assert "Traceback" not in captured.err and captured.out == ""
@@ -177,9 +164,9 @@ def test_a_damaged_directory_is_refused_with_one_line_and_no_figures(how, result
 
 
 def test_a_result_without_figures_is_refused(tmp_path, capsys):
-    assert bauv("coeffs", "--out", str(tmp_path)) == 0
+    assert call_bauv(["coeffs", "--out", str(tmp_path)]) == 0
     capsys.readouterr()
-    assert bauv("plot", str(tmp_path)) == 2
+    assert call_bauv(["plot", str(tmp_path)]) == 2
     assert "no figures" in capsys.readouterr().err
     assert not (tmp_path / "figures").exists()
 
@@ -190,13 +177,13 @@ def test_plot_flag_refuses_an_unwritable_figures_folder_before_the_run(tmp_path,
     out = tmp_path / "out"
     out.mkdir()
     (out / "figures").write_text("a file")
-    assert bauv("openloop", str(plan), "--out", str(out), "--plot") == 2
+    assert call_bauv(["openloop", str(plan), "--out", str(out), "--plot"]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
     assert not (out / "summary.json").exists()
 
 
 def test_help_lists_every_figure(capsys):
-    assert bauv("plot", "--help") == 0
+    assert call_bauv(["plot", "--help"]) == 0
     text = capsys.readouterr().out
     for names in FIGURES.values():
         for name in names:
@@ -233,10 +220,10 @@ def test_a_campaign_gets_its_axis_figure_and_its_map(tmp_path, capsys):
     (tmp_path / "plan.yaml").write_text(MISSION)
     (tmp_path / "c.yaml").write_text(CAMPAIGN)
     out = tmp_path / "out"
-    assert bauv("campaign", str(tmp_path / "c.yaml"), "--out", str(out), "--workers", "1") == 0
+    assert call_bauv(["campaign", str(tmp_path / "c.yaml"), "--out", str(out), "--workers", "1"]) == 0
     data = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
     capsys.readouterr()
-    assert bauv("plot", str(out)) == 0
+    assert call_bauv(["plot", str(out)]) == 0
     assert "wrote 2 figures" in capsys.readouterr().out
     for name in ("campaign_axes", "campaign_map"):
         _check_png(out / "figures" / f"{name}.png")
@@ -244,5 +231,5 @@ def test_a_campaign_gets_its_axis_figure_and_its_map(tmp_path, capsys):
     altered = json.loads((out / "campaign.json").read_text())
     altered["axes"]["mission.guidance.law"]["points"][0].pop("runs")
     (out / "campaign.json").write_text(json.dumps(altered))
-    assert bauv("plot", str(out)) == 2
+    assert call_bauv(["plot", str(out)]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1

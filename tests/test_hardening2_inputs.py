@@ -142,15 +142,11 @@ def _alias_levels() -> str:
 def _run_bounded(args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
     """``bauv ARGS`` with its address space bounded to 1 GiB (the bomb took 3 GB)."""
     import resource
-    import sys
 
     def bound() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
 
-    return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args], cwd=cwd, capture_output=True, text=True,
-        timeout=120, preexec_fn=bound, env={**os.environ, "COLUMNS": "200"},
-    )  # fmt: skip
+    return run_bauv(args, cwd, timeout=120, preexec_fn=bound)
 
 
 BOMBS = {

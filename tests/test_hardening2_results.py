@@ -14,15 +14,13 @@ import json
 import math
 import os
 import shutil
-import sys
 from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from bauv_cli.cli.app import main
-from tests.helpers import run_bauv
+from tests.helpers import call_bauv, run_bauv
 
 SCENARIO = """name: short
 initial_state: {position: [0.0, 0.0, 0.0], attitude_deg: [0.0, 0.0, -90.0]}
@@ -415,13 +413,6 @@ def _damage_member(draw, out: Path, summary: str, member: str) -> None:
         _restamp(out, summary, member)  # a forger who recomputes the checksum
 
 
-def _cli(args: list[str], monkeypatch) -> int:
-    monkeypatch.setattr(sys, "argv", ["bauv", *args])
-    with pytest.raises(SystemExit) as stop:
-        main()
-    return stop.value.code
-
-
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_damaged_result_directories_never_crash_report_or_plot(made, tmp_path, monkeypatch, capsys, data):
@@ -438,7 +429,7 @@ def test_damaged_result_directories_never_crash_report_or_plot(made, tmp_path, m
         (out / summary).write_text(data.draw(damaged_summaries(document)))
     capsys.readouterr()
     for command in ("report", "plot"):
-        code = _cli([command, str(out)], monkeypatch)
+        code = call_bauv([command, str(out)])
         captured = capsys.readouterr()
         assert "Traceback" not in captured.err, captured.err
         assert code in (0, 2), (command, code, captured.err)

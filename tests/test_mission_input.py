@@ -3,25 +3,14 @@
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 import yaml
 
 from bauv_cli.config.loading import builtin_missions
+from tests.helpers import run_bauv
 
 TABLE5 = yaml.safe_load(builtin_missions()["paper-table5"].read_text())
-
-
-def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
-    env = {**os.environ, "COLUMNS": "200"}
-    return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args],
-        cwd=cwd, capture_output=True, text=True, env=env, timeout=300,
-    )  # fmt: skip
 
 
 def _mission(**changes) -> dict:
@@ -70,7 +59,7 @@ def test_bad_mission_file_is_refused(tmp_path, case):
     bad.write_text(yaml.safe_dump(data))
     out = tmp_path / "out"
     for args in (["mission", str(bad), "--out", str(out)], ["validate", str(bad)]):
-        result = _run(args, tmp_path)
+        result = run_bauv(args, tmp_path)
         assert result.returncode == 2, (args, result.stdout, result.stderr)
         assert result.stderr.count("\n") == 1 and result.stderr.endswith("\n"), result.stderr
         line = result.stderr.rstrip("\n")
@@ -84,7 +73,7 @@ def test_bad_mission_file_is_refused(tmp_path, case):
 
 
 def test_missing_mission_names_the_built_in_ones(tmp_path):
-    result = _run(["mission", "nowhere"], tmp_path)
+    result = run_bauv(["mission", "nowhere"], tmp_path)
     assert result.returncode == 2
     assert "built-in missions: paper-table4, paper-table5, square" in result.stderr
 
@@ -101,7 +90,7 @@ def test_report_refuses_a_damaged_mission_summary(tmp_path, paper):
         "average_accuracy": 0.2, "paper": paper,
     }  # fmt: skip
     (out / "summary.json").write_text(json.dumps(document))
-    result = _run(["report", str(out)], tmp_path)
+    result = run_bauv(["report", str(out)], tmp_path)
     assert result.returncode == 2, result.stdout + result.stderr
     assert "incomplete or altered result file" in result.stderr
     assert "Traceback" not in result.stderr
@@ -109,13 +98,13 @@ def test_report_refuses_a_damaged_mission_summary(tmp_path, paper):
 
 def test_shipped_missions_validate(tmp_path):
     for name in ("paper-table4", "paper-table5", "square"):
-        result = _run(["validate", name], tmp_path)
+        result = run_bauv(["validate", name], tmp_path)
         assert result.returncode == 0, result.stderr
         assert "valid mission file" in result.stdout
 
 
 def test_an_unknown_law_on_the_command_line_is_refused(tmp_path):
-    result = _run(["mission", "paper-table4", "--law", "pid", "--out", "o"], tmp_path)
+    result = run_bauv(["mission", "paper-table4", "--law", "pid", "--out", "o"], tmp_path)
     assert result.returncode == 2
     assert "--law" in result.stderr and "Traceback" not in result.stderr
     assert not (tmp_path / "o").exists()
@@ -127,7 +116,7 @@ def test_user_text_in_a_mission_is_printed_literally(tmp_path):
     data["simulation"] = {"max_time": 30.0, "coast_time": 0.0}
     path = tmp_path / "m.yaml"
     path.write_text(yaml.safe_dump(data))
-    result = _run(["mission", str(path), "--out", str(tmp_path / "o")], tmp_path)
+    result = run_bauv(["mission", str(path), "--out", str(tmp_path / "o")], tmp_path)
     assert result.returncode == 0, result.stderr
     assert "[/bold]x\\x1b[31m" in result.stdout
     assert "\x1b" not in result.stdout
@@ -138,7 +127,7 @@ def test_a_mission_out_of_time_exits_1_with_its_results_and_report_shows_them(tm
     path = tmp_path / "short.yaml"
     path.write_text(yaml.safe_dump(data))
     out = tmp_path / "o"
-    result = _run(["mission", str(path), "--out", str(out)], tmp_path)
+    result = run_bauv(["mission", str(path), "--out", str(out)], tmp_path)
     assert result.returncode == 1, result.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["schema"] == "bauv.mission/1"
@@ -152,6 +141,6 @@ def test_a_mission_out_of_time_exits_1_with_its_results_and_report_shows_them(tm
     )  # fmt: skip
     assert tuple(header[:20]) == contract
     assert header[20:24] == ["waypoint", "psi_d", "heading_error", "E_d"]
-    report = _run(["report", str(out)], tmp_path)
+    report = run_bauv(["report", str(out)], tmp_path)
     assert report.returncode == 0, report.stderr
     assert "NOT completed" in report.stdout and "max_time = 4 s ran out" in report.stdout

@@ -6,9 +6,6 @@ import csv
 import itertools
 import json
 import math
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -16,6 +13,7 @@ import pytest
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.loading import builtin_scenarios, builtin_vehicle_path, load_scenario
 from bauv_cli.simulation.openloop import run_open_loop
+from tests.helpers import run_bauv
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -29,17 +27,6 @@ schedule:
   - {{t: 1.0, mode: off}}
 simulation: {{duration: 2.0}}
 """
-
-
-def _bauv(args, cwd):
-    return subprocess.run(
-        [sys.executable, "-m", "bauv_cli", *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        env={**os.environ, "COLUMNS": "200"},
-        timeout=300,
-    )
 
 
 @pytest.fixture
@@ -67,21 +54,21 @@ def test_the_checkout_scenarios_are_the_packaged_ones():
 
 
 def test_a_builtin_scenario_runs_by_name_from_any_directory(tmp_path):
-    result = _bauv(["validate", "sideways"], tmp_path)
+    result = run_bauv(["validate", "sideways"], tmp_path)
     assert result.returncode == 0, result.stderr
     assert "paper-figure-14-sideways" in result.stdout
     elsewhere = tmp_path / "elsewhere" / "scenarios" / "sideways.yaml"  # a typo'd real path
-    result = _bauv(["openloop", str(elsewhere)], tmp_path)
+    result = run_bauv(["openloop", str(elsewhere)], tmp_path)
     assert result.returncode == 2 and result.stderr.startswith(f"{elsewhere}: file does not exist")
-    missing = _bauv(["validate", "sideway"], tmp_path)
+    missing = run_bauv(["validate", "sideway"], tmp_path)
     assert missing.returncode == 2
     assert missing.stderr == "sideway: file does not exist\n"
-    typo = _bauv(["openloop", "sideway"], tmp_path)
+    typo = run_bauv(["openloop", "sideway"], tmp_path)
     assert typo.stderr == "sideway: file does not exist (built-in scenarios: dorsoventral, sideways)\n"
 
 
 def test_openloop_command_writes_the_contract_files(tmp_path, short_scenario):
-    result = _bauv(["openloop", str(short_scenario)], tmp_path)
+    result = run_bauv(["openloop", str(short_scenario)], tmp_path)
     assert result.returncode == 0, result.stderr
     out = tmp_path / "outputs" / "openloop" / "short"
     doc = json.loads((out / "summary.json").read_text())
@@ -143,7 +130,7 @@ def test_bad_scenarios_are_refused(tmp_path, short_scenario, case):
         load_scenario(short_scenario)
     assert error.value.field == field
     assert "more problem" not in error.value.message  # one problem, counted once
-    result = _bauv(["openloop", str(short_scenario)], tmp_path)
+    result = run_bauv(["openloop", str(short_scenario)], tmp_path)
     assert result.returncode == 2
     assert result.stderr.startswith(f"{short_scenario}: {field}: ")
     assert result.stderr.count("\n") == 1 and result.stderr.endswith("\n"), result.stderr
@@ -161,7 +148,7 @@ def test_a_vehicle_too_fast_for_the_step_is_refused_before_the_run(tmp_path, sho
     vehicle = tmp_path / "fast.yaml"
     vehicle.write_text(builtin_vehicle_path().read_text().replace("kp: 2500.0", "kp: 1.0e+7"))
     assert "1.0e+7" in vehicle.read_text()
-    result = _bauv(["openloop", str(short_scenario), "--vehicle", str(vehicle)], tmp_path)
+    result = run_bauv(["openloop", str(short_scenario), "--vehicle", str(vehicle)], tmp_path)
     assert result.returncode == 2
     assert result.stderr.startswith(f"{vehicle}: mechanism.kp: ")
     assert result.stderr.count("\n") == 1, result.stderr
@@ -171,10 +158,10 @@ def test_a_vehicle_too_fast_for_the_step_is_refused_before_the_run(tmp_path, sho
 def test_missing_scenario_vehicle_is_refused(tmp_path):
     path = tmp_path / "s.yaml"
     path.write_text(SHORT.format(vehicle="nowhere.yaml"))
-    result = _bauv(["validate", str(path)], tmp_path)
+    result = run_bauv(["validate", str(path)], tmp_path)
     assert result.returncode == 2 and ": vehicle: " in result.stderr
 
 
 def test_validate_accepts_a_scenario(tmp_path, short_scenario):
-    result = _bauv(["validate", str(short_scenario)], tmp_path)
+    result = run_bauv(["validate", str(short_scenario)], tmp_path)
     assert result.returncode == 0 and "valid scenario file" in result.stdout

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from bauv_cli.cli.app import main
 from bauv_cli.dynamics import plant as plant_module
+from tests.helpers import call_bauv
 
 #: Modules that only a running command may load.
 HEAVY = (
@@ -110,13 +110,6 @@ def plant_builds(monkeypatch):
     return count
 
 
-def _cli(args: list[str], monkeypatch) -> int:
-    monkeypatch.setattr(sys, "argv", ["bauv", *args])
-    with pytest.raises(SystemExit) as stop:
-        main()
-    return stop.value.code
-
-
 def _write(path: Path, text: str) -> Path:
     path.write_text(text)
     return path
@@ -146,14 +139,14 @@ simulation: {max_time: 0.2, coast_time: 0.0}
 def test_a_run_builds_the_plant_once(command, text, codes, tmp_path, monkeypatch, capsys, plant_builds):
     plan = _write(tmp_path / "plan.yaml", text)
     args = [command, str(plan)] + (["--out", str(tmp_path / "out")] if command != "validate" else [])
-    assert _cli(args, monkeypatch) in codes, capsys.readouterr().err
+    assert call_bauv(args) in codes, capsys.readouterr().err
     assert plant_builds[0] == 1
 
 
 def test_validate_builds_a_vehicles_plant_once(monkeypatch, capsys, plant_builds):
     from bauv_cli.config.loading import builtin_vehicle_path
 
-    assert _cli(["validate", str(builtin_vehicle_path())], monkeypatch) == 0
+    assert call_bauv(["validate", str(builtin_vehicle_path())]) == 0
     assert plant_builds[0] == 1
 
 
@@ -164,7 +157,7 @@ def test_a_bad_vehicle_is_still_refused_before_anything_is_written(tmp_path, mon
     vehicle = _write(tmp_path / "bad.yaml", text.replace("kp:", "kp: 1.0e9 #", 1))
     plan = _write(tmp_path / "plan.yaml", SCENARIO)
     out = tmp_path / "out"
-    code = _cli(["openloop", str(plan), "--vehicle", str(vehicle), "--out", str(out)], monkeypatch)
+    code = call_bauv(["openloop", str(plan), "--vehicle", str(vehicle), "--out", str(out)])
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1 and "mechanism.kp" in err
     assert not out.exists()

@@ -5,7 +5,6 @@ from __future__ import annotations
 import itertools
 import json
 import math
-import os
 import subprocess
 import sys
 
@@ -20,6 +19,7 @@ from bauv_cli.simulation.sweep import (
 )
 from tests.golden.regenerate import GOLDEN as GOLDEN_PATH
 from tests.golden.regenerate import sweep_summary
+from tests.helpers import run_bauv
 
 FULL, STARBOARD, PORT = 1, 2, 3
 
@@ -156,14 +156,7 @@ def test_actuator_block_says_the_limbs_are_too_slow(sideways_pd):
 
 
 def test_sweep_command_writes_the_contract_files(tmp_path):
-    result = subprocess.run(
-        [sys.executable, "-m", "bauv_cli", "sweep", "--controller", "ideal"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env={**os.environ, "COLUMNS": "200"},
-    )
+    result = run_bauv(["sweep", "--controller", "ideal"], tmp_path)
     assert result.returncode == 0, result.stderr
     out = tmp_path / "outputs" / "sweep" / "sideways"
     doc = json.loads((out / "sweep.json").read_text())

@@ -19,21 +19,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from bauv_cli.cli.app import (
-    INTERRUPTED,
-    TERMINATED,
-    Terminated,
-    VehicleOption,
-    _compile_notice,
-    _guarded,
-    _note,
-    _print_warning,
-    _say,
-    app,
-    console,
-    error_console,
-    notice_console,
-)
+from bauv_cli.cli import common
+from bauv_cli.cli.common import VehicleOption
 from bauv_cli.config.errors import InputError
 
 if TYPE_CHECKING:
@@ -62,9 +49,9 @@ def print_campaign(document: dict[str, Any], examples: list[str] | None = None) 
     from bauv_cli.io.campaign import campaign_tables
 
     for table in campaign_tables(document):
-        console.print(table)
+        common.console.print(table)
     for example in examples or ():
-        _say(f"failed: {example}")
+        common.say(f"failed: {example}")
 
 
 @contextmanager
@@ -75,8 +62,8 @@ def _run_progress(total: int, label: str) -> Iterator[Callable[[bool], None]]:
     with Progress(
         TextColumn("[progress.description]{task.description}"), BarColumn(), MofNCompleteColumn(),
         TextColumn("runs, {task.fields[failed]} failed"), TimeRemainingColumn(),
-        console=notice_console, transient=True,
-        disable=notice_console.quiet or not notice_console.is_terminal,
+        console=common.notice_console, transient=True,
+        disable=common.notice_console.quiet or not common.notice_console.is_terminal,
     ) as bar:  # fmt: skip
         from bauv_cli.io.text import literal
 
@@ -136,7 +123,7 @@ def _client(scheduler: str | None, workers: int, wait_workers: float) -> Iterato
     logging.getLogger("distributed").setLevel(logging.ERROR)  # its shutdown chatter is not ours
     logging.getLogger("asyncio").setLevel(logging.CRITICAL)  # a stop's closed comms, likewise
     with remote_client(scheduler) if scheduler else local_client(workers, signals_held) as client:
-        if scheduler and not wait_for_workers(client, wait_workers, _note):
+        if scheduler and not wait_for_workers(client, wait_workers, common.note):
             raise InputError(
                 None, "--scheduler", f"{scheduler!r}: no worker joined within {wait_workers:g} s "
                 "(--wait-workers); start workers with: dask worker ADDRESS --nthreads 1",
@@ -163,7 +150,7 @@ def _fly(
     with _client(scheduler, workers, wait_workers) as (client, described):
         threads = worker_threads(client)
         where = scheduler or "a local cluster"
-        _note(f"{count} runs to fly on {where} ({described})")
+        common.note(f"{count} runs to fly on {where} ({described})")
         ready = time.perf_counter()
         with _run_progress(count, prepared.campaign.name) as advance:
 
@@ -198,27 +185,27 @@ def _resume_and_fly(
     store = CampaignStore(target, prepared, total, batch_rows=min(256, max(1, total // 50)))
     stored = store.stored()
     for warning in store.warnings:
-        _print_warning(warning)
+        common.print_warning(warning)
     skip = {
         key for key, status in zip(stored.column("key").to_pylist(), stored.column("status").to_pylist(),
                                    strict=True) if not (retry_failed and status == "failed")
     }  # fmt: skip
     count = total - len(skip)
-    _say(f"{prepared.campaign.name}: {total} runs, {total - count} already stored in {target}")
+    common.say(f"{prepared.campaign.name}: {total} runs, {total - count} already stored in {target}")
     throughput: dict[str, Any] = (store.previous or {}).get("throughput", {"runs": 0})
     if count:
         store.clean()
-        _compile_notice()
+        common.compile_notice()
         todo = (run for run in prepared.iter_runs() if run[1] not in skip)
         local, why = local_workers(workers, count)
         if why and not scheduler:
-            _note(why)
+            common.note(why)
         try:
             throughput = _fly(store, todo, count, scheduler, local, wait_workers, keep_trajectories)
         except KeyboardInterrupt as exc:
-            code = TERMINATED if isinstance(exc, Terminated) else INTERRUPTED
-            word = "terminated" if code == TERMINATED else "interrupted"
-            error_console.print(
+            code = common.TERMINATED if isinstance(exc, common.Terminated) else common.INTERRUPTED
+            word = "terminated" if code == common.TERMINATED else "interrupted"
+            common.error_console.print(
                 f"{word}: the finished runs are stored in {target}; the same command resumes",
                 markup=False,
             )
@@ -229,11 +216,12 @@ def _resume_and_fly(
     paths = store.publish(table, document)
     try:
         print_campaign(document, failed_examples(columns))
-        _say("wrote " + ", ".join(str(p) for p in paths))
+        common.say("wrote " + ", ".join(str(p) for p in paths))
     except KeyboardInterrupt as exc:
-        code = TERMINATED if isinstance(exc, Terminated) else INTERRUPTED
-        error_console.print(
-            f"{'terminated' if code == TERMINATED else 'interrupted'} while printing: the results were "
+        code = common.TERMINATED if isinstance(exc, common.Terminated) else common.INTERRUPTED
+        word = "terminated" if code == common.TERMINATED else "interrupted"
+        common.error_console.print(
+            f"{word} while printing: the results were "
             f"published in {target} (bauv report {target} prints them)",
             markup=False,
         )
@@ -242,53 +230,76 @@ def _resume_and_fly(
         raise typer.Exit(code=1)
 
 
-@app.command()
+def _prepared_and_target(
+    campaign_file: Path, vehicle: Path | None, out: Path | None, scheduler: str | None
+) -> tuple[Any, Path]:
+    """Every check before the lock and the cluster: the options, the output folder, the file."""
+    from bauv_cli.campaign.setup import prepare_campaign
+    from bauv_cli.io.campaign import check_layout
+    from bauv_cli.io.files import check_output_dir
+
+    if scheduler is not None and not scheduler.strip():
+        raise InputError(None, "--scheduler", "empty address: give tcp://HOST:PORT, or leave the option out")
+    target = check_output_dir(
+        out or Path("outputs/campaign") / campaign_file.stem, inputs=(campaign_file, vehicle)
+    )
+    if not campaign_file.exists():
+        raise InputError(campaign_file, "", "file does not exist")
+    prepared = prepare_campaign(campaign_file, vehicle)
+    check_layout(target)
+    return prepared, target
+
+
+SchedulerOption = Annotated[
+    str | None,
+    typer.Option(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="Address of an existing Dask scheduler (tcp://host:8786). Default: a local cluster.",
+    ),
+]
+OutOption = Annotated[
+    Path | None,
+    typer.Option("--out", help="Output directory (default: outputs/campaign/STEM).", file_okay=False),
+]
+WorkersOption = Annotated[
+    int | None,
+    typer.Option(
+        "--workers",
+        min=1,
+        max=1024,
+        help="Local cluster: worker processes (default: one per core; at most one per run to fly "
+        "and two per core).",
+    ),
+]
+WaitWorkersOption = Annotated[
+    float,
+    typer.Option(
+        "--wait-workers",
+        min=0.0,
+        max=7 * 86400.0,
+        metavar="SECONDS",
+        help="--scheduler: how long to wait for a first worker to join (workers of a batch queue "
+        "may start late).",
+    ),
+]
+KeepOption = Annotated[
+    bool,
+    typer.Option("--keep-trajectories", help="Also write every run's samples (trajectories/KEY.parquet)."),
+]
+RetryOption = Annotated[bool, typer.Option("--retry-failed", help="Fly again the stored runs that failed.")]
+
+
 def campaign(
     ctx: typer.Context,
     campaign_file: Annotated[Path, typer.Argument(help="Campaign file (YAML).", metavar="CAMPAIGN.yaml")],
-    scheduler: Annotated[
-        str | None,
-        typer.Option(
-            "--scheduler",
-            metavar="ADDRESS",
-            help="Address of an existing Dask scheduler (tcp://host:8786). Default: a local cluster.",
-        ),
-    ] = None,
-    out: Annotated[
-        Path | None,
-        typer.Option("--out", help="Output directory (default: outputs/campaign/STEM).", file_okay=False),
-    ] = None,
+    scheduler: SchedulerOption = None,
+    out: OutOption = None,
     vehicle: VehicleOption = None,
-    workers: Annotated[
-        int | None,
-        typer.Option(
-            "--workers",
-            min=1,
-            max=1024,
-            help="Local cluster: worker processes (default: one per core; at most one per run to fly "
-            "and two per core).",
-        ),
-    ] = None,
-    wait_workers: Annotated[
-        float,
-        typer.Option(
-            "--wait-workers",
-            min=0.0,
-            max=7 * 86400.0,
-            metavar="SECONDS",
-            help="--scheduler: how long to wait for a first worker to join (workers of a batch queue "
-            "may start late).",
-        ),
-    ] = WAIT_WORKERS_SECONDS,
-    keep_trajectories: Annotated[
-        bool,
-        typer.Option(
-            "--keep-trajectories", help="Also write every run's samples (trajectories/KEY.parquet)."
-        ),
-    ] = False,
-    retry_failed: Annotated[
-        bool, typer.Option("--retry-failed", help="Fly again the stored runs that failed.")
-    ] = False,
+    workers: WorkersOption = None,
+    wait_workers: WaitWorkersOption = WAIT_WORKERS_SECONDS,
+    keep_trajectories: KeepOption = False,
+    retry_failed: RetryOption = False,
 ) -> None:
     """Fly a mission or scenario over parameter axes, on Dask; resumable.
 
@@ -304,27 +315,14 @@ def campaign(
     """
 
     def action() -> None:
-        from bauv_cli.campaign.setup import prepare_campaign
-        from bauv_cli.io.campaign import check_layout
         from bauv_cli.io.campaign_lock import campaign_lock
-        from bauv_cli.io.files import check_output_dir
 
-        if scheduler is not None and not scheduler.strip():
-            raise InputError(
-                None, "--scheduler", "empty address: give tcp://HOST:PORT, or leave the option out"
-            )
-        target = check_output_dir(
-            out or Path("outputs/campaign") / campaign_file.stem, inputs=(campaign_file, vehicle)
-        )
-        if not campaign_file.exists():
-            raise InputError(campaign_file, "", "file does not exist")
-        prepared = prepare_campaign(campaign_file, vehicle)
-        check_layout(target)
+        prepared, target = _prepared_and_target(campaign_file, vehicle, out, scheduler)
         with campaign_lock(target) as notices:
             for notice in notices:
-                _note(f"note: {notice}")
+                common.note(f"note: {notice}")
             _resume_and_fly(
                 prepared, target, scheduler, workers, wait_workers, keep_trajectories, retry_failed
             )
 
-    _guarded(ctx, action)
+    common.guarded(ctx, action)

@@ -8,20 +8,9 @@ from typing import Annotated, Any
 
 import typer
 
-from bauv_cli.cli.app import (
-    PlotOption,
-    VehicleOption,
-    _about,
-    _guarded,
-    _plot_after,
-    _print_actuator,
-    _print_warning,
-    _progress,
-    _say,
-    app,
-    console,
-    mission_and_vehicle,
-)
+from bauv_cli.cli import common
+from bauv_cli.cli.common import PlotOption, VehicleOption
+from bauv_cli.cli.plot import plot_after
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.nomenclature import GUIDANCE_LAWS
 
@@ -30,13 +19,33 @@ def print_mission(document: dict[str, Any]) -> None:
     """The leg table, the notes and the actuator block of a mission document."""
     from bauv_cli.io.mission import leg_rich_table, mission_notes
 
-    console.print(leg_rich_table(document))
+    common.console.print(leg_rich_table(document))
     for note in mission_notes(document):
-        _say(note)
-    _print_actuator(document["actuator"])
+        common.say(note)
+    common.print_actuator(document["actuator"])
 
 
-@app.command()
+LawOption = Annotated[
+    str | None,
+    typer.Option("--law", help="Guidance law instead of the file's: paper or proportional.", metavar="LAW"),
+]
+OutOption = Annotated[
+    Path | None,
+    typer.Option("--out", help="Output directory (default: outputs/mission/STEM).", file_okay=False),
+]
+
+
+def _with_law(plan: Any, law: str | None, mission_file: Path) -> Any:
+    """The mission with ``--law`` in place of its own law (the whole file re-validated)."""
+    if law is None:
+        return plan
+    if law not in GUIDANCE_LAWS:
+        raise InputError(None, "--law", f"{law!r} is not a guidance law: {', '.join(GUIDANCE_LAWS)}")
+    from bauv_cli.config.overrides import replaced
+
+    return replaced(plan, {"guidance.law": law}, str(mission_file))
+
+
 def mission(
     ctx: typer.Context,
     mission_file: Annotated[
@@ -47,18 +56,8 @@ def mission(
         ),
     ],
     vehicle: VehicleOption = None,
-    law: Annotated[
-        str | None,
-        typer.Option(
-            "--law",
-            help="Guidance law instead of the file's: paper or proportional.",
-            metavar="LAW",
-        ),
-    ] = None,
-    out: Annotated[
-        Path | None,
-        typer.Option("--out", help="Output directory (default: outputs/mission/STEM).", file_okay=False),
-    ] = None,
+    law: LawOption = None,
+    out: OutOption = None,
     plot: PlotOption = False,
 ) -> None:
     """The paper's Set 3: fly a waypoint mission and print its leg table (Tables 4-5).
@@ -87,25 +86,18 @@ def mission(
         )
         if plot:  # the figures' folder too, before a run that might take long
             check_output_dir(target / "figures", inputs=(mission_file, vehicle))
-        plan, model, vehicle_path, plant = mission_and_vehicle(mission_file, vehicle)
-        if law is not None:
-            if law not in GUIDANCE_LAWS:
-                known = ", ".join(GUIDANCE_LAWS)
-                raise InputError(None, "--law", f"{law!r} is not a guidance law: {known}")
-            from bauv_cli.config.overrides import replaced
-
-            plan = replaced(plan, {"guidance.law": law}, str(mission_file))
+        plan, model, vehicle_path, plant = common.mission_and_vehicle(mission_file, vehicle)
+        plan = _with_law(plan, law, mission_file)
         start = time.perf_counter()
-        total = plan.simulation.max_time + plan.simulation.coast_time
-        with _progress(total, plan.name) as advance, _about(vehicle_path):
+        with common.progress(plan.simulation.run_duration, plan.name) as advance, common.about(vehicle_path):
             run = run_mission(model, plan, progress=advance, plant=plant)
         document = mission_document(run, time.perf_counter() - start, model.name)
         paths = write_mission(target, run, document)
         print_mission(document)
-        _print_warning(run.fin_flow.warning())
-        _say("wrote " + ", ".join(str(p) for p in paths))
-        _plot_after(target, plot)
+        common.print_warning(run.fin_flow.warning())
+        common.say("wrote " + ", ".join(str(p) for p in paths))
+        plot_after(target, plot)
         if not document["completed"]:
             raise typer.Exit(code=1)
 
-    _guarded(ctx, action)
+    common.guarded(ctx, action)

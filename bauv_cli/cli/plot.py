@@ -12,7 +12,7 @@ from typing import Annotated
 
 import typer
 
-from bauv_cli.cli.app import _guarded, _say, app
+from bauv_cli.cli import common
 
 
 class FigureFormat(StrEnum):
@@ -35,11 +35,16 @@ def draw_figures(directory: Path, fmt: str = "png") -> list[Path]:
 
     paths = render_directory(directory, fmt)
     names = ", ".join(path.name for path in paths)
-    _say(f"wrote {len(paths)} figures to {directory / 'figures'}: {names}")
+    common.say(f"wrote {len(paths)} figures to {directory / 'figures'}: {names}")
     return paths
 
 
-@app.command()
+def plot_after(target: Path, plot: bool) -> None:
+    """Draw the figures of the result just written when ``--plot`` was given."""
+    if plot:
+        draw_figures(target)
+
+
 def plot(
     ctx: typer.Context,
     directory: Annotated[
@@ -79,4 +84,4 @@ def plot(
     def action() -> None:
         draw_figures(directory, fmt.value)
 
-    _guarded(ctx, action)
+    common.guarded(ctx, action)

@@ -7,43 +7,18 @@ module they only parse, call and print; what they run is imported when they run.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
-from bauv_cli.cli.app import (
-    VehicleOption,
-    _about,
-    _compile_notice,
-    _guarded,
-    _print_actuator,
-    _print_warning,
-    _repair_kernel_cache,
-    _say,
-    _scenario_and_vehicle,
-    app,
-    console,
-    mission_and_vehicle,
-)
+from bauv_cli.cli import common
+from bauv_cli.cli.common import VehicleOption
 from bauv_cli.config.errors import InputError
 
 
-def _file_kind(data: dict[str, Any]) -> str:
-    if "axes" in data or "base" in data:
-        return "campaign"
-    if "hull" in data:
-        return "vehicle"
-    if "waypoints" in data:
-        return "mission"
-    if "schedule" in data:
-        return "scenario"
-    return "unknown"
-
-
-@app.command()
 def warm(ctx: typer.Context, vehicle: VehicleOption = None) -> None:
     """Compile the simulation core into numba's on-disk cache, once per machine.
 
@@ -57,20 +32,19 @@ def warm(ctx: typer.Context, vehicle: VehicleOption = None) -> None:
         from bauv_cli.config.loading import load_vehicle
         from bauv_cli.simulation.warm import kernels_cached, warm_kernels
 
-        _repair_kernel_cache()
+        common.repair_kernel_cache()
         cached = kernels_cached()
         model = load_vehicle(vehicle)
         if not cached:
-            _compile_notice("all")
-        with _about(vehicle):
+            common.compile_notice("all")
+        with common.about(vehicle):
             wall = warm_kernels(model)
         word = "loaded from the cache" if cached else "compiled and cached"
-        _say(f"simulation core {word} in {wall:.1f} s")
+        common.say(f"simulation core {word} in {wall:.1f} s")
 
-    _guarded(ctx, action)
+    common.guarded(ctx, action)
 
 
-@app.command()
 def validate(
     ctx: typer.Context,
     file: Annotated[
@@ -89,33 +63,33 @@ def validate(
     """
 
     def action() -> None:
-        from bauv_cli.config.loading import load_vehicle, read_yaml_mapping, resolve_any_file
+        from bauv_cli.config.loading import file_kind, load_vehicle, read_yaml_mapping, resolve_any_file
         from bauv_cli.config.settings import MIN_DT
         from bauv_cli.simulation.checks import check_runnable, vehicle_advisories
 
         path = resolve_any_file(file)  # a built-in scenario or mission may be named
         data = read_yaml_mapping(path)
-        kind = _file_kind(data)
+        kind = file_kind(data)
         if kind == "vehicle":
             model = load_vehicle(path)
-            with _about(path):
+            with common.about(path):
                 check_runnable(model, dt=MIN_DT)  # no step could fly it; the default: a warning
-            _say(f"{file}: valid vehicle file ({model.name})")
+            common.say(f"{file}: valid vehicle file ({model.name})")
             for note in vehicle_advisories(model):
-                _print_warning(note)
+                common.print_warning(note)
             return
         if kind == "scenario":
-            scenario, model, _, _ = _scenario_and_vehicle(path, None)
+            scenario, model, _, _ = common.scenario_and_vehicle(path, None)
             entries = len(scenario.schedule)
-            _say(
+            common.say(
                 f"{file}: valid scenario file ({scenario.name}, {entries} schedule "
                 f"entr{'y' if entries == 1 else 'ies'}, vehicle {model.name})"
             )
             return
         if kind == "mission":
-            plan, model, _, _ = mission_and_vehicle(path, None)
+            plan, model, _, _ = common.mission_and_vehicle(path, None)
             count = len(plan.waypoints)
-            _say(
+            common.say(
                 f"{file}: valid mission file ({plan.name}, {count} waypoint"
                 f"{'s' if count != 1 else ''}, {plan.guidance.law} guidance, vehicle {model.name})"
             )
@@ -123,13 +97,13 @@ def validate(
         if kind == "campaign":
             from bauv_cli.cli.campaign import describe_campaign
 
-            _say(f"{file}: valid campaign file ({describe_campaign(path)})")
+            common.say(f"{file}: valid campaign file ({describe_campaign(path)})")
             return
         raise InputError(
             file, "", "not a vehicle file (no 'hull' section), scenario, mission or campaign file"
         )
 
-    _guarded(ctx, action, every_problem=True)
+    common.guarded(ctx, action, every_problem=True)
 
 
 @contextmanager
@@ -141,65 +115,55 @@ def _reported(file: Path) -> Iterator[None]:
         raise InputError(file, "", f"incomplete or altered result file ({str(exc)[:200]!r})") from None
 
 
-def _report_swim(summary: Path) -> None:
-    """The tables of a mission's or an open-loop run's ``summary.json``."""
-    from bauv_cli.io.files import read_json
+def _print_mission(document: dict[str, Any]) -> None:
+    from bauv_cli.cli.mission import print_mission
 
-    document = read_json(summary)
-    schema = document.get("schema")
-    if schema == "bauv.mission/1":
-        from bauv_cli.cli.mission import print_mission
+    print_mission(document)
 
-        with _reported(summary):
-            print_mission(document)
-        return
-    if schema != "bauv.openloop/1":
-        raise InputError(summary, "schema", f"{str(schema)[:80]} cannot be reported yet")
+
+def _print_openloop(document: dict[str, Any]) -> None:
     from bauv_cli.io.trajectory import final_state_table
     from bauv_cli.propulsion.fin_load import FinFlowReport
 
-    with _reported(summary):
-        console.print(final_state_table(document))
-        _print_actuator(document["actuator"])
-        if "fin_flow" in document:
-            _print_warning(FinFlowReport(**document["fin_flow"]).warning())
+    common.console.print(final_state_table(document))
+    common.print_actuator(document["actuator"])
+    if "fin_flow" in document:
+        common.print_warning(FinFlowReport(**document["fin_flow"]).warning())
 
 
-def _report_document(summary: Path) -> None:
-    """The tables of a sweep, coefficients, campaign or calibration summary."""
-    from bauv_cli.io.files import read_json
+def _print_sweep(document: dict[str, Any]) -> None:
+    from bauv_cli.io.sweep import sweep_table
 
-    if summary.name == "sweep.json":
-        from bauv_cli.io.sweep import sweep_table
-
-        document = read_json(summary, "bauv.sweep/")
-        with _reported(summary):
-            console.print(sweep_table(document))
-            _print_actuator(document["actuator"])
-    elif summary.name == "coeffs.json":
-        from bauv_cli.io.tables import coefficients_table, geometry_table
-
-        document = read_json(summary, "bauv.coeffs/")
-        with _reported(summary):
-            console.print(coefficients_table(document))
-            console.print(geometry_table(document))
-    elif summary.name == "campaign.json":
-        from bauv_cli.cli.campaign import print_campaign
-        from bauv_cli.io.results import check_campaign_counts
-
-        document = read_json(summary, "bauv.campaign/")
-        check_campaign_counts(summary, document)
-        with _reported(summary):
-            print_campaign(document)
-    else:
-        from bauv_cli.io.calibration import calibration_table
-
-        document = read_json(summary, "bauv.calibration/2")
-        with _reported(summary):
-            console.print(calibration_table(document))
+    common.console.print(sweep_table(document))
+    common.print_actuator(document["actuator"])
 
 
-@app.command()
+def _print_coeffs(document: dict[str, Any]) -> None:
+    from bauv_cli.io.tables import coefficients_table, geometry_table
+
+    common.console.print(coefficients_table(document))
+    common.console.print(geometry_table(document))
+
+
+def _print_campaign(document: dict[str, Any]) -> None:
+    from bauv_cli.cli.campaign import print_campaign
+
+    print_campaign(document)
+
+
+def _print_calibration(document: dict[str, Any]) -> None:
+    from bauv_cli.io.calibration import calibration_table
+
+    common.console.print(calibration_table(document))
+
+
+#: The tables of each kind of result (each imports only its own tables).
+REPORTS: dict[str, Callable[[dict[str, Any]], None]] = {
+    "mission": _print_mission, "openloop": _print_openloop, "sweep": _print_sweep,
+    "coeffs": _print_coeffs, "campaign": _print_campaign, "calibration": _print_calibration,
+}  # fmt: skip
+
+
 def report(
     ctx: typer.Context,
     directory: Annotated[Path, typer.Argument(help="A result directory written by bauv.", metavar="DIR")],
@@ -212,20 +176,11 @@ def report(
     Example: bauv report outputs/coeffs
     """
 
-    def action() -> None:  # each kind of result imports only its own tables
-        from bauv_cli.io.results import check_result_directory, summary_of
+    def action() -> None:
+        from bauv_cli.io.results import read_result_document
 
-        summary = summary_of(check_result_directory(directory))
-        if summary is None:
-            raise InputError(
-                directory,
-                "",
-                "no bauv result file here (summary.json, sweep.json, coeffs.json, calibration.json or "
-                "campaign.json)",
-            )
-        if summary.name == "summary.json":
-            _report_swim(summary)
-        else:
-            _report_document(summary)
+        result = read_result_document(directory)  # the kind by the summary's schema tag
+        with _reported(result.path):
+            REPORTS[result.kind](result.document)
 
-    _guarded(ctx, action)
+    common.guarded(ctx, action)

@@ -338,3 +338,20 @@ def scenario_vehicle_path(scenario: Scenario | Mission, scenario_path: str | Pat
     if problem is not None:
         raise InputError(scenario_path, "vehicle", f"{resolved} {problem}")
     return resolved
+
+
+def file_kind(data: dict[str, Any]) -> str:
+    """What a bauv input file is by its top-level keys (``bauv validate`` validates it as that).
+
+    ``campaign`` (``axes`` or ``base``), ``vehicle`` (a ``hull`` section), ``mission``
+    (``waypoints``), ``scenario`` (a ``schedule``), else ``unknown``.
+    """
+    if "axes" in data or "base" in data:
+        return "campaign"
+    if "hull" in data:
+        return "vehicle"
+    if "waypoints" in data:
+        return "mission"
+    if "schedule" in data:
+        return "scenario"
+    return "unknown"

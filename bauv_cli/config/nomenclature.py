@@ -157,3 +157,21 @@ SWIM_OUTPUT_NAMES: tuple[str, ...] = (
 MISSION_OUTPUT_NAMES: tuple[str, ...] = ("waypoint", "psi_d", "heading_error", "E_d")
 #: The appended path-length state s [m] of a mission (Eq. 54), last column of its trajectory.
 PATH_STATE = "path_length"
+
+
+# -- result files: the schema tag each summary document carries (``schema``) -----------------------
+SCHEMA_COEFFS = "bauv.coeffs/1"
+SCHEMA_SWEEP = "bauv.sweep/1"
+SCHEMA_OPENLOOP = "bauv.openloop/1"
+SCHEMA_MISSION = "bauv.mission/1"
+SCHEMA_CAMPAIGN = "bauv.campaign/1"
+SCHEMA_CALIBRATION = "bauv.calibration/2"
+#: The kind of result each schema tag marks (``bauv report`` and ``bauv plot`` tell them apart so).
+RESULT_KINDS: dict[str, str] = {
+    SCHEMA_COEFFS: "coeffs",
+    SCHEMA_SWEEP: "sweep",
+    SCHEMA_OPENLOOP: "openloop",
+    SCHEMA_MISSION: "mission",
+    SCHEMA_CAMPAIGN: "campaign",
+    SCHEMA_CALIBRATION: "calibration",
+}

@@ -9,6 +9,7 @@ from typing import Any
 
 from rich.table import Table
 
+from bauv_cli.config.nomenclature import SCHEMA_CALIBRATION
 from bauv_cli.io.files import publish_result_set
 from bauv_cli.io.text import literal
 from bauv_cli.simulation.calibration import (
@@ -20,7 +21,7 @@ from bauv_cli.simulation.calibration import (
 )
 from bauv_cli.simulation.stability import SwayYawStability
 
-SCHEMA = "bauv.calibration/2"
+SCHEMA = SCHEMA_CALIBRATION
 
 
 def calibration_document(

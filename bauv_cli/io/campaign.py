@@ -39,10 +39,11 @@ from bauv_cli.campaign.runner import FAILED
 from bauv_cli.campaign.setup import PreparedCampaign
 from bauv_cli.campaign.summary import axis_summaries, counts, two_axis_maps
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.nomenclature import SCHEMA_CAMPAIGN
 from bauv_cli.io.files import publish_result_set, read_json
 from bauv_cli.io.text import literal
 
-CAMPAIGN_SCHEMA = "bauv.campaign/1"
+CAMPAIGN_SCHEMA = SCHEMA_CAMPAIGN
 #: Schema metadata key of a part's fingerprint.
 FINGERPRINT_KEY = b"bauv.campaign.fingerprint"
 #: More parts than this are merged into one while the campaign runs.

@@ -8,12 +8,17 @@ from pathlib import Path
 from typing import Any
 
 from bauv_cli.coefficients import CoefficientSet, compute_coefficients
-from bauv_cli.config.nomenclature import COEFFICIENT_NAMES, COEFFICIENT_SYMBOLS, COEFFICIENT_UNITS
+from bauv_cli.config.nomenclature import (
+    COEFFICIENT_NAMES,
+    COEFFICIENT_SYMBOLS,
+    COEFFICIENT_UNITS,
+    SCHEMA_COEFFS,
+)
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.hull import hull_geometry, mass_properties
 from bauv_cli.io.files import csv_text, publish_result_set
 
-SCHEMA = "bauv.coeffs/1"
+SCHEMA = SCHEMA_COEFFS
 
 
 def paper_values() -> dict[str, float]:

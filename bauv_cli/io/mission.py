@@ -10,13 +10,14 @@ from typing import Any
 import numpy as np
 from rich.table import Table
 
+from bauv_cli.config.nomenclature import SCHEMA_MISSION
 from bauv_cli.guidance.mission import MISSION_OUTPUT_NAMES, PATH_STATE, MissionRun
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import literal
 from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS, sample_columns, swim_blocks
 from bauv_cli.metrics.legs import LegTable, leg_table, paper_legs
 
-MISSION_SCHEMA = "bauv.mission/1"
+MISSION_SCHEMA = SCHEMA_MISSION
 MISSION_UNITS = {
     **UNITS, "psi_d": "rad", "heading_error": "rad", "E_d": "m", PATH_STATE: "m",
     "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",

@@ -27,6 +27,7 @@ from typing import IO, Any
 import numpy as np
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.nomenclature import RESULT_KINDS, SCHEMA_CAMPAIGN, SCHEMA_SWEEP
 from bauv_cli.io.files import read_json
 from bauv_cli.io.reading import MAX_MAGNITUDE, describe_file_type, open_result_file
 
@@ -504,8 +505,8 @@ def _swim_result(directory: Path, summary: Path) -> ResultSet:
     document = read_json(summary)
     fields = _Fields(summary, document)
     schema = document.get("schema")
-    kind = {"bauv.mission/1": "mission", "bauv.openloop/1": "openloop"}.get(str(schema))
-    if kind is None:
+    kind = RESULT_KINDS.get(str(schema))
+    if kind not in ("mission", "openloop"):
         raise InputError(summary, "schema", f"{str(schema)[:80]} has no figures")
     name = fields.text("name")
     mission = _mission_fields(fields) if kind == "mission" else None
@@ -535,13 +536,52 @@ def read_result_directory(directory: Path) -> ResultSet:
     if summary.name == "summary.json":
         return _swim_result(directory, summary)
     if summary.name == "sweep.json":
-        document = read_json(summary, "bauv.sweep/")
+        document = read_json(summary, SCHEMA_SWEEP)
         sweep_fields = _sweep_fields(_Fields(summary, document))
         series = read_series(directory / "sweep.csv", SWEEP_COLUMNS, recorded_size(document, "sweep.csv"))
         return ResultSet("sweep", directory.resolve().name, directory, series, sweep=sweep_fields)
     if summary.name == "campaign.json":
-        document = read_json(summary, "bauv.campaign/")
+        document = read_json(summary, SCHEMA_CAMPAIGN)
         check_campaign_counts(summary, document)
         fields = _Fields(summary, document)
         return ResultSet("campaign", fields.text("name"), directory, {}, campaign=_campaign_fields(fields))
     raise InputError(summary, "", "this result has no figures (only tables: bauv report)")
+
+
+@dataclass(frozen=True)
+class ResultDocument:
+    """A result directory's summary document, read, and the kind of result its schema tag says."""
+
+    kind: str
+    path: Path
+    document: dict[str, Any]
+
+
+def read_result_document(directory: Path) -> ResultDocument:
+    """Read the summary of a result directory and tell its kind by its schema tag (``bauv report``).
+
+    The summary is read bounded and its set checked (:func:`~bauv_cli.io.files.read_json`);
+    the kind is :data:`~bauv_cli.config.nomenclature.RESULT_KINDS` of its ``schema``, the tag
+    its writer put there.
+
+    Raises
+    ------
+    InputError
+        ``directory`` is not a result directory, holds no summary, or the summary is damaged,
+        altered, or of a schema bauv does not know.
+    """
+    directory = check_result_directory(directory)
+    summary = summary_of(directory)
+    if summary is None:
+        raise InputError(
+            directory, "", "no bauv result file here (summary.json, sweep.json, coeffs.json, "
+            "calibration.json or campaign.json)",
+        )  # fmt: skip
+    document = read_json(summary)
+    schema = document.get("schema")
+    kind = RESULT_KINDS.get(str(schema))
+    if kind is None:
+        raise InputError(summary, "schema", f"{str(schema)[:80]} is not a result this bauv can read")
+    if kind == "campaign":
+        check_campaign_counts(summary, document)
+    return ResultDocument(kind, summary, document)

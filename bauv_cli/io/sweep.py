@@ -10,11 +10,12 @@ from rich import box
 from rich.console import Group
 from rich.table import Table
 
+from bauv_cli.config.nomenclature import SCHEMA_SWEEP
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import literal
 from bauv_cli.simulation.sweep import WRENCH_NAMES, SweepResult
 
-SCHEMA = "bauv.sweep/1"
+SCHEMA = SCHEMA_SWEEP
 CASE_NAMES = {
     "sideways": {1: "full", 2: "starboard", 3: "port"},
     "dorsoventral": {1: "full", 2: "bottom", 3: "top"},

@@ -11,6 +11,7 @@ import numpy as np
 from rich.markup import escape
 from rich.table import Table
 
+from bauv_cli.config.nomenclature import SCHEMA_OPENLOOP
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import visible
@@ -20,7 +21,7 @@ from bauv_cli.propulsion.fin_load import FinFlowReport
 from bauv_cli.simulation.openloop import OpenLoopResult
 from bauv_cli.simulation.results import SimulationResult
 
-OPENLOOP_SCHEMA = "bauv.openloop/1"
+OPENLOOP_SCHEMA = SCHEMA_OPENLOOP
 #: Contract columns of trajectory.csv, then extras.
 CONTRACT_OUTPUTS = ("beta", "F_X", "F_Y", "F_Z", "K", "M", "N")
 EXTRA_OUTPUTS = ("beta_desired", "d_1", "d_2", "d_3", "d_dot_1", "d_dot_2", "d_dot_3",
