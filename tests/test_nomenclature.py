@@ -64,3 +64,18 @@ def test_the_kernel_status_codes_are_one_table_of_distinct_codes():
         for name, value in vars(module).items():
             if name in codes:
                 assert value == codes[name], (module.__name__, name)
+
+
+def test_every_sampled_column_has_its_unit_in_the_nomenclature():
+    missing = [name for name in ("t", *NAMED) if name not in nomenclature.SAMPLE_UNITS]
+    assert not missing, missing
+    assert nomenclature.SAMPLE_UNITS["K"] == "N m" and nomenclature.SAMPLE_UNITS["r"] == "rad/s"
+
+
+def test_every_summary_schema_tag_is_a_result_kind_and_the_writers_use_them():
+    from bauv_cli.io import calibration, campaign, coeffs, mission, sweep, trajectory
+
+    tags = {coeffs.SCHEMA, sweep.SCHEMA, trajectory.OPENLOOP_SCHEMA, mission.MISSION_SCHEMA}
+    tags |= {campaign.CAMPAIGN_SCHEMA, calibration.SCHEMA}
+    assert tags == set(nomenclature.RESULT_KINDS)
+    assert len(set(nomenclature.RESULT_KINDS.values())) == len(tags)

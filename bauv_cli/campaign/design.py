@@ -14,7 +14,6 @@ give the same key in any campaign, which is how a resumed campaign knows what it
 from __future__ import annotations
 
 import hashlib
-import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -163,8 +162,3 @@ def distinct_runs(design: Design) -> Iterator[tuple[int, str, Overrides]]:
     for index in design.distinct_indexes():
         overrides = design.overrides(index)
         yield index, run_key(overrides), overrides
-
-
-def finite_number(value: object) -> bool:
-    """Whether ``value`` is a real number (not a flag) that is finite."""
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)

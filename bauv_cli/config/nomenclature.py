@@ -175,3 +175,17 @@ RESULT_KINDS: dict[str, str] = {
     SCHEMA_CAMPAIGN: "campaign",
     SCHEMA_CALIBRATION: "calibration",
 }
+
+#: The SI unit of every sampled column of a trajectory file (states, outputs, mission columns).
+SAMPLE_UNITS: dict[str, str] = {
+    "t": "s",
+    **dict.fromkeys(("x", "y", "z"), "m"), **dict.fromkeys(("phi", "theta", "psi"), "rad"),
+    **dict.fromkeys(("u", "v", "w"), "m/s"), **dict.fromkeys(("p", "q", "r"), "rad/s"),
+    "alpha": "rad", "beta_M": "rad", "alpha_dot": "rad/s", "beta_M_dot": "rad/s",
+    "beta": "rad", "beta_desired": "rad",
+    **dict.fromkeys(("F_X", "F_Y", "F_Z"), "N"), **dict.fromkeys(("K", "M", "N"), "N m"),
+    **dict.fromkeys(("d_1", "d_2", "d_3", "d_D_1", "d_D_2", "d_D_3"), "m"),
+    **dict.fromkeys(("d_dot_1", "d_dot_2", "d_dot_3"), "m/s"), **dict.fromkeys(("F_1", "F_2", "F_3"), "N"),
+    "fin_axial_flow": "m/s",
+    "waypoint": "-", "psi_d": "rad", "heading_error": "rad", "E_d": "m", PATH_STATE: "m",
+}  # fmt: skip

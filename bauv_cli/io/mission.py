@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from rich.table import Table
 
-from bauv_cli.config.nomenclature import SCHEMA_MISSION
+from bauv_cli.config.nomenclature import SAMPLE_UNITS, SCHEMA_MISSION
 from bauv_cli.guidance.mission import MISSION_OUTPUT_NAMES, PATH_STATE, MissionRun
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import literal
@@ -19,7 +19,7 @@ from bauv_cli.metrics.legs import LegTable, leg_table, paper_legs
 
 MISSION_SCHEMA = SCHEMA_MISSION
 MISSION_UNITS = {
-    **UNITS, "psi_d": "rad", "heading_error": "rad", "E_d": "m", PATH_STATE: "m",
+    **UNITS, **{name: SAMPLE_UNITS[name] for name in ("psi_d", "heading_error", "E_d", PATH_STATE)},
     "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",
     "accuracy_at_switch": "m", "accuracy_after_coast": "m", "arrival_time": "s",
     "sim_time": "s", "wall_time": "s",

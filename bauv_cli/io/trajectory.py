@@ -11,7 +11,7 @@ import numpy as np
 from rich.markup import escape
 from rich.table import Table
 
-from bauv_cli.config.nomenclature import SCHEMA_OPENLOOP
+from bauv_cli.config.nomenclature import SAMPLE_UNITS, SCHEMA_OPENLOOP, WRENCH_NAMES
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import visible
@@ -23,14 +23,11 @@ from bauv_cli.simulation.results import SimulationResult
 
 OPENLOOP_SCHEMA = SCHEMA_OPENLOOP
 #: Contract columns of trajectory.csv, then extras.
-CONTRACT_OUTPUTS = ("beta", "F_X", "F_Y", "F_Z", "K", "M", "N")
+CONTRACT_OUTPUTS = ("beta", *WRENCH_NAMES)
 EXTRA_OUTPUTS = ("beta_desired", "d_1", "d_2", "d_3", "d_dot_1", "d_dot_2", "d_dot_3",
                  "F_1", "F_2", "F_3", "fin_axial_flow")  # fmt: skip
-UNITS = {
-    "x": "m", "y": "m", "z": "m", "phi": "rad", "theta": "rad", "psi": "rad",
-    "u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s",
-    "fin_axial_flow": "m/s",
-}  # fmt: skip
+#: The units block of a summary: the states' and the fin flow's (nomenclature.SAMPLE_UNITS).
+UNITS = {name: SAMPLE_UNITS[name] for name in (*VEHICLE_STATE_NAMES, "fin_axial_flow")}
 
 
 def sample_columns(
