@@ -42,6 +42,7 @@ def test_the_step_bounds_hold_in_the_settings_themselves():
         SimulationSettings(dt=0.004, duration=0.004 * (MAX_STEPS + 10))
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_long_schedule_costs_one_comparison_per_step(tmp_path):
     """20,000 entries over 2 s: every entry used to be a state event checked at every step."""
     entries = "".join(f"  - {{t: {0.001 + 1e-4 * k:.4f}, mode: off}}\n" for k in range(20_000))

@@ -15,6 +15,7 @@ import math
 import shutil
 from pathlib import Path
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -77,6 +78,7 @@ def mutated(draw):
 
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(mutated())
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_generated_files_never_crash_the_cli(tmp_path, monkeypatch, capsys, example):
     kind, data = example
     monkeypatch.chdir(tmp_path)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 import yaml
 
 from bauv_cli.config.loading import builtin_vehicle_path
@@ -29,6 +30,7 @@ def test_an_output_path_with_brackets_is_printed_as_given(tmp_path):
         assert (tmp_path / out / "coeffs.json").is_file()
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_name_with_markup_is_printed_as_given(tmp_path):
     vehicle = _vehicle(tmp_path, MARKUP)
     result = run_bauv(["validate", str(vehicle)], tmp_path)

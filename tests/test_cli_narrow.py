@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import pytest
+
 from tests.helpers import run_bauv
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_sweep_tables_are_whole_at_80_columns(tmp_path):
     result = run_bauv(["sweep", "--out", "s"], tmp_path, columns=80)
     assert result.returncode == 0, result.stderr
@@ -12,6 +15,7 @@ def test_sweep_tables_are_whole_at_80_columns(tmp_path):
     assert "583.0" in run_bauv(["report", "s"], tmp_path, columns=80).stdout  # full range 2 Hz, mN
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_open_loop_and_coefficient_tables_are_whole_at_80_columns(tmp_path):
     (tmp_path / "s.yaml").write_text(
         "name: s\ninitial_state: {position: [1.0, 0, 0], attitude_deg: [0, 0, -90]}\n"

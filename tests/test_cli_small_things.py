@@ -70,6 +70,7 @@ def test_report_says_a_hand_edited_nan_is_damage(tmp_path):
     )
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_warm_fills_an_empty_cache_and_says_so(tmp_path):
     """`bauv warm` compiles into an empty numba cache; a run afterwards says nothing about it."""
     env = {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}

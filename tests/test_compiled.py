@@ -119,6 +119,7 @@ def test_packed_generator_follows_the_python_one():
 @pytest.mark.parametrize("mode", ["sideways", "dorsoventral"])
 @pytest.mark.parametrize("controller", ["pd", "ideal"])
 @pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_compiled_trajectories_follow_the_reference_for_2s(vehicle, mode, controller, seed):
     rng = np.random.default_rng(seed)
     model = build_swim_model(vehicle, controller=controller)

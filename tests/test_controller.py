@@ -99,6 +99,7 @@ def test_limb_error_decays_critically_damped(vehicle):
         assert abs(x[0]) < 1e-2 * beta0**2  # alpha is excited only at second order
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_lag_under_unknown_water_load_matches_linear_theory(vehicle):
     """Small flapping against a hand-made added inertia I_a and damping c the controller ignores.
 
@@ -217,6 +218,7 @@ def test_analytic_fin_load_split_matches_evaluating_the_load(vehicle, controller
         assert np.array_equal(rates, a.state_derivative) and np.array_equal(wrench, a.wrench)
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_port_and_starboard_runs_mirror(vehicle):
     load = linear_fin_load(1e-3, 0.02, force_gain=0.5)
     model = build_propulsion_model(vehicle, load, controller=PD)
@@ -233,6 +235,7 @@ def test_port_and_starboard_runs_mirror(vehicle):
         assert np.allclose(b.wrench, mirrored, atol=1e-5)
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_mode_change_and_beta_dot_jump_are_smoothed_by_the_pd_law(vehicle):
     """Full range stops at beta = 0 (a jump of beta_dot_D), gamma turns, bottom case starts."""
     model = build_propulsion_model(vehicle, no_fin_load, controller=PD)

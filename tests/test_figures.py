@@ -78,6 +78,7 @@ def _check_png(path: Path) -> None:
 
 
 @pytest.mark.parametrize("kind", ["mission", "openloop", "sweep"])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_plot_flag_draws_every_figure_after_the_run(kind, results):
     figures = results(kind) / "figures"
     assert sorted(p.name for p in figures.iterdir()) == sorted(f"{n}.png" for n in FIGURES[kind])
@@ -86,6 +87,7 @@ def test_plot_flag_draws_every_figure_after_the_run(kind, results):
 
 
 @pytest.mark.parametrize("kind", ["mission", "openloop", "sweep"])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_bauv_plot_draws_every_figure_and_changes_no_data(kind, results, tmp_path, capsys):
     directory = _copy_without_figures(results(kind), tmp_path)
     data = {p.name: p.read_bytes() for p in directory.iterdir()}
@@ -99,6 +101,7 @@ def test_bauv_plot_draws_every_figure_and_changes_no_data(kind, results, tmp_pat
 
 
 @pytest.mark.parametrize(("fmt", "magic"), [("svg", b"<?xml"), ("pdf", b"%PDF-")])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_other_formats_have_their_magic_bytes(fmt, magic, results, tmp_path):
     directory = _copy_without_figures(results("openloop"), tmp_path)
     assert call_bauv(["plot", str(directory), "--format", fmt]) == 0

@@ -666,6 +666,7 @@ def test_vehicle_file_sets_root_and_drag(vehicle):
 
 
 @pytest.mark.parametrize("mode", ["sideways", "dorsoventral"])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_towed_fin_drags_beyond_its_thrust_reversal_speed(lighthill_vehicle, mode):
     """Lighthill: towed fast enough, a flapping fin drags. For beta = A sin(omega t), b = 0,
     the towed mean thrust is (m_v L^2/2) A omega^2 J1(A) - (m_v U^2/8) (J0(A) - J0(3A)) (see

@@ -211,6 +211,7 @@ _requests = st.lists(
 
 @settings(max_examples=40, deadline=None)
 @given(_requests)
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_random_request_sequences_never_make_beta_jump(requests):
     gen = FlappingGenerator.start(flapping_case(SIDEWAYS, "full", 2.0), 0.0)
     t = 0.0

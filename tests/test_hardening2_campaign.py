@@ -341,6 +341,7 @@ class _FakeServer:
         (None, "within 3 s"),
     ],
 )
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_scheduler_address_that_is_not_dask_is_one_line_and_exit_2(tmp_path, reply, said):
     with _FakeServer(reply) as server:
         done = run_bauv(

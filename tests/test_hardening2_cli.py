@@ -144,6 +144,7 @@ def test_calibrate_of_a_fin_that_starts_beyond_the_landscape_lengths_is_bad_inpu
 # --- 2. --quiet ------------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_quiet_anywhere_leaves_the_results_and_drops_warnings_and_notices(tmp_path):
     (tmp_path / "s.yaml").write_text(SHORT_SCENARIO)
     loud = run_bauv(["openloop", "s.yaml", "--out", "loud"], cwd=tmp_path)
@@ -194,6 +195,7 @@ def test_quiet_drops_validate_advisories(tmp_path):
         ["mission", "missing.yaml"],
     ],
 )
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_every_command_accepts_quiet(tmp_path, args):
     loud = run_bauv(args, cwd=tmp_path)
     quiet = run_bauv([*args, "--quiet"], cwd=tmp_path)

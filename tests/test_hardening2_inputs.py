@@ -330,6 +330,7 @@ COMMANDS = {
 
 
 @pytest.mark.parametrize("command", sorted(COMMANDS))
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_an_input_that_is_not_a_regular_file_is_named_for_what_it_is(tmp_path, command):
     for kind, (path, words) in _kinds(tmp_path).items():
         out = tmp_path / f"out-{kind}"

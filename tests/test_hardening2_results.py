@@ -105,6 +105,7 @@ def _refused(done, *words: str) -> str:
 
 
 @pytest.mark.parametrize("command", ["report", "plot"])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_fifo_series_is_refused_without_blocking(made, tmp_path, command):
     out = _copy(made, "openloop", tmp_path)
     (out / "trajectory.csv").unlink()
@@ -147,6 +148,7 @@ def test_a_link_loop_is_refused(made, tmp_path):
 
 
 @pytest.mark.parametrize("name", ["/dev/zero", "../outside.csv", "sub/trajectory.csv", ".."])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_member_names_must_be_plain_names_inside_the_directory(made, tmp_path, name):
     out = _copy(made, "openloop", tmp_path)
     (tmp_path / "outside.csv").write_text("t\n0\n")
@@ -249,6 +251,7 @@ def test_nesting_of_65_levels_is_refused_and_64_accepted(tmp_path):
 
 
 @pytest.mark.parametrize("literal", ["1e400", "-1e400", "NaN", "Infinity", "1e308", "1" * 40])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_numbers_that_are_not_finite_or_beyond_the_bounds_are_refused(made, tmp_path, literal):
     out = _copy(made, "campaign", tmp_path)
     summary = out / "campaign.json"
@@ -260,6 +263,7 @@ def test_numbers_that_are_not_finite_or_beyond_the_bounds_are_refused(made, tmp_
 
 
 @pytest.mark.parametrize("value", [10**18, -3, 2.5, True])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_campaign_counts_are_whole_numbers_of_runs_within_the_bound(made, tmp_path, value):
     out = _copy(made, "campaign", tmp_path)
     summary = out / "campaign.json"
@@ -415,6 +419,7 @@ def _damage_member(draw, out: Path, summary: str, member: str) -> None:
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_damaged_result_directories_never_crash_report_or_plot(made, tmp_path, monkeypatch, capsys, data):
     kind = data.draw(st.sampled_from(sorted(LAYOUT)))
     summary, member = LAYOUT[kind]

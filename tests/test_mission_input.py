@@ -53,6 +53,7 @@ CASES = {
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_bad_mission_file_is_refused(tmp_path, case):
     data, field, words = CASES[case]
     bad = tmp_path / "bad.yaml"

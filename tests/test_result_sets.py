@@ -97,6 +97,7 @@ SCENARIO = (
 
 @pytest.mark.parametrize(("signum", "code", "word"), [(signal.SIGTERM, 143, "terminated"),
                                                       (signal.SIGINT, 130, "interrupted")])  # fmt: skip
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_signal_during_a_run_leaves_no_result_files(tmp_path, signum, code, word):
     (tmp_path / "s.yaml").write_text(SCENARIO)
     out = tmp_path / "o"
@@ -112,6 +113,7 @@ def test_a_signal_during_a_run_leaves_no_result_files(tmp_path, signum, code, wo
     assert not out.exists() or list(out.iterdir()) == []
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_signal_keeps_the_previous_results(tmp_path):
     (tmp_path / "s.yaml").write_text(SCENARIO.replace("4000.0", "0.2"))
     out = tmp_path / "o"

@@ -44,6 +44,7 @@ def _means(result, case, name):
 
 
 @pytest.mark.parametrize("which", ["sideways_pd", "sideways_ideal", "dorsoventral_pd"])
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_full_range_thrust_is_positive_and_rises_with_frequency(which, request):
     means = _means(request.getfixturevalue(which), FULL, "F_X")
     values = [means[f] for f in FULL_RANGE_FREQUENCIES]
