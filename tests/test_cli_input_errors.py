@@ -252,4 +252,8 @@ def test_validate_warns_about_a_legal_but_unstable_or_sinking_vehicle(tmp_path):
     # warnings go to stderr (issue 15: results on stdout, warnings and notices on stderr)
     assert "10.0 mm above the CB" in result.stderr and "sinks when the fin stops" in result.stderr
     plain = run_bauv(["validate", str(builtin_vehicle_path())], tmp_path)
-    assert "warning" not in plain.stdout + plain.stderr
+    # the paper's vehicle: stable, buoyant; only its limbs at rest are shorter than the L16's range
+    # (issue 17, item 4: a warning, docs/model.md "Actuator check")
+    warnings = [line for line in plain.stderr.splitlines() if line.startswith("warning:")]
+    assert len(warnings) == 1 and "with the fin at rest the limbs are 193.6-193.8 mm" in warnings[0]
+    assert plain.returncode == 0 and "warning" not in plain.stdout

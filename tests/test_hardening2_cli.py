@@ -275,6 +275,7 @@ def test_coeffs_of_another_vehicle_leaves_out_the_papers_columns(tmp_path):
     data = _builtin_vehicle()
     data["hull"]["b"] = 2 * data["hull"]["b"]  # another hull: Appendix B is not its reference
     data["hull"]["l"] = data["hull"]["l"] + data["hull"]["b"] / 2
+    data["mechanism"]["mu"] += data["hull"]["b"] / 2  # the fin stays at the longer hull's end
     other = tmp_path / "other.yaml"
     other.write_text(yaml.safe_dump(data))
     result = run_bauv(["coeffs", "--vehicle", str(other), "--out", "o"], cwd=tmp_path)

@@ -23,6 +23,10 @@ from bauv_cli.config.nomenclature import COEFFICIENT_NAMES
 GEOMETRY_TOLERANCE = 1e-3
 #: Relative margin of "B is at most the buoyancy of the whole hull volume" (quadrature error).
 DISPLACEMENT_TOLERANCE = 1e-3
+#: How far inside the hull's aft end the fin pivot may lie, as a fraction of the hull length
+#: (the paper's: 12.5 %), and how far behind it (issue 17, item 4; docs/model.md, "Vehicle checks").
+PIVOT_INSIDE_FRACTION = 0.25
+PIVOT_BEHIND_FRACTION = 0.05
 
 Length = Annotated[Real, Field(gt=0.0, le=20.0)]
 Vector3 = tuple[Real, Real, Real]
@@ -421,9 +425,7 @@ class Vehicle(FileModel):
             raise ValueError(
                 f"mass.B: B = {mass.B} N exceeds what the hull can displace, rho g V = {displacement:.4g} N"
             )
-        pivot = -(self.mechanism.mu + self.mechanism.ell)
-        if not x_body_min - 1.0 < pivot < mass.cb[0]:
-            raise ValueError("mechanism.mu: the moving platform lies far outside the vehicle")
+        self._check_fin_fits_the_hull(x_body_min)
         if self.mechanism.R_A + self.mechanism.ell <= self.mechanism.R_B:
             raise ValueError("mechanism.R_B: the moving platform is too large for the mechanism")
         if self.mechanism.moving_com_distance > self.fin.length:
@@ -434,6 +436,33 @@ class Vehicle(FileModel):
         if self.fin.root >= self.fin.length:
             raise ValueError("fin.root: the plate must start before the trailing edge")
         return self
+
+    def _check_fin_fits_the_hull(self, x_body_min: float) -> None:
+        """The fin pivot {O_M} at the hull's aft end, the trailing edge behind it (docs/model.md).
+
+        The pivot (body x = -(mu + ell)) may lie inside the hull's last
+        :data:`PIVOT_INSIDE_FRACTION` of its length (the paper's, 0.0806 m = 12.5 % inside, where
+        the tail is slender) or behind its end by at most :data:`PIVOT_BEHIND_FRACTION`;
+        the fin's trailing edge (L_f behind the pivot) must lie behind the hull's end.
+        """
+        length = self.hull.l
+        pivot = -(self.mechanism.mu + self.mechanism.ell)
+        inside = pivot - x_body_min  # > 0: the pivot is forward of the hull's aft end
+        where = (
+            f"the fin pivot (mu + ell = {self.mechanism.mu + self.mechanism.ell:.4g} m aft of the CB) lies "
+            + (f"{inside:.4g} m inside" if inside >= 0.0 else f"{-inside:.4g} m behind")
+            + f" the hull's aft end (l = {length:g} m)"
+        )
+        if inside > PIVOT_INSIDE_FRACTION * length or inside < -PIVOT_BEHIND_FRACTION * length:
+            raise ValueError(
+                f"mechanism.mu: {where}; it must lie within the hull's last {PIVOT_INSIDE_FRACTION:.0%} "
+                f"of its length, or at most {PIVOT_BEHIND_FRACTION:.0%} of it behind (mu and ell place it)"
+            )
+        if self.fin.length <= inside:
+            raise ValueError(
+                f"fin.length: L_f = {self.fin.length:g} m ends inside the hull ({where}): the trailing "
+                "edge must lie behind the hull's end"
+            )
 
     def fin_section_bounds(self) -> list[tuple[float, float]]:
         """Fin sections as (start, end) in m from the nose tip, named ones resolved."""

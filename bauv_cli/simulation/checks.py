@@ -14,7 +14,7 @@ from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import DEFAULT_DT
 from bauv_cli.dynamics.plant import PlantModel, build_plant
 from bauv_cli.propulsion.controller import PD, build_propulsion_model, no_fin_load
-from bauv_cli.propulsion.mechanism import mechanism_geometry
+from bauv_cli.propulsion.mechanism import mechanism_geometry, mechanism_pose
 from bauv_cli.propulsion.workspace import flapping_workspace_problem
 from bauv_cli.simulation.swim import check_step
 
@@ -68,8 +68,29 @@ def vehicle_advisories(vehicle: Vehicle) -> list[str]:
             "vehicle (sweep, calibrate, and scenarios or missions without simulation.dt): "
             f"{exc.message}"
         )
+    rest = _rest_limb_note(vehicle)
+    if rest:
+        notes.append(rest)
     if vehicle.mass.W > vehicle.mass.B:
         notes.append(
             f"W = {vehicle.mass.W:g} N exceeds B = {vehicle.mass.B:g} N: the vehicle sinks when the fin stops"
         )
     return notes
+
+
+def _rest_limb_note(vehicle: Vehicle) -> str | None:
+    """The limbs' lengths with the fin at rest (alpha = beta = gamma = 0) against the actuator's range.
+
+    A warning, not an error: the paper's own limbs (182-206 mm) are shorter than the L16's
+    208-348 mm (docs/model.md, "Actuator check"), and the built-in vehicle must keep working.
+    """
+    lengths = mechanism_pose(mechanism_geometry(vehicle), 0.0, 0.0, 0.0).lengths
+    actuator = vehicle.actuator
+    low, high = actuator.max_length - actuator.stroke, actuator.max_length
+    if float(lengths.min()) >= low and float(lengths.max()) <= high:
+        return None
+    shortest, longest = 1e3 * float(lengths.min()), 1e3 * float(lengths.max())
+    return (
+        f"mechanism: with the fin at rest the limbs are {shortest:.1f}-{longest:.1f} mm long, outside "
+        f"the actuator's range {1e3 * low:.1f}-{1e3 * high:.1f} mm (actuator.max_length, actuator.stroke)"
+    )
