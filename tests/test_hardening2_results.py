@@ -462,3 +462,14 @@ def test_a_fifo_or_device_given_as_the_directory_says_what_it_is(tmp_path):
     os.mkfifo(tmp_path / "pipe")
     _refused(run_bauv(["report", str(tmp_path / "pipe")], timeout=60), "is a FIFO (named pipe), not a result")
     _refused(run_bauv(["plot", "/dev/null"], timeout=60), "/dev/null: is a device, not a result directory")
+
+
+def test_a_campaign_summary_whose_axes_are_a_number_is_refused_by_plot(tmp_path):
+    # found by the property test above: "axes": 5e-324 reached .items() (AttributeError, exit 1)
+    from bauv_cli.config.errors import InputError
+    from bauv_cli.io.results import _campaign_fields, _Fields
+
+    document = {"kind": "mission", "axes": 5e-324, "maps": [], "counts": {"total": 1}}
+    with pytest.raises(InputError) as refused:
+        _campaign_fields(_Fields(tmp_path / "campaign.json", document))
+    assert refused.value.field == "axes"

@@ -429,7 +429,7 @@ def _campaign_fields(fields: _Fields) -> CampaignFields:
             (str(p["metric"]) for axis in fields.document["axes"].values() for p in axis["points"]), "mean"
         )
         counts = {str(k): int(v) for k, v in fields.document["counts"].items()}
-    except (KeyError, TypeError, ValueError) as exc:
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise InputError(fields.file, "axes", f"incomplete or altered campaign summary ({exc!r})") from None
     return CampaignFields(fields.text("kind"), metric, axes, maps, counts)
 
