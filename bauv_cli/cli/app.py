@@ -17,7 +17,7 @@ from typing import Annotated
 
 import typer
 
-from bauv_cli.cli import calibrate, campaign, coeffs, common, mission, openloop, plot, sweep, tools
+from bauv_cli.cli import calibrate, campaign, coeffs, common, maneuver, mission, openloop, plot, sweep, tools
 from bauv_cli.io.text import visible
 
 app = typer.Typer(
@@ -34,6 +34,7 @@ app = typer.Typer(
         "  bauv openloop dorsoventral   a built-in scenario by name, from any directory\n"
         "  bauv mission missions/square.yaml   Set 3: waypoint guidance, the leg table\n"
         "  bauv mission paper-table5    Table 5 of the paper, beside the paper's numbers\n"
+        "  bauv maneuver turning-circle   advance, transfer, tactical diameter (also zigzag)\n"
         "  bauv calibrate --out docs    recalibrate the fin (docs/calibration.md)\n"
         "  bauv campaign missions/campaign-guidance.yaml   many missions over parameter axes, on Dask\n"
         "  bauv validate configs/bauv.yaml\n"
@@ -49,8 +50,8 @@ app = typer.Typer(
 
 # the commands, in the order of the paper's sets and then the tools
 for command in (
-    coeffs.coeffs, sweep.sweep, openloop.openloop, mission.mission, calibrate.calibrate,
-    campaign.campaign, tools.validate, tools.report, tools.warm, plot.plot,
+    coeffs.coeffs, sweep.sweep, openloop.openloop, mission.mission, maneuver.maneuver,
+    calibrate.calibrate, campaign.campaign, tools.validate, tools.report, tools.warm, plot.plot,
 ):  # fmt: skip
     app.command()(command)
 

@@ -157,10 +157,18 @@ def _print_calibration(document: dict[str, Any]) -> None:
     common.console.print(calibration_table(document))
 
 
+def _print_maneuver(document: dict[str, Any]) -> None:
+    from bauv_cli.io.maneuver import maneuver_table
+
+    common.console.print(maneuver_table(document))
+    common.print_actuator(document["actuator"])
+
+
 #: The tables of each kind of result (each imports only its own tables).
 REPORTS: dict[str, Callable[[dict[str, Any]], None]] = {
     "mission": _print_mission, "openloop": _print_openloop, "sweep": _print_sweep,
     "coeffs": _print_coeffs, "campaign": _print_campaign, "calibration": _print_calibration,
+    "maneuver": _print_maneuver,
 }  # fmt: skip
 
 

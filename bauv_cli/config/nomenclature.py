@@ -166,6 +166,9 @@ SCHEMA_OPENLOOP = "bauv.openloop/1"
 SCHEMA_MISSION = "bauv.mission/1"
 SCHEMA_CAMPAIGN = "bauv.campaign/1"
 SCHEMA_CALIBRATION = "bauv.calibration/2"
+SCHEMA_MANEUVER = "bauv.maneuver/1"
+#: The manoeuvring trials of ``bauv maneuver KIND`` (bauv_cli.guidance.maneuver.OUTCOMES).
+MANEUVER_KINDS = ("turning-circle", "zigzag")
 #: The kind of result each schema tag marks (``bauv report`` and ``bauv plot`` tell them apart so).
 RESULT_KINDS: dict[str, str] = {
     SCHEMA_COEFFS: "coeffs",
@@ -174,6 +177,7 @@ RESULT_KINDS: dict[str, str] = {
     SCHEMA_MISSION: "mission",
     SCHEMA_CAMPAIGN: "campaign",
     SCHEMA_CALIBRATION: "calibration",
+    SCHEMA_MANEUVER: "maneuver",
 }
 
 #: The SI unit of every sampled column of a trajectory file (states, outputs, mission columns).

@@ -1,0 +1,113 @@
+"""Manoeuvring-trial results: ``summary.json`` (``bauv.maneuver/1``), ``trajectory.csv``, the table.
+
+The summary holds the trial's figures of merit at its top level under the names of the
+interface contract (SI; degrees only where the key says ``_deg``), ``settled`` and the
+``reason`` when not, the settings flown, the vehicle, the limb blocks every swimming run has,
+and a ``units`` block; ``trajectory.csv`` has the open-loop columns. A figure that a trial
+that did not settle never reached (the 180 deg point of a circle that stopped short) is null.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from rich.markup import escape
+from rich.table import Table
+
+from bauv_cli.config.nomenclature import SCHEMA_MANEUVER
+from bauv_cli.io.files import write_series_and_summary
+from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS, sample_columns, swim_blocks
+
+if TYPE_CHECKING:  # the tables of ``bauv report`` must not load the physics
+    from bauv_cli.guidance.maneuver import ManeuverRun
+
+#: Unit of every figure of merit (and the extras beside them).
+FIGURE_UNITS = {
+    "execute_time": "s", "approach_speed": "m/s", "approach_heading_deg": "deg",
+    "advance": "m", "transfer": "m", "tactical_diameter": "m", "steady_radius": "m",
+    "steady_centre": "m", "steady_yaw_rate": "rad/s", "steady_speed": "m/s",
+    "steady_window": "s", "time_to_90": "s", "time_to_180": "s", "execute_deg": "deg",
+    "overshoot_deg": "deg", "period": "s", "reversal_times": "s",
+}  # fmt: skip
+#: The keys of each trial's table, in order, with what they mean (ITTC 7.5-04-02-01).
+TABLE_ROWS = {
+    "turning-circle": (
+        ("execute_time", "turn command given"), ("approach_speed", "mean speed, 5 s before execute"),
+        ("advance", "along the approach heading at 90°"), ("transfer", "across it at 90°"),
+        ("tactical_diameter", "across it at 180°"), ("steady_radius", "circle fitted to the steady turn"),
+        ("steady_yaw_rate", "mean yaw rate, steady turn"), ("steady_speed", "mean speed, steady turn"),
+        ("time_to_90", "from execute to 90°"), ("time_to_180", "from execute to 180°"),
+    ),
+    "zigzag": (
+        ("execute_time", "first command given"), ("execute_deg", "execute angle"),
+        ("overshoot_deg", "beyond the execute angle, first first"), ("period", "first full cycle"),
+    ),
+}  # fmt: skip
+
+
+def _finite_or_null(value: Any) -> Any:
+    """A figure for JSON: non-finite numbers (never reached) become null."""
+    if isinstance(value, list | tuple):
+        return [_finite_or_null(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def maneuver_document(run: ManeuverRun, wall_time: float, vehicle_name: str) -> dict[str, Any]:
+    """The ``summary.json`` document of a trial (interface contract)."""
+    figures = {key: _finite_or_null(value) for key, value in run.figures.items()}
+    return {
+        "schema": SCHEMA_MANEUVER,
+        "kind": run.kind,
+        "name": run.kind,
+        "vehicle": vehicle_name,
+        "settled": run.settled,
+        "reason": run.reason,
+        **figures,
+        "turn_case": run.turn_case,
+        "settings": run.settings.as_dict(),
+        "sim_time": run.result.final_time,
+        "wall_time": wall_time,
+        **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
+        "units": {**{k: v for k, v in FIGURE_UNITS.items() if k in figures}, **UNITS},
+    }
+
+
+def write_maneuver(out_dir: Path, run: ManeuverRun, document: dict[str, Any]) -> list[Path]:
+    """Publish ``summary.json`` and ``trajectory.csv`` as one result set (whole or absent)."""
+    header, columns = sample_columns(run.result, CONTRACT_OUTPUTS + EXTRA_OUTPUTS)
+    return write_series_and_summary(
+        out_dir / "trajectory.csv", header, np.column_stack(columns), out_dir / "summary.json", document
+    )
+
+
+def _shown(value: Any) -> str:
+    if value is None:
+        return "not reached"
+    if isinstance(value, list):
+        return ", ".join(_shown(v) for v in value) or "none"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def maneuver_table(document: dict[str, Any]) -> Table:
+    """The figures of merit of a trial, one a row (value, unit, meaning)."""
+    kind = str(document["kind"])
+    settings = document["settings"]
+    title = (
+        f"{kind} ({settings['side']}, turn case {document['turn_case']} at {settings['turn_frequency']:g} Hz)"
+    )
+    caption = f"{document['vehicle']}; approach full range at {settings['frequency']:g} Hz"
+    if not document["settled"]:
+        caption += "; NOT SETTLED: " + str(document["reason"])
+    table = Table(title=escape(title), caption=escape(caption))
+    for column, justify in (("figure", "left"), ("value", "right"), ("unit", "left"), ("meaning", "left")):
+        table.add_column(column, justify=justify, overflow="fold")
+    for key, meaning in TABLE_ROWS.get(kind, ()):
+        table.add_row(key, _shown(document.get(key)), document["units"].get(key, ""), meaning)
+    return table
