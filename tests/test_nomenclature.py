@@ -73,9 +73,9 @@ def test_every_sampled_column_has_its_unit_in_the_nomenclature():
 
 
 def test_every_summary_schema_tag_is_a_result_kind_and_the_writers_use_them():
-    from bauv_cli.io import calibration, campaign, coeffs, mission, sweep, trajectory
+    from bauv_cli.io import calibration, campaign, coeffs, maneuver, mission, sweep, trajectory
 
     tags = {coeffs.SCHEMA, sweep.SCHEMA, trajectory.OPENLOOP_SCHEMA, mission.MISSION_SCHEMA}
-    tags |= {campaign.CAMPAIGN_SCHEMA, calibration.SCHEMA}
+    tags |= {campaign.CAMPAIGN_SCHEMA, calibration.SCHEMA, maneuver.MANEUVER_SCHEMA}
     assert tags == set(nomenclature.RESULT_KINDS)
     assert len(set(nomenclature.RESULT_KINDS.values())) == len(tags)

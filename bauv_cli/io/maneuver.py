@@ -24,6 +24,7 @@ from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS, sampl
 if TYPE_CHECKING:  # the tables of ``bauv report`` must not load the physics
     from bauv_cli.guidance.maneuver import ManeuverRun
 
+MANEUVER_SCHEMA = SCHEMA_MANEUVER
 #: Unit of every figure of merit (and the extras beside them).
 FIGURE_UNITS = {
     "execute_time": "s", "approach_speed": "m/s", "approach_heading_deg": "deg",
@@ -61,7 +62,7 @@ def maneuver_document(run: ManeuverRun, wall_time: float, vehicle_name: str) -> 
     """The ``summary.json`` document of a trial (interface contract)."""
     figures = {key: _finite_or_null(value) for key, value in run.figures.items()}
     return {
-        "schema": SCHEMA_MANEUVER,
+        "schema": MANEUVER_SCHEMA,
         "kind": run.kind,
         "name": run.kind,
         "vehicle": vehicle_name,
