@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -28,42 +28,77 @@ def _known_kind(value: str) -> str:
     return value
 
 
+KindArgument = Annotated[
+    str,
+    typer.Argument(help=f"The trial: {', '.join(MANEUVER_KINDS)}.", metavar="KIND", callback=_known_kind),
+]
+FrequencyOption = Annotated[
+    float,
+    typer.Option(
+        "--frequency",
+        help="Full-range flapping frequency of the approach, Hz (0.5 to 5).",
+        callback=common.number_in(0.5, 5.0),
+    ),
+]
+TurnFrequencyOption = Annotated[
+    float | None,
+    typer.Option(
+        "--turn-frequency",
+        callback=lambda v: v if v is None else common.number_in(0.5, 5.0)(v),
+        help="Half-span frequency of the turn command, Hz (default 3.5 sqrt(0.6446 / L)).",
+    ),
+]
+SideOption = Annotated[Side, typer.Option("--side", help="The side the (first) turn goes to.")]
+ExecuteOption = Annotated[
+    float,
+    typer.Option(
+        "--execute-deg",
+        help="Zig-zag: heading deviation that reverses the command, deg (1 to 45).",
+        callback=common.number_in(1.0, 45.0),
+    ),
+]
+OutOption = Annotated[
+    Path | None,
+    typer.Option("--out", help="Output directory (default: outputs/maneuver/KIND).", file_okay=False),
+]
+
+
+def fly_trial(settings: Any, vehicle: Path | None, target: Path, plot: bool) -> None:
+    """Run a trial, write its result set, print its tables; exit 1 when it did not settle."""
+    from bauv_cli.config.loading import load_vehicle
+    from bauv_cli.guidance.maneuver import run_maneuver
+    from bauv_cli.io.maneuver import maneuver_document, maneuver_table, write_maneuver
+    from bauv_cli.simulation.checks import check_runnable
+
+    model = load_vehicle(vehicle)
+    settings = settings.resolved(model)
+    with common.about(vehicle):
+        plant = check_runnable(model, settings.dt)
+    start = time.perf_counter()
+    total = settings.max_approach_time + settings.max_trial_time
+    with common.progress(total, settings.kind) as advance, common.about(vehicle):
+        run = run_maneuver(model, settings, progress=advance, plant=plant)
+    document = maneuver_document(run, time.perf_counter() - start, model.name)
+    paths = write_maneuver(target, run, document)
+    common.console.print(maneuver_table(document))
+    common.print_actuator(document["actuator"])
+    common.print_warning(run.fin_flow.warning())
+    common.say("wrote " + ", ".join(str(p) for p in paths))
+    plot_after(target, plot)
+    if not run.settled:
+        common.error_console.print(f"trial failed: {run.reason}", markup=False, highlight=False)
+        raise typer.Exit(code=1)
+
+
 def maneuver(
     ctx: typer.Context,
-    kind: Annotated[
-        str,
-        typer.Argument(help=f"The trial: {', '.join(MANEUVER_KINDS)}.", metavar="KIND", callback=_known_kind),
-    ],
+    kind: KindArgument,
     vehicle: VehicleOption = None,
-    frequency: Annotated[
-        float,
-        typer.Option(
-            "--frequency",
-            help="Full-range flapping frequency of the approach, Hz (0.5 to 5).",
-            callback=common.number_in(0.5, 5.0),
-        ),
-    ] = 2.0,
-    turn_frequency: Annotated[
-        float | None,
-        typer.Option(
-            "--turn-frequency",
-            callback=lambda v: v if v is None else common.number_in(0.5, 5.0)(v),
-            help="Half-span frequency of the turn command, Hz (default 3.5 sqrt(0.6446 / L)).",
-        ),
-    ] = None,
-    side: Annotated[Side, typer.Option("--side", help="The side the (first) turn goes to.")] = Side.starboard,
-    execute_deg: Annotated[
-        float,
-        typer.Option(
-            "--execute-deg",
-            help="Zig-zag: heading deviation that reverses the command, deg (1 to 45).",
-            callback=common.number_in(1.0, 45.0),
-        ),
-    ] = 10.0,
-    out: Annotated[
-        Path | None,
-        typer.Option("--out", help="Output directory (default: outputs/maneuver/KIND).", file_okay=False),
-    ] = None,
+    frequency: FrequencyOption = 2.0,
+    turn_frequency: TurnFrequencyOption = None,
+    side: SideOption = Side.starboard,
+    execute_deg: ExecuteOption = 10.0,
+    out: OutOption = None,
     plot: PlotOption = False,
 ) -> None:
     """Standard manoeuvring trials (ITTC 7.5-04-02-01, IMO MSC.137(76)) for a flapping fin.
@@ -80,35 +115,16 @@ def maneuver(
     """
 
     def action() -> None:
-        from bauv_cli.config.loading import load_vehicle
-        from bauv_cli.guidance.maneuver import ManeuverSettings, run_maneuver
+        from bauv_cli.guidance.maneuver import ManeuverSettings
         from bauv_cli.io.files import check_output_dir
-        from bauv_cli.io.maneuver import maneuver_document, maneuver_table, write_maneuver
-        from bauv_cli.simulation.checks import check_runnable
 
         target = check_output_dir(out or Path("outputs/maneuver") / kind, inputs=(vehicle,))
         if plot:
             check_output_dir(target / "figures", inputs=(vehicle,))
-        model = load_vehicle(vehicle)
         settings = ManeuverSettings(
             kind=kind, frequency=frequency, turn_frequency=turn_frequency, side=side.value,
             execute_deg=execute_deg,
-        ).resolved(model)  # fmt: skip
-        with common.about(vehicle):
-            plant = check_runnable(model, settings.dt)
-        start = time.perf_counter()
-        total = settings.max_approach_time + settings.max_trial_time
-        with common.progress(total, kind) as advance, common.about(vehicle):
-            run = run_maneuver(model, settings, progress=advance, plant=plant)
-        document = maneuver_document(run, time.perf_counter() - start, model.name)
-        paths = write_maneuver(target, run, document)
-        common.console.print(maneuver_table(document))
-        common.print_actuator(document["actuator"])
-        common.print_warning(run.fin_flow.warning())
-        common.say("wrote " + ", ".join(str(p) for p in paths))
-        plot_after(target, plot)
-        if not run.settled:
-            common.error_console.print(f"trial failed: {run.reason}", markup=False, highlight=False)
-            raise typer.Exit(code=1)
+        )  # fmt: skip
+        fly_trial(settings, vehicle, target, plot)
 
     common.guarded(ctx, action)
