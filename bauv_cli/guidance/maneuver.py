@@ -354,8 +354,15 @@ OUTCOMES: dict[str, Callable[[_Trial, SimulationResult, float], tuple[dict, bool
 def approach(trial: _Trial, use_compiled: bool, progress: Callable[[float], None] | None) -> SimulationResult:
     """Phase 1: full range at the cruise frequency from rest until steady (module docstring)."""
     settings = trial.settings
-    generator = FlappingGenerator.start(flapping_case(SIDEWAYS, 1, settings.frequency), 0.0)
-    state = TrialState(generator=generator, next_check=1.0 / settings.frequency)
+    cruise = flapping_case(SIDEWAYS, 1, settings.frequency)
+    generator = FlappingGenerator.start(cruise, 0.0)
+    period = 1.0 / settings.frequency
+    # the checks come one step before the running law passes beta = 0 in the direction the
+    # turn law starts in, so that a turn requested there takes effect within one step, on
+    # either side (a request waits for that passage: docs/model.md, "Flapping law")
+    same_way = trial.turn(trial.turn_case).start_direction() == cruise.start_direction()
+    first = (period if same_way else 0.5 * period) - settings.dt
+    state = TrialState(generator=generator, next_check=first)
     x0 = initial_swim_state(trial.model, generator, np.zeros(6), np.zeros(6))
     event = StateEvent.clock("stroke", lambda p: p.next_check - trial.tolerance, trial.approach_check)
     return trial.phase(x0, state, 0.0, settings.max_approach_time, [event], use_compiled, progress)
