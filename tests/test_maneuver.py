@@ -209,3 +209,12 @@ def test_a_turn_that_cannot_settle_in_time_exits_1_with_its_results(tmp_path, mo
     summary = json.loads((tmp_path / "tc" / "summary.json").read_text())
     assert summary["settled"] is False and "did not settle" in summary["reason"]
     assert summary["tactical_diameter"] > 0.0  # the 180 deg point was reached
+
+
+@pytest.mark.slow
+def test_plot_draws_each_trial_from_its_files(trials):
+    for kind, name in (("turning-circle", "maneuver_turning_circle"), ("zigzag", "maneuver_zigzag")):
+        _, out = trials[kind]
+        proc = run_bauv(["plot", str(out)])
+        assert proc.returncode == 0, proc.stderr
+        assert (out / "figures" / f"{name}.png").stat().st_size > 10_000

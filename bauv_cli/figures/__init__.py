@@ -14,7 +14,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from bauv_cli.config.errors import InputError
-from bauv_cli.figures import campaign, mission, openloop, sweep
+from bauv_cli.figures import campaign, maneuver, mission, openloop, sweep
 from bauv_cli.figures.style import FORMATS, PIXELS, render
 from bauv_cli.io.files import check_output_dir, write_file_atomically
 from bauv_cli.io.results import ResultSet, read_result_directory
@@ -34,7 +34,12 @@ def draw_result(result: ResultSet, fmt: str = "png") -> dict[str, bytes]:
     """Every figure of a result read back, as file name -> contents in ``fmt``."""
     if fmt not in FORMATS:
         raise ValueError(f"{fmt!r} is not a figure format: {', '.join(FORMATS)}")
-    builders = campaign.figures_of(result) if result.kind == "campaign" else FIGURES[result.kind]
+    if result.kind == "campaign":
+        builders = campaign.figures_of(result)
+    elif result.kind == "maneuver":
+        builders = maneuver.figures_of(result)
+    else:
+        builders = FIGURES[result.kind]
     return {
         f"{name}.{fmt}": render(lambda build=build: build(result), fmt) for name, build in builders.items()
     }

@@ -150,6 +150,24 @@ class CampaignFields:
 
 
 @dataclass(frozen=True)
+class ManeuverFields:
+    """The fields of a manoeuvring trial's summary that its figures draw (SI, angles in rad).
+
+    ``numbers`` holds the turning-circle figures (None when never reached); ``sign`` is +1
+    for a first turn to starboard, -1 to port.
+    """
+
+    trial: str
+    sign: float
+    execute_time: float
+    approach_heading: float
+    numbers: dict[str, float | None]
+    execute: float = 0.0
+    overshoots: tuple[float, ...] = ()
+    reversal_times: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
 class ResultSet:
     """A result directory read back for drawing.
 
@@ -165,6 +183,7 @@ class ResultSet:
     mission: MissionFields | None = None
     sweep: SweepFields | None = None
     campaign: CampaignFields | None = None
+    maneuver: ManeuverFields | None = None
 
 
 def _lookup(document: Mapping[str, Any], path: str) -> Any:
@@ -327,6 +346,32 @@ def _mission_fields(fields: _Fields) -> MissionFields:
         average_efficiency=fields.number("average_efficiency", optional=True),
         average_accuracy=fields.number("average_accuracy", optional=True),
     )
+
+
+#: The turning-circle numbers its figure draws.
+TURNING_NUMBERS = ("advance", "transfer", "tactical_diameter", "steady_radius", "time_to_90", "time_to_180")
+
+
+def _maneuver_fields(fields: _Fields) -> ManeuverFields:
+    trial = fields.text("kind")
+    side = fields.text("settings.side")
+    if trial not in ("turning-circle", "zigzag") or side not in ("starboard", "port"):
+        raise InputError(fields.file, "kind", f"{trial[:40]!r} ({side[:20]!r}) is not a trial bauv draws")
+    common = {
+        "trial": trial, "sign": 1.0 if side == "starboard" else -1.0,
+        "execute_time": fields.real("execute_time"),
+        "approach_heading": math.radians(fields.real("approach_heading_deg")),
+    }  # fmt: skip
+    if trial == "zigzag":
+        count = len(fields.items("reversal_times"))
+        return ManeuverFields(
+            **common, numbers={}, execute=math.radians(fields.real("execute_deg")),
+            overshoots=tuple(fields.real(f"overshoot_deg.{k}") for k in range(count - 1)),
+            reversal_times=tuple(fields.real(f"reversal_times.{k}") for k in range(count)),
+        )  # fmt: skip
+    numbers = {name: fields.number(name, optional=True) for name in TURNING_NUMBERS}
+    numbers["centre_x"], numbers["centre_y"] = fields.real("steady_centre.0"), fields.real("steady_centre.1")
+    return ManeuverFields(**common, numbers=numbers)
 
 
 def _sweep_fields(fields: _Fields) -> SweepFields:
@@ -506,13 +551,14 @@ def _swim_result(directory: Path, summary: Path) -> ResultSet:
     fields = _Fields(summary, document)
     schema = document.get("schema")
     kind = RESULT_KINDS.get(str(schema))
-    if kind not in ("mission", "openloop"):
+    if kind not in ("mission", "openloop", "maneuver"):
         raise InputError(summary, "schema", f"{str(schema)[:80]} has no figures")
     name = fields.text("name")
     mission = _mission_fields(fields) if kind == "mission" else None
+    maneuver = _maneuver_fields(fields) if kind == "maneuver" else None
     columns = MISSION_COLUMNS if kind == "mission" else SWIM_COLUMNS
     series = read_series(directory / "trajectory.csv", columns, recorded_size(document, "trajectory.csv"))
-    return ResultSet(kind, name, directory, series, mission=mission)
+    return ResultSet(kind, name, directory, series, mission=mission, maneuver=maneuver)
 
 
 def read_result_directory(directory: Path) -> ResultSet:
