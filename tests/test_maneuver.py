@@ -218,3 +218,25 @@ def test_plot_draws_each_trial_from_its_files(trials):
         proc = run_bauv(["plot", str(out)])
         assert proc.returncode == 0, proc.stderr
         assert (out / "figures" / f"{name}.png").stat().st_size > 10_000
+
+
+@pytest.mark.slow
+def test_another_vehicle_flies_the_turning_circle_with_its_own_figures(tmp_path, trials):
+    from bauv_cli.config.loading import builtin_vehicle_path
+
+    text = builtin_vehicle_path().read_text()
+    assert "  span: 0.0593" in text
+    wide = tmp_path / "wide-fin.yaml"
+    wide.write_text(text.replace("  span: 0.0593", "  span: 0.0800"))
+    proc = run_bauv(["maneuver", "turning-circle", "--vehicle", str(wide), "--out", str(tmp_path / "tc")])
+    assert proc.returncode == 0, proc.stderr
+    mine = json.loads((tmp_path / "tc" / "summary.json").read_text())
+    paper = json.loads((trials["turning-circle"][1] / "summary.json").read_text())
+    # the wider fin cruises faster and turns wider (calibration: 0.954 m/s, 0.88 m at s = 0.08 m)
+    assert mine["approach_speed"] > paper["approach_speed"] + 0.1
+    assert mine["steady_radius"] > paper["steady_radius"] + 0.05
+    series = read_csv(tmp_path / "tc" / "trajectory.csv")
+    last = series["t"] >= series["t"][-1] - 20.0 - 1e-9
+    assert mine["steady_radius"] == pytest.approx(
+        geometric_circle_radius(series["x"][last], series["y"][last]), rel=0.05
+    )

@@ -38,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from bauv_cli.config.errors import InputError
 from bauv_cli.config.nomenclature import MAX_FREQUENCY, MIN_FREQUENCY
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import DEFAULT_DT, SimulationSettings
@@ -187,7 +188,10 @@ class _Trial:
         self.tolerance = TIME_TOLERANCE * settings.dt
         self.swim, self.sampled = swim_rhs(model), swim_outputs(model)
         self.sign = SIDES[settings.side]
-        fin_sign = turn_sign(model.propulsion.fin_load.model, settings.turn_frequency)
+        try:
+            fin_sign = turn_sign(model.propulsion.fin_load.model, settings.turn_frequency)
+        except ValueError as exc:  # a fin that cannot steer: the vehicle file's problem
+            raise InputError(None, "fin", str(exc)) from None
         self.turn_case = POSITIVE_BIAS_CASE if fin_sign * self.sign > 0.0 else NEGATIVE_BIAS_CASE
         self.other_case = NEGATIVE_BIAS_CASE + POSITIVE_BIAS_CASE - self.turn_case
 
