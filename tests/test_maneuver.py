@@ -240,3 +240,12 @@ def test_another_vehicle_flies_the_turning_circle_with_its_own_figures(tmp_path,
     assert mine["steady_radius"] == pytest.approx(
         geometric_circle_radius(series["x"][last], series["y"][last]), rel=0.05
     )
+
+
+def test_the_cli_offers_the_registered_trials():
+    from bauv_cli.config.nomenclature import MANEUVER_KINDS
+    from bauv_cli.guidance.maneuver import TRIALS
+
+    assert set(MANEUVER_KINDS) == set(TRIALS) >= {"turning-circle", "zigzag"}
+    proc = run_bauv(["maneuver", "--help"])
+    assert proc.returncode == 0 and "turning-circle" in proc.stdout and "--execute-deg" in proc.stdout

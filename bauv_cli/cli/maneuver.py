@@ -66,7 +66,7 @@ OutOption = Annotated[
 def fly_trial(settings: Any, vehicle: Path | None, target: Path, plot: bool) -> None:
     """Run a trial, write its result set, print its tables; exit 1 when it did not settle."""
     from bauv_cli.config.loading import load_vehicle
-    from bauv_cli.guidance.maneuver import run_maneuver
+    from bauv_cli.guidance.maneuver import run_trial
     from bauv_cli.io.maneuver import maneuver_document, maneuver_table, write_maneuver
     from bauv_cli.simulation.checks import check_runnable
 
@@ -77,7 +77,7 @@ def fly_trial(settings: Any, vehicle: Path | None, target: Path, plot: bool) -> 
     start = time.perf_counter()
     total = settings.max_approach_time + settings.max_trial_time
     with common.progress(total, settings.kind) as advance, common.about(vehicle):
-        run = run_maneuver(model, settings, progress=advance, plant=plant)
+        run = run_trial(model, settings, progress=advance, plant=plant)
     document = maneuver_document(run, time.perf_counter() - start, model.name)
     paths = write_maneuver(target, run, document)
     common.console.print(maneuver_table(document))

@@ -3,7 +3,7 @@
 ``run_maneuver(vehicle, settings)`` is a pure function of its inputs returning a
 :class:`ManeuverRun`: the trajectory (a :class:`~bauv_cli.simulation.results.SimulationResult`
 as the open loop has) and the figures of merit (:mod:`bauv_cli.simulation.maneuver_metrics`).
-A trial kind is an entry of :data:`TRIALS`; each flies two phases of one integration (the
+A trial kind is an entry of :data:`TRIALS` (:func:`run_trial`); the two here fly two phases of one integration (the
 second starts from the first's final state and flapping generator, so the run is the same as
 a single one):
 
@@ -415,3 +415,23 @@ def run_maneuver(
         reason=reason, turn_case=trial.turn_case, actuator=actuator, tracking=tracking,
         fin_flow=fin_flow_report(result.output("fin_axial_flow")),
     )  # fmt: skip
+
+
+#: The registry of trial kinds: name -> runner (vehicle, settings, progress, plant=...) ->
+#: ManeuverRun. The two-phase trials share :func:`run_maneuver`; a trial of another shape
+#: (``speed``: several straight runs; ``pullout``) adds its own runner here and its name to
+#: ``config.nomenclature.MANEUVER_KINDS`` (what the CLI accepts).
+TRIALS: dict[str, Callable[..., ManeuverRun]] = {kind: run_maneuver for kind in OUTCOMES}
+
+
+def run_trial(
+    vehicle: Vehicle,
+    settings: ManeuverSettings,
+    progress: Callable[[float], None] | None = None,
+    *,
+    plant: PlantModel | None = None,
+) -> ManeuverRun:
+    """Fly the trial ``settings.kind`` by its runner in :data:`TRIALS`."""
+    if settings.kind not in TRIALS:
+        raise ValueError(f"unknown manoeuvring trial {settings.kind!r}; known: {', '.join(TRIALS)}")
+    return TRIALS[settings.kind](vehicle, settings, progress, plant=plant)
