@@ -3,9 +3,9 @@
 ``run_maneuver(vehicle, settings)`` is a pure function of its inputs returning a
 :class:`ManeuverRun`: the trajectory (a :class:`~bauv_cli.simulation.results.SimulationResult`
 as the open loop has) and the figures of merit (:mod:`bauv_cli.simulation.maneuver_metrics`).
-A trial kind is an entry of :data:`TRIALS` (:func:`run_trial`); the two here fly two phases of one integration (the
-second starts from the first's final state and flapping generator, so the run is the same as
-a single one):
+A trial kind is an entry of :data:`TRIALS` (:func:`run_trial`); the two here fly two phases
+of one integration (the second starts from the first's final state and flapping generator,
+so the run is the same as a single one):
 
 1. **Approach**: full range (Table 3 case 1) at ``frequency`` from rest, until the approach is
    steady: over the last :data:`APPROACH_WINDOW` s, the stroke-mean speeds (chord of one
