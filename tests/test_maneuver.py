@@ -209,6 +209,9 @@ def test_a_turn_that_cannot_settle_in_time_exits_1_with_its_results(tmp_path, mo
     summary = json.loads((tmp_path / "tc" / "summary.json").read_text())
     assert summary["settled"] is False and "did not settle" in summary["reason"]
     assert summary["tactical_diameter"] > 0.0  # the 180 deg point was reached
+    assert summary["steady_radius"] is None  # 12 s of turn hold no 20 s steady window
+    assert call_bauv(["--quiet", "plot", str(tmp_path / "tc")]) == 0
+    assert (tmp_path / "tc" / "figures" / "maneuver_turning_circle.png").exists()
 
 
 @pytest.mark.slow

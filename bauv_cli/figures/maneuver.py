@@ -70,9 +70,10 @@ def turning_circle(result: ResultSet) -> Figure:
         else:
             _segment(axes, foot, point, f"tactical diameter {numbers[distance]:.3g} m", color)
     angle = np.linspace(0.0, 2.0 * math.pi, 361)
-    radius = numbers["steady_radius"] or 0.0
-    axes.plot(numbers["centre_y"] + radius * np.sin(angle), numbers["centre_x"] + radius * np.cos(angle),
-              "--", color=MARK, label=f"fitted circle, R = {radius:.3g} m")  # fmt: skip
+    radius = numbers["steady_radius"]
+    if radius is not None and numbers["centre_x"] is not None and numbers["centre_y"] is not None:
+        axes.plot(numbers["centre_y"] + radius * np.sin(angle), numbers["centre_x"] + radius * np.cos(angle),
+                  "--", color=MARK, label=f"fitted circle, R = {radius:.3g} m")  # fmt: skip
     axes.legend(loc="best")
     set_title(figure, result.name, "turning circle (ITTC): advance, transfer, tactical diameter")
     return figure

@@ -317,6 +317,9 @@ def turning_circle_outcome(
     figures["steady_window"] = window
     if result.stop_reason == "event stroke":
         return figures, True, ""
+    if result.final_time - window < execute_time:  # no window of turning only: no steady turn
+        figures.update(steady_radius=math.nan, steady_yaw_rate=math.nan, steady_speed=math.nan)
+        figures["steady_centre"] = [math.nan, math.nan]
     psi0 = math.radians(figures["approach_heading_deg"])
     change = math.degrees(trial.sign * (float(result.state("psi")[-1]) - psi0))
     return figures, False, (

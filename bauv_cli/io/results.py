@@ -363,14 +363,18 @@ def _maneuver_fields(fields: _Fields) -> ManeuverFields:
         "approach_heading": math.radians(fields.real("approach_heading_deg")),
     }  # fmt: skip
     if trial == "zigzag":
-        count = len(fields.items("reversal_times"))
+        reversals = _lookup(fields.document, "reversal_times")
+        if not isinstance(reversals, list):
+            raise InputError(fields.file, "reversal_times", "missing or not a list (an altered result file?)")
+        count = len(reversals)  # none when the heading never reached the execute angle
         return ManeuverFields(
             **common, numbers={}, execute=math.radians(fields.real("execute_deg")),
-            overshoots=tuple(fields.real(f"overshoot_deg.{k}") for k in range(count - 1)),
+            overshoots=tuple(fields.real(f"overshoot_deg.{k}") for k in range(max(0, count - 1))),
             reversal_times=tuple(fields.real(f"reversal_times.{k}") for k in range(count)),
         )  # fmt: skip
     numbers = {name: fields.number(name, optional=True) for name in TURNING_NUMBERS}
-    numbers["centre_x"], numbers["centre_y"] = fields.real("steady_centre.0"), fields.real("steady_centre.1")
+    numbers["centre_x"] = fields.number("steady_centre.0", optional=True)
+    numbers["centre_y"] = fields.number("steady_centre.1", optional=True)
     return ManeuverFields(**common, numbers=numbers)
 
 
