@@ -183,7 +183,7 @@ def band(values: np.ndarray) -> float:
 class _Trial:
     """Events and right-hand side of one trial (per-run constants, no mutable state)."""
 
-    def __init__(self, vehicle: Vehicle, model: SwimModel, settings: ManeuverSettings) -> None:
+    def __init__(self, model: SwimModel, settings: ManeuverSettings) -> None:
         self.model, self.settings = model, settings
         self.tolerance = TIME_TOLERANCE * settings.dt
         self.swim, self.sampled = swim_rhs(model), swim_outputs(model)
@@ -391,7 +391,7 @@ def run_maneuver(
     settings = settings.resolved(vehicle)
     model = build_swim_model(vehicle, plant=plant)
     check_step(model.propulsion, settings.dt)
-    trial = _Trial(vehicle, model, settings)
+    trial = _Trial(model, settings)
     first = approach(trial, use_compiled, progress)
     steady = first.stop_reason == "event stroke"
     t_e, x_e = first.final_time, first.final_state
