@@ -4,20 +4,24 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+import yaml
 from rich.table import Table
 
 from bauv_cli.config.nomenclature import SCHEMA_CALIBRATION
+from bauv_cli.config.schema import Vehicle
 from bauv_cli.io.files import publish_result_set
 from bauv_cli.io.text import literal
 from bauv_cli.simulation.calibration import (
-    STRAIGHT_TIME,
-    STRAIGHT_YAW_RATE,
-    TURN_TIME,
+    DEFAULT_LIMITS,
+    AcceptanceLimits,
     SpanCalibration,
     SwimMetrics,
+    rejection_reasons,
+    swim_plan,
 )
 from bauv_cli.simulation.stability import SwayYawStability
 
@@ -25,44 +29,59 @@ SCHEMA = SCHEMA_CALIBRATION
 
 
 def calibration_document(
-    vehicle_name: str, landscape: Sequence[SwimMetrics], result: SpanCalibration,
-    stability: Sequence[SwayYawStability],
+    vehicle: Vehicle, landscape: Sequence[SwimMetrics], result: SpanCalibration | None,
+    stability: Sequence[SwayYawStability], *, target_speed: float, failure: str | None = None,
+    limits: AcceptanceLimits = DEFAULT_LIMITS,
 ) -> dict[str, Any]:  # fmt: skip
-    """The ``calibration.json`` document."""
+    """The ``calibration.json`` document; ``result`` None (and ``failure``, why) when none qualified."""
+    points = []
+    for m in landscape:
+        reasons = rejection_reasons(m, vehicle, limits)
+        points.append({**m.as_dict(), "qualifies": not reasons, "reasons": list(reasons)})
     return {
         "schema": SCHEMA,
-        "vehicle": vehicle_name,
-        "target_speed": result.target_speed,
-        "span": result.span,
-        "metrics": result.metrics.as_dict(),
-        "landscape": [m.as_dict() for m in landscape],
+        "vehicle": vehicle.name,
+        "hull_length": vehicle.hull.l,
+        "target_speed": target_speed,
+        "qualified": result is not None,
+        "failure": failure,
+        "span": None if result is None else result.span,
+        "metrics": None if result is None else result.metrics.as_dict(),
+        "plan": asdict(swim_plan(vehicle)),
+        "limits": asdict(limits),
+        "landscape": points,
         "stability": [s.as_dict() for s in stability],
     }
 
 
-def _radius(value: float) -> str:
+def _radius(value: float | None) -> str:
+    if value is None:
+        return "∞"
     if math.isnan(value):
         return "–"
     return "∞" if math.isinf(value) or value > 1e4 else f"{value:.2f}"
 
 
-def landscape_table(landscape: Sequence[SwimMetrics]) -> str:
-    """The markdown table of the landscape, one row per fin."""
+def landscape_table(points: Sequence[dict[str, Any]]) -> str:
+    """The markdown table of the landscape, one row per fin (the document's ``landscape``)."""
     lines = [
         "| L_f m | s m | cruise m/s | course | circle R m | sideslip ° | wobble ° | tracking ° "
-        "| turn r rad/s | turn R m | turn m/s | limb F N | limb speed m/s |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| turn r rad/s | turn R m | turn m/s | limb F N | limb speed m/s | verdict |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
-    for m in landscape:
-        if math.isnan(m.cruise_speed):
-            lines.append(f"| {m.length:.2f} | {m.span:.3f} | diverged | | | | | | | | | | |")
+    for p in points:
+        verdict = "qualifies" if p["qualifies"] else "; ".join(p["reasons"])
+        if p["cruise_speed"] is None or math.isnan(p["cruise_speed"]):
+            lines.append(
+                f"| {p['length']:.3f} | {p['span']:.4f} | diverged | | | | | | | | | | | {verdict} |"
+            )
             continue
-        course = "straight" if m.straight else "circles"
+        course = "straight" if p["straight"] else "circles"
         lines.append(
-            f"| {m.length:.2f} | {m.span:.3f} | {m.cruise_speed:.3f} | {course} | "
-            f"{_radius(m.circle_radius)} | {m.sideslip_deg:.1f} | {m.wobble_deg:.1f} | "
-            f"{m.tracking_error_deg:.2f} | {m.turn_yaw_rate:.3f} | {_radius(m.turn_radius)} | "
-            f"{m.turn_speed:.3f} | {m.peak_limb_force:.1f} | {m.peak_limb_speed:.3f} |"
+            f"| {p['length']:.3f} | {p['span']:.4f} | {p['cruise_speed']:.3f} | {course} | "
+            f"{_radius(p['circle_radius'])} | {p['sideslip_deg']:.1f} | {p['wobble_deg']:.1f} | "
+            f"{p['tracking_error_deg']:.2f} | {p['turn_yaw_rate']:.3f} | {_radius(p['turn_radius'])} | "
+            f"{p['turn_speed']:.3f} | {p['peak_limb_force']:.1f} | {p['peak_limb_speed']:.3f} | {verdict} |"
         )
     return "\n".join(lines)
 
@@ -80,72 +99,108 @@ def stability_table(stability: Sequence[SwayYawStability]) -> str:
     return "\n".join(lines)
 
 
-def calibration_markdown(
-    vehicle_name: str, landscape: Sequence[SwimMetrics], result: SpanCalibration,
-    stability: Sequence[SwayYawStability], command: str,
-) -> str:  # fmt: skip
-    """A human-readable report of the calibration, reproducible by ``command``."""
-    m = result.metrics
-    return f"""# Calibration of the caudal fin, free swimming
+def _method(document: dict[str, Any]) -> str:
+    plan, limits, length = document["plan"], document["limits"], document["hull_length"]
+    return f"""Every row is one fin on the free vehicle (recoil included, sideways mode, the default `pd`
+limbs whose feedforward carries the fin's load): full-range flapping at
+{plan["cruise_frequency"]:.4g} Hz from rest for {plan["straight_time"]:.4g} s (cruise speed, course,
+sideslip, heading wobble per stroke over the last half), then from that state half-span
+starboard flapping at {plan["turn_frequency"]:.4g} Hz for {plan["turn_time"]:.4g} s (steady yaw rate,
+turning radius and speed over the last half), step {plan["dt"]:.4g} s. These are the paper
+vehicle's runs (2 Hz, 3.5 Hz, 30 s, 20 s) Froude-scaled to this hull (L = {length:.4g} m; times
+x sqrt(L / 0.6446 m)), and so are the landscape's spans and fin lengths (relative to L, always
+with the vehicle's own fin length). "straight" means a mean yaw rate below
+{plan["straight_yaw_rate"]:.4g} rad/s. The fin's virtual mass is that of a flat plate of
+effective span s over the plate behind the hull (`root`), with the plate's resistive crossflow
+drag; the tracking column is the peak |β − β_d|, the limb columns the peaks over both phases.
 
-Generated by `{command}` for the vehicle `{vehicle_name}`; rerun it after changing the hull,
-the drag inputs or the fin, and copy `fin.span` into the vehicle file. The reasons behind
-every choice are in [model.md](model.md), "Calibration".
+A fin **qualifies** when it swims straight **and** steers: wobble at most
+{limits["max_wobble_deg"]:g}° per stroke, tracking error at most {limits["max_tracking_deg"]:g}°, a
+starboard turn under the turn command of radius at most {limits["max_turn_radius"]:g} L, and peak
+limb force at most {limits["max_force_ratio"]:g}x the actuator's rating. The verdict column gives
+the reasons of every rejected fin."""
 
-## Method
 
-Every row is one fin on the free vehicle (recoil included, sideways mode, the default `pd`
-limbs whose feedforward carries the fin's load): full-range flapping at 2 Hz from rest for
-{STRAIGHT_TIME:g} s (cruise speed, course, sideslip, heading wobble per stroke over the last
-half), then from that state half-span starboard flapping at 3.5 Hz for {TURN_TIME:g} s (steady
-yaw rate, turning radius and speed over the last half). "straight" means a mean yaw rate
-below {STRAIGHT_YAW_RATE:g} rad/s. The fin's virtual mass is that of a flat plate of
-effective span s (β_c = 1, the slender-body value), over the plate behind the hull
-(`root`), with the plate's resistive crossflow drag; the tracking column is the peak
-|β − β_d|, the limb columns the peaks over both phases.
-
-## Landscape
-
-{landscape_table(landscape)}
-
-## Result
-
-The span at L_f = {m.length:.3f} m whose straight cruise is U* = {result.target_speed:.3f} m/s
-(Brent's method between the two straight-swimming spans of the table that enclose it):
+def _result(document: dict[str, Any]) -> str:
+    m = document["metrics"]
+    if m is None:
+        return f"""**No fin qualifies**: {document["failure"]}. No vehicle file is written."""
+    return f"""The smallest qualifying span at L_f = {m["length"]:.3f} m whose straight cruise is
+U* = {document["target_speed"]:.3f} m/s (Brent's method between the two neighbouring qualifying
+spans of the table that enclose it):
 
 | quantity | value | unit |
 | --- | --- | --- |
-| **effective span s (`fin.span`)** | **{result.span:.4f}** | m |
-| cruise speed, full range 2 Hz | {m.cruise_speed:.4f} | m/s |
-| course | {"straight" if m.straight else "circles"} (sideslip {m.sideslip_deg:.2f}°) | |
-| heading wobble per stroke | {m.wobble_deg:.2f} | ° |
-| tracking error, peak | {m.tracking_error_deg:.3f} | ° |
-| turn under half span 3.5 Hz: yaw rate | {m.turn_yaw_rate:.3f} | rad/s |
-| turn: radius, speed | {_radius(m.turn_radius)}, {m.turn_speed:.3f} | m, m/s |
-| peak limb force, speed | {m.peak_limb_force:.2f}, {m.peak_limb_speed:.4f} | N, m/s |
+| **effective span s (`fin.span`)** | **{document["span"]:.4f}** | m |
+| cruise speed, full range | {m["cruise_speed"]:.4f} | m/s |
+| course | {"straight" if m["straight"] else "circles"} (sideslip {m["sideslip_deg"]:.2f}°) | |
+| heading wobble per stroke | {m["wobble_deg"]:.2f} | ° |
+| tracking error, peak | {m["tracking_error_deg"]:.3f} | ° |
+| turn under half span: yaw rate | {m["turn_yaw_rate"]:.3f} | rad/s |
+| turn: radius, speed | {_radius(m["turn_radius"])}, {m["turn_speed"]:.3f} | m, m/s |
+| turn radius / hull length | {m["turn_radius"] / document["hull_length"]:.3f} | |
+| peak limb force, speed | {m["peak_limb_force"]:.2f}, {m["peak_limb_speed"]:.4f} | N, m/s |"""
+
+
+def calibration_markdown(
+    document: dict[str, Any], stability: Sequence[SwayYawStability], command: str
+) -> str:
+    """A human-readable report of the calibration document, reproducible by ``command``."""
+    return f"""# Calibration of the caudal fin, free swimming
+
+Generated by `{command}` for the vehicle `{document["vehicle"]}`; rerun it after changing the
+hull, the drag inputs or the fin. It writes the calibrated vehicle (`vehicle.yaml`) beside this
+report when a fin qualifies. The reasons behind every choice are in [model.md](model.md),
+"Calibration".
+
+## Method
+
+{_method(document)}
+
+## Landscape
+
+{landscape_table(document["landscape"])}
+
+## Result
+
+{_result(document)}
 
 ## Directional stability (linear sway–yaw criterion)
 
 C = Y_v (N_r − m x_g U) − N_v (Y_r − m U) > 0 is a stable straight course (docs/model.md,
 "Directional stability"); the fin's derivatives are central differences of its cycle-mean
-wrench under full-range 2 Hz flapping.
+wrench under full-range flapping at the cruise frequency.
 
 {stability_table(stability)}
 """
 
 
-def write_calibration(out_dir: Path, document: dict[str, Any], markdown: str) -> list[Path]:
-    """Write ``calibration.json`` and ``calibration.md`` into ``out_dir``."""
-    return publish_result_set(out_dir, "calibration.json", document, {"calibration.md": markdown})
+def calibrated_vehicle_yaml(vehicle: Vehicle, source: str) -> str:
+    """The calibrated vehicle as a vehicle file, with a header comment naming its ``source``."""
+    body = yaml.safe_dump(
+        vehicle.model_dump(mode="json", exclude_none=True), sort_keys=False, allow_unicode=True
+    )
+    header = "".join(f"# {line}\n" for line in source.splitlines())
+    return header + body
+
+
+def write_calibration(
+    out_dir: Path, document: dict[str, Any], markdown: str, vehicle_yaml: str | None = None
+) -> list[Path]:
+    """Write ``calibration.json``, ``calibration.md`` and (when given) ``vehicle.yaml`` into ``out_dir``."""
+    extra = {"calibration.md": markdown}
+    if vehicle_yaml is not None:
+        extra["vehicle.yaml"] = vehicle_yaml
+    return publish_result_set(out_dir, "calibration.json", document, extra)
 
 
 #: Rows of the calibration's result table: (label, key of ``metrics``, unit).
 RESULT_ROWS = (
-    ("cruise speed, full range 2 Hz", "cruise_speed", "m/s"),
+    ("cruise speed, full range", "cruise_speed", "m/s"),
     ("swims straight", "straight", ""),
     ("heading wobble per stroke", "wobble_deg", "°"),
     ("tracking error, peak", "tracking_error_deg", "°"),
-    ("turn (half span 3.5 Hz): yaw rate", "turn_yaw_rate", "rad/s"),
+    ("turn (half span): yaw rate", "turn_yaw_rate", "rad/s"),
     ("turn: radius", "turn_radius", "m"),
     ("turn: speed", "turn_speed", "m/s"),
     ("peak limb force", "peak_limb_force", "N"),
@@ -154,16 +209,19 @@ RESULT_ROWS = (
 
 def calibration_table(document: dict[str, Any]) -> Table:
     """The calibrated span and what the fin does with it (``bauv calibrate``, ``bauv report``)."""
+    landscape = document["landscape"]
+    qualified = sum(1 for point in landscape if point.get("qualifies"))
+    span = "no qualifying span" if document["span"] is None else f"span s = {document['span']:.4f} m"
     table = Table(
-        title=f"Free-swimming fin calibration of {literal(document['vehicle'])}: span "
-        f"s = {document['span']:.4f} m for a straight cruise at {document['target_speed']:g} m/s "
-        f"({len(document['landscape'])} fins in the landscape)"
+        title=f"Free-swimming fin calibration of {literal(document['vehicle'])}: {span} "
+        f"for a straight cruise at {document['target_speed']:.4g} m/s "
+        f"({len(landscape)} fins in the landscape, {qualified} qualify)"
     )
     for column, justify in (("quantity", "left"), ("value", "right"), ("unit", "left")):
         table.add_column(column, justify=justify)
-    metrics = document["metrics"]
+    metrics = document["metrics"] or {}
     for label, key, unit in RESULT_ROWS:
-        value = metrics[key]
+        value = metrics.get(key)
         if isinstance(value, bool):
             text = "yes" if value else "no"
         else:

@@ -38,16 +38,98 @@ from bauv_cli.dynamics.plant import PlantModel, build_plant
 from bauv_cli.propulsion.flapping import flapping_case
 from bauv_cli.simulation.swim import build_swim_model, run_swim
 
-#: Straight swim from rest, and the biased turn after it [s]; metrics over the last half.
+#: Straight swim from rest, and the biased turn after it [s], for the paper's hull; metrics over
+#: the last half. Every time, frequency and rate of the calibration is Froude-scaled by
+#: sqrt(L / REFERENCE_LENGTH) for a hull of length L (:func:`swim_plan`).
 STRAIGHT_TIME = 30.0
 TURN_TIME = 20.0
 #: Mean yaw rate below which a swim counts as straight [rad/s] (a circle of > 100 m at 1 m/s).
 STRAIGHT_YAW_RATE = 0.01
-#: Spans and fin lengths of the default landscape [m].
+#: The cruise command (full range) and the turn command (half span, starboard) [Hz].
+CRUISE_FREQUENCY = 2.0
+TURN_FREQUENCY = 3.5
+#: Output rate of the calibration's runs [Hz] (scaled like a frequency).
+OUTPUT_RATE = 50.0
+#: The paper's hull length [m]: the reference of the Froude scaling.
+REFERENCE_LENGTH = 0.6446
+#: Spans and fin lengths of the paper's landscape [m]; for another hull the spans are these
+#: times L / REFERENCE_LENGTH and the lengths the vehicle's own L_f and L_f -+ LENGTH_STEP L / L_ref.
 LANDSCAPE_SPANS = (0.04, 0.05, 0.06, 0.07, 0.08, 0.10, 0.14)
 LANDSCAPE_LENGTHS = (0.12, 0.14, 0.16)
+LENGTH_STEP = 0.02
+#: The shortest plate (length - root) the landscape flies, as a fraction of the hull length.
+MIN_PLATE_FRACTION = 0.01
 #: Relative tolerance of the solved span.
 SPAN_RTOL = 1e-4
+
+
+@dataclass(frozen=True)
+class SwimPlan:
+    """The calibration's runs for one hull, Froude-scaled from the paper's (:func:`swim_plan`)."""
+
+    cruise_frequency: float
+    turn_frequency: float
+    straight_time: float
+    turn_time: float
+    dt: float
+    output_rate: float
+    straight_yaw_rate: float
+
+
+def time_scale(vehicle: Vehicle) -> float:
+    """sqrt(L / REFERENCE_LENGTH): how the calibration's times scale for this hull (1 for the paper's)."""
+    return math.sqrt(vehicle.hull.l / REFERENCE_LENGTH)
+
+
+def swim_plan(vehicle: Vehicle) -> SwimPlan:
+    """The paper's runs Froude-scaled to the vehicle's hull (dt never coarser than the default)."""
+    tau = time_scale(vehicle)
+    return SwimPlan(
+        cruise_frequency=CRUISE_FREQUENCY / tau, turn_frequency=TURN_FREQUENCY / tau,
+        straight_time=STRAIGHT_TIME * tau, turn_time=TURN_TIME * tau, dt=DEFAULT_DT * min(1.0, tau),
+        output_rate=OUTPUT_RATE / tau, straight_yaw_rate=STRAIGHT_YAW_RATE / tau,
+    )  # fmt: skip
+
+
+def default_target_speed(vehicle: Vehicle) -> float:
+    """The paper's cruise target Froude-scaled: 0.75 sqrt(L / 0.6446) m/s."""
+    return TARGET_CRUISE_SPEED * time_scale(vehicle)
+
+
+def landscape_spans(vehicle: Vehicle) -> tuple[float, ...]:
+    """The landscape's spans: the paper's, relative to the hull length [m]."""
+    ratio = vehicle.hull.l / REFERENCE_LENGTH
+    return tuple(span * ratio for span in LANDSCAPE_SPANS)
+
+
+def landscape_lengths(vehicle: Vehicle) -> tuple[float, ...]:
+    """The landscape's fin lengths [m]: the vehicle's own, and one step of 0.02 L / L_ref either side.
+
+    A length whose plate (length - ``fin.root``) would be shorter than
+    :data:`MIN_PLATE_FRACTION` of the hull is left out; the vehicle's own length always stays.
+    """
+    own, root = vehicle.fin.length, vehicle.fin.root
+    step = LENGTH_STEP * vehicle.hull.l / REFERENCE_LENGTH
+    shortest = root + MIN_PLATE_FRACTION * vehicle.hull.l
+    return tuple(sorted({own} | {length for length in (own - step, own + step) if length > shortest}))
+
+
+@dataclass(frozen=True)
+class AcceptanceLimits:
+    """What a fin must do to qualify: swim straight and steer (non-dimensional limits).
+
+    ``max_wobble_deg``: heading swing per stroke; ``max_tracking_deg``: peak |beta - beta_d|;
+    ``max_turn_radius``: the steady radius under the turn command / hull length L;
+    ``max_force_ratio``: peak limb force / the actuator's rated force.
+    """
+
+    max_wobble_deg: float = 5.0
+    max_tracking_deg: float = 5.0
+    max_turn_radius: float = 2.0
+    max_force_ratio: float = 1.0
+
+
+DEFAULT_LIMITS = AcceptanceLimits()
 
 
 @dataclass(frozen=True)
@@ -127,55 +209,88 @@ def stroke_wobble(time: np.ndarray, psi: np.ndarray, t_from: float, frequency: f
 
 
 def free_swim_metrics(
-    vehicle: Vehicle, dt: float = DEFAULT_DT, *, plant: PlantModel | None = None
+    vehicle: Vehicle, dt: float | None = None, *, plant: PlantModel | None = None
 ) -> SwimMetrics:
     """Straight swim from rest, then a biased turn, of the vehicle's fin (see module doc).
 
-    ``plant``: the vehicle's plant if the caller has it already; the plant does not depend on
-    the caudal fin, so every fin of a landscape shares the one of the base vehicle.
+    The runs are the paper's Froude-scaled to the hull (:func:`swim_plan`); ``dt`` replaces
+    the plan's step. ``plant``: the vehicle's plant if the caller has it already; the plant
+    does not depend on the caudal fin, so every fin of a landscape shares the one of the base
+    vehicle.
     """
+    plan = swim_plan(vehicle)
+    step = plan.dt if dt is None else dt
     model = build_swim_model(vehicle, plant=plant)
-    rate = 50.0
     straight = run_swim(
-        model, (0.0,) * 6, (0.0,) * 6, [(0.0, flapping_case("sideways", "full", 2.0))],
-        SimulationSettings(dt=dt, output_rate=rate, duration=STRAIGHT_TIME),
+        model, (0.0,) * 6, (0.0,) * 6, [(0.0, flapping_case("sideways", "full", plan.cruise_frequency))],
+        SimulationSettings(dt=step, output_rate=plan.output_rate, duration=plan.straight_time),
     )  # fmt: skip
     end = straight.final_state
     turn = run_swim(
-        model, end[:6], end[6:12], [(0.0, flapping_case("sideways", "starboard", 3.5))],
-        SimulationSettings(dt=dt, output_rate=rate, duration=TURN_TIME),
+        model, end[:6], end[6:12], [(0.0, flapping_case("sideways", "starboard", plan.turn_frequency))],
+        SimulationSettings(dt=step, output_rate=plan.output_rate, duration=plan.turn_time),
     )  # fmt: skip
-    speed, yaw_rate, sideslip = _window_stats(straight.time, straight.states, STRAIGHT_TIME / 2)
-    turn_speed, turn_rate, _ = _window_stats(turn.time, turn.states, TURN_TIME / 2)
+    speed, yaw_rate, sideslip = _window_stats(straight.time, straight.states, plan.straight_time / 2)
+    turn_speed, turn_rate, _ = _window_stats(turn.time, turn.states, plan.turn_time / 2)
 
     def peak(name: str) -> float:
         columns = [f"{name}{i}" for i in (1, 2, 3)]
         return max(float(np.max(np.abs(r.output(c)))) for r in (straight, turn) for c in columns)
 
     error = max(float(np.max(np.abs(r.output("beta") - r.output("beta_desired")))) for r in (straight, turn))
+    wobble = stroke_wobble(
+        straight.time, straight.state("psi"), plan.straight_time / 2, plan.cruise_frequency
+    )
     return SwimMetrics(
         span=vehicle.fin_span, length=vehicle.fin.length, cruise_speed=speed,
-        straight=abs(yaw_rate) < STRAIGHT_YAW_RATE,
+        straight=abs(yaw_rate) < plan.straight_yaw_rate,
         circle_radius=speed / abs(yaw_rate) if yaw_rate else math.inf, sideslip_deg=sideslip,
-        wobble_deg=stroke_wobble(straight.time, straight.state("psi"), STRAIGHT_TIME / 2, 2.0),
-        tracking_error_deg=math.degrees(error), turn_yaw_rate=turn_rate,
+        wobble_deg=wobble, tracking_error_deg=math.degrees(error), turn_yaw_rate=turn_rate,
         turn_radius=turn_speed / abs(turn_rate) if turn_rate else math.inf,
         turn_speed=turn_speed, peak_limb_force=peak("F_"), peak_limb_speed=peak("d_dot_"),
     )  # fmt: skip
 
 
+def rejection_reasons(
+    metrics: SwimMetrics, vehicle: Vehicle, limits: AcceptanceLimits = DEFAULT_LIMITS
+) -> tuple[str, ...]:
+    """Why a fin does not qualify (empty: it swims straight and steers within ``limits``)."""
+    m, length = metrics, vehicle.hull.l
+    if math.isnan(m.cruise_speed):
+        return ("the run diverged",)
+    reasons = []
+    if not m.straight:
+        reasons.append(f"circles (R = {m.circle_radius / length:.3g} L)")
+    if m.wobble_deg > limits.max_wobble_deg:
+        reasons.append(f"wobbles {m.wobble_deg:.1f}° per stroke (limit {limits.max_wobble_deg:g}°)")
+    if m.tracking_error_deg > limits.max_tracking_deg:
+        reasons.append(f"tracks within {m.tracking_error_deg:.1f}° (limit {limits.max_tracking_deg:g}°)")
+    if not m.turn_yaw_rate > 0.0:
+        reasons.append("does not turn to starboard under the turn command")
+    elif m.turn_radius / length > limits.max_turn_radius:
+        reasons.append(f"turns wide (R = {m.turn_radius / length:.2f} L, limit {limits.max_turn_radius:g} L)")
+    ratio = m.peak_limb_force / vehicle.actuator.max_force
+    if ratio > limits.max_force_ratio:
+        reasons.append(f"limb force {ratio:.2f}x the rating (limit {limits.max_force_ratio:g}x)")
+    return tuple(reasons)
+
+
 def fin_landscape(
     vehicle: Vehicle,
-    spans: Sequence[float] = LANDSCAPE_SPANS,
-    lengths: Sequence[float] = LANDSCAPE_LENGTHS,
+    spans: Sequence[float] | None = None,
+    lengths: Sequence[float] | None = None,
     progress: Callable[[int, int], None] | None = None,
     *,
     plant: PlantModel | None = None,
 ) -> tuple[SwimMetrics, ...]:
     """:func:`free_swim_metrics` over spans x fin lengths (beta_c and the rest of the fin kept).
 
-    The fins share one plant (``plant``, else the vehicle's, built once): only the fin changes.
+    ``spans`` and ``lengths`` default to the landscape sized to the vehicle
+    (:func:`landscape_spans`, :func:`landscape_lengths`). The fins share one plant (``plant``,
+    else the vehicle's, built once): only the fin changes.
     """
+    spans = landscape_spans(vehicle) if spans is None else spans
+    lengths = landscape_lengths(vehicle) if lengths is None else lengths
     if plant is None:
         plant = build_plant(vehicle)
     rows, total = [], len(spans) * len(lengths)
@@ -207,41 +322,56 @@ class SpanCalibration:
 def calibrate_span(
     vehicle: Vehicle,
     landscape: Sequence[SwimMetrics],
-    target_speed: float = TARGET_CRUISE_SPEED,
+    target_speed: float | None = None,
     *,
     plant: PlantModel | None = None,
+    limits: AcceptanceLimits = DEFAULT_LIMITS,
 ) -> SpanCalibration:
-    """The span at the vehicle's fin length whose straight cruise is ``target_speed``.
+    """The smallest span at the vehicle's fin length that qualifies and cruises at ``target_speed``.
 
-    The bracket is two neighbouring spans of the landscape at that length, both swimming
-    straight, whose cruise speeds enclose the target. Every span tried shares one plant
-    (``plant``, else the vehicle's, built once).
+    The bracket is the first (smallest) pair of neighbouring qualifying spans of the landscape
+    at that length (:func:`rejection_reasons` empty) whose cruise speeds enclose the target;
+    cruise speed is not monotonic in span, so the smallest such pair is taken. The solved fin
+    must qualify too. ``target_speed`` defaults to :func:`default_target_speed`. Every span
+    tried shares one plant (``plant``, else the vehicle's, built once).
 
     Raises
     ------
     SimulationError
-        When no such pair exists (the target lies outside the straight-swimming range).
+        When no such pair exists, or the solved fin does not qualify (with the reasons).
     """
+    target = default_target_speed(vehicle) if target_speed is None else target_speed
     length = vehicle.fin.length
     row = sorted(
-        (m for m in landscape if math.isclose(m.length, length) and m.straight),
+        (
+            m
+            for m in landscape
+            if math.isclose(m.length, length) and not rejection_reasons(m, vehicle, limits)
+        ),
         key=lambda m: m.span,
     )
     for low, high in itertools.pairwise(row):
-        if (low.cruise_speed - target_speed) * (high.cruise_speed - target_speed) <= 0.0:
+        if (low.cruise_speed - target) * (high.cruise_speed - target) <= 0.0:
             break
     else:
-        speeds = ", ".join(f"s = {m.span:g} m: {m.cruise_speed:.3f} m/s" for m in row)
+        speeds = ", ".join(f"s = {m.span:.4g} m: {m.cruise_speed:.3f} m/s" for m in row)
         raise SimulationError(
-            f"calibration: no two straight-swimming spans at L_f = {length:g} m enclose the "
-            f"cruise {target_speed:g} m/s ({speeds or 'none swims straight'})"
+            f"calibration: no two qualifying spans at L_f = {length:g} m enclose the "
+            f"cruise {target:g} m/s ({speeds or 'none swims straight and steers'})"
         )
 
     if plant is None:
         plant = build_plant(vehicle)
 
     def residual(span: float) -> float:
-        return free_swim_metrics(with_fin(vehicle, span=span), plant=plant).cruise_speed - target_speed
+        return free_swim_metrics(with_fin(vehicle, span=span), plant=plant).cruise_speed - target
 
     span = float(brentq(residual, low.span, high.span, rtol=SPAN_RTOL))
-    return SpanCalibration(target_speed, span, free_swim_metrics(with_fin(vehicle, span=span), plant=plant))
+    metrics = free_swim_metrics(with_fin(vehicle, span=span), plant=plant)
+    reasons = rejection_reasons(metrics, vehicle, limits)
+    if reasons:
+        raise SimulationError(
+            f"calibration: the span {span:.4g} m that cruises at {target:g} m/s does not qualify: "
+            + "; ".join(reasons)
+        )
+    return SpanCalibration(target, span, metrics)

@@ -52,8 +52,10 @@ class SwayYawStability:
         return asdict(self)
 
 
-def _mean_fin_wrench(model: PropulsionModel, speed: float, v: float, r: float) -> np.ndarray:
-    params = flapping_case("sideways", "full", 2.0)
+def _mean_fin_wrench(
+    model: PropulsionModel, speed: float, v: float, r: float, frequency: float
+) -> np.ndarray:
+    params = flapping_case("sideways", "full", frequency)
     generator = FlappingGenerator.start(params)
     nu = np.array([speed, v, 0.0, 0.0, 0.0, r])
     times = np.arange(SAMPLES_PER_PERIOD) / (SAMPLES_PER_PERIOD * params.frequency)
@@ -67,20 +69,25 @@ def criterion(mass: float, x_g: float, speed: float, derivatives: tuple[float, f
 
 
 def sway_yaw_stability(
-    vehicle: Vehicle, speed: float, *, plant: PlantModel | None = None
+    vehicle: Vehicle, speed: float, *, plant: PlantModel | None = None, frequency: float = 2.0
 ) -> SwayYawStability:
     """The criterion C of the hull alone and of hull plus fin at cruise ``speed`` [m/s].
 
     ``plant``: the vehicle's :func:`~bauv_cli.dynamics.plant.build_plant` if the caller has it
     already (it does not depend on the caudal fin, so one plant serves every speed and fin).
+    ``frequency``: of the full-range flapping the fin's derivatives are taken under [Hz].
     """
     if plant is None:
         plant = build_plant(vehicle)
     c = plant.coefficients
     hull = (c["Y_uv"] * speed, c["Y_ur"] * speed, c["N_uv"] * speed, c["N_ur"] * speed)
     propulsion = build_propulsion_model(vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=IDEAL)
-    dv = _mean_fin_wrench(propulsion, speed, STEP, 0.0) - _mean_fin_wrench(propulsion, speed, -STEP, 0.0)
-    dr = _mean_fin_wrench(propulsion, speed, 0.0, STEP) - _mean_fin_wrench(propulsion, speed, 0.0, -STEP)
+    dv = _mean_fin_wrench(propulsion, speed, STEP, 0.0, frequency) - _mean_fin_wrench(
+        propulsion, speed, -STEP, 0.0, frequency
+    )
+    dr = _mean_fin_wrench(propulsion, speed, 0.0, STEP, frequency) - _mean_fin_wrench(
+        propulsion, speed, 0.0, -STEP, frequency
+    )
     fin = (dv[1] / (2 * STEP), dr[1] / (2 * STEP), dv[5] / (2 * STEP), dr[5] / (2 * STEP))
     total = tuple(h + f for h, f in zip(hull, fin, strict=True))
     m, x_g = plant.mass, plant.r_g[0]
