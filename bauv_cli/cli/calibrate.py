@@ -33,7 +33,8 @@ def model_fields_named() -> Iterator[None]:
     try:
         yield
     except ValueError as exc:
-        text = str(exc)
+        lines = [line.strip() for line in str(exc).splitlines() if line.strip()]
+        text = "; ".join(line for line in lines if not line.startswith("For further information"))
         field = next((f for name, f in MODEL_FIELDS.items() if text.startswith(name)), "")
         raise InputError(None, field, f"the calibration cannot fly this fin: {text}") from None
 

@@ -175,8 +175,15 @@ wrench under full-range flapping at the cruise frequency.
 """
 
 
+#: The first words of the header of a calibrated vehicle file.
+VEHICLE_HEADER = "# Calibrated vehicle:"
+
+
 def calibrated_vehicle_yaml(vehicle: Vehicle, source: str) -> str:
-    """The calibrated vehicle as a vehicle file, with a header comment naming its ``source``."""
+    """The calibrated vehicle as a vehicle file, with a header comment naming its ``source``.
+
+    ``source`` should start with "Calibrated vehicle:" (:data:`VEHICLE_HEADER`).
+    """
     body = yaml.safe_dump(
         vehicle.model_dump(mode="json", exclude_none=True), sort_keys=False, allow_unicode=True
     )
@@ -191,7 +198,20 @@ def write_calibration(
     extra = {"calibration.md": markdown}
     if vehicle_yaml is not None:
         extra["vehicle.yaml"] = vehicle_yaml
+    else:
+        _remove_stale_vehicle(Path(out_dir) / "vehicle.yaml")
     return publish_result_set(out_dir, "calibration.json", document, extra)
+
+
+def _remove_stale_vehicle(path: Path) -> None:
+    """A failed calibration leaves no calibrated vehicle of an earlier run behind (only ours)."""
+    try:
+        with path.open("rb") as handle:
+            ours = handle.read(len(VEHICLE_HEADER)) == VEHICLE_HEADER.encode()
+        if ours and path.is_file() and not path.is_symlink():
+            path.unlink()
+    except OSError:
+        return
 
 
 #: Rows of the calibration's result table: (label, key of ``metrics``, unit).

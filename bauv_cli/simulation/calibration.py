@@ -82,12 +82,18 @@ def time_scale(vehicle: Vehicle) -> float:
 
 
 def swim_plan(vehicle: Vehicle) -> SwimPlan:
-    """The paper's runs Froude-scaled to the vehicle's hull (dt never coarser than the default)."""
+    """The paper's runs Froude-scaled to the vehicle's hull.
+
+    The step is never coarser than the default; the output interval is the scaled one rounded
+    to a whole number of steps (exact for a hull no longer than the paper's).
+    """
     tau = time_scale(vehicle)
+    dt = DEFAULT_DT * min(1.0, tau)
+    steps = max(1, round(tau / (OUTPUT_RATE * dt)))
     return SwimPlan(
         cruise_frequency=CRUISE_FREQUENCY / tau, turn_frequency=TURN_FREQUENCY / tau,
-        straight_time=STRAIGHT_TIME * tau, turn_time=TURN_TIME * tau, dt=DEFAULT_DT * min(1.0, tau),
-        output_rate=OUTPUT_RATE / tau, straight_yaw_rate=STRAIGHT_YAW_RATE / tau,
+        straight_time=STRAIGHT_TIME * tau, turn_time=TURN_TIME * tau, dt=dt,
+        output_rate=1.0 / (steps * dt), straight_yaw_rate=STRAIGHT_YAW_RATE / tau,
     )  # fmt: skip
 
 
@@ -262,9 +268,9 @@ def rejection_reasons(
     if not m.straight:
         reasons.append(f"circles (R = {m.circle_radius / length:.3g} L)")
     if m.wobble_deg > limits.max_wobble_deg:
-        reasons.append(f"wobbles {m.wobble_deg:.1f}° per stroke (limit {limits.max_wobble_deg:g}°)")
+        reasons.append(f"wobbles {m.wobble_deg:.2f}° per stroke (limit {limits.max_wobble_deg:g}°)")
     if m.tracking_error_deg > limits.max_tracking_deg:
-        reasons.append(f"tracks within {m.tracking_error_deg:.1f}° (limit {limits.max_tracking_deg:g}°)")
+        reasons.append(f"tracks within {m.tracking_error_deg:.2f}° (limit {limits.max_tracking_deg:g}°)")
     if not m.turn_yaw_rate > 0.0:
         reasons.append("does not turn to starboard under the turn command")
     elif m.turn_radius / length > limits.max_turn_radius:
@@ -329,8 +335,8 @@ def calibrate_span(
 ) -> SpanCalibration:
     """The smallest span at the vehicle's fin length that qualifies and cruises at ``target_speed``.
 
-    The bracket is the first (smallest) pair of neighbouring qualifying spans of the landscape
-    at that length (:func:`rejection_reasons` empty) whose cruise speeds enclose the target;
+    The bracket is the first (smallest) pair of neighbouring spans of the landscape at that
+    length, both qualifying (:func:`rejection_reasons` empty) whose cruise speeds enclose the target;
     cruise speed is not monotonic in span, so the smallest such pair is taken. The solved fin
     must qualify too. ``target_speed`` defaults to :func:`default_target_speed`. Every span
     tried shares one plant (``plant``, else the vehicle's, built once).
@@ -342,22 +348,17 @@ def calibrate_span(
     """
     target = default_target_speed(vehicle) if target_speed is None else target_speed
     length = vehicle.fin.length
-    row = sorted(
-        (
-            m
-            for m in landscape
-            if math.isclose(m.length, length) and not rejection_reasons(m, vehicle, limits)
-        ),
-        key=lambda m: m.span,
-    )
+    row = sorted((m for m in landscape if math.isclose(m.length, length)), key=lambda m: m.span)
+    qualifies = {id(m): not rejection_reasons(m, vehicle, limits) for m in row}
     for low, high in itertools.pairwise(row):
-        if (low.cruise_speed - target) * (high.cruise_speed - target) <= 0.0:
+        both = qualifies[id(low)] and qualifies[id(high)]
+        if both and (low.cruise_speed - target) * (high.cruise_speed - target) <= 0.0:
             break
     else:
-        speeds = ", ".join(f"s = {m.span:.4g} m: {m.cruise_speed:.3f} m/s" for m in row)
+        speeds = ", ".join(f"s = {m.span:.4g} m: {m.cruise_speed:.3f} m/s" for m in row if qualifies[id(m)])
         raise SimulationError(
-            f"calibration: no two qualifying spans at L_f = {length:g} m enclose the "
-            f"cruise {target:g} m/s ({speeds or 'none swims straight and steers'})"
+            f"calibration: no two neighbouring qualifying spans at L_f = {length:g} m enclose the "
+            f"cruise {target:g} m/s (qualifying: {speeds or 'none swims straight and steers'})"
         )
 
     if plant is None:
