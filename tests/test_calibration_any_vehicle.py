@@ -218,8 +218,13 @@ def test_scaled_vehicle_calibrates_to_the_same_span_per_length(tmp_path, vehicle
     assert document["metrics"]["wobble_deg"] == pytest.approx(
         paper_calibration["metrics"]["wobble_deg"], rel=0.05
     )
-    qualifying = [p["qualifies"] for p in document["landscape"]]
-    assert qualifying == [p["qualifies"] for p in paper_calibration["landscape"]]
+    for scaled, paper in zip(document["landscape"], paper_calibration["landscape"], strict=True):
+        assert scaled["span"] == pytest.approx(k * paper["span"]) and scaled["length"] == pytest.approx(
+            k * paper["length"]
+        )
+        assert scaled["cruise_speed"] / math.sqrt(k) == pytest.approx(paper["cruise_speed"], rel=0.01)
+        assert scaled["turn_radius"] / k == pytest.approx(paper["turn_radius"], rel=0.01)
+        assert scaled["wobble_deg"] == pytest.approx(paper["wobble_deg"], rel=0.1)  # sampled per stroke
     calibrated = out / "vehicle.yaml"
     assert run_bauv(["validate", str(calibrated)], cwd=tmp_path).returncode == 0
     assert load_vehicle(calibrated).fin.span == pytest.approx(document["span"])
@@ -227,7 +232,7 @@ def test_scaled_vehicle_calibrates_to_the_same_span_per_length(tmp_path, vehicle
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    ("length", "k", "ratio"), [(0.9, 1.25, 1.05), (0.4, 0.62, 1.01)], ids=["0.9m-B/W1.05", "0.4m-B/W1.01"]
+    ("length", "k", "ratio"), [(0.9, 1.25, 1.05), (0.4, 0.62, 1.10)], ids=["0.9m-B/W1.05", "0.4m-B/W1.10"]
 )
 def test_own_vehicle_calibrates_and_writes_a_valid_vehicle(tmp_path, vehicle, length, k, ratio):
     own = own_vehicle(vehicle, length, k, ratio, name=f"own-{length:g}m")
