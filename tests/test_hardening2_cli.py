@@ -123,22 +123,25 @@ def test_the_installed_typer_is_in_the_pinned_range():
     assert specifier.contains(version("typer")), (version("typer"), typer_pin)
 
 
-def test_calibrate_of_a_fin_that_starts_beyond_the_landscape_lengths_is_bad_input(tmp_path):
+@pytest.mark.slow  # a whole calibration
+def test_calibrate_of_a_fin_that_starts_beyond_the_paper_landscape_lengths(tmp_path):
     """The issue's `bauv calibrate --vehicle` (the vehicle x2): a model constructor's ValueError.
 
-    The landscape flies fins 0.12 to 0.16 m long; a plate starting 0.13 m from the pivot is
-    legal for this vehicle's 0.2 m fin but not for those: one line naming fin.root, exit 2.
+    The landscape used to fly fins 0.12 to 0.16 m long, and a plate starting 0.13 m from the
+    pivot (legal for this vehicle's 0.2 m fin) was refused as bad input. Issue 17 removes the
+    cause: the landscape's lengths are sized to the vehicle's own fin (0.18, 0.2, 0.22 m), all
+    longer than the root. (The one-line refusal of a constructor's ValueError is checked in
+    tests/test_calibration_any_vehicle.py.)
     """
     data = _builtin_vehicle()
     data["fin"].update(root=0.13, length=0.2)
     vehicle = tmp_path / "long_root.yaml"
     vehicle.write_text(yaml.safe_dump(data))
     result = run_bauv(["calibrate", "--vehicle", str(vehicle), "--out", "cal"], cwd=tmp_path)
-    assert result.returncode == 2, result.stderr
-    lines = result.stderr.splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"{vehicle}: fin.root: 0.13 m"), lines
     assert "Traceback" not in result.stderr
-    assert not (tmp_path / "cal").exists()
+    document = json.loads((tmp_path / "cal" / "calibration.json").read_text())
+    assert sorted({round(p["length"], 6) for p in document["landscape"]}) == [0.18, 0.2, 0.22]
+    assert result.returncode == 0 and document["qualified"], result.stderr
 
 
 # --- 2. --quiet ------------------------------------------------------------------------------

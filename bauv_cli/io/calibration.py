@@ -124,7 +124,8 @@ the reasons of every rejected fin."""
 def _result(document: dict[str, Any]) -> str:
     m = document["metrics"]
     if m is None:
-        return f"""**No fin qualifies**: {document["failure"]}. No vehicle file is written."""
+        failure = document["failure"]
+        return f"""**No qualifying fin cruises at the target**: {failure}. No vehicle file is written."""
     return f"""The smallest qualifying span at L_f = {m["length"]:.3f} m whose straight cruise is
 U* = {document["target_speed"]:.3f} m/s (Brent's method between the two neighbouring qualifying
 spans of the table that enclose it):
@@ -230,12 +231,13 @@ RESULT_ROWS = (
 def calibration_table(document: dict[str, Any]) -> Table:
     """The calibrated span and what the fin does with it (``bauv calibrate``, ``bauv report``)."""
     landscape = document["landscape"]
-    qualified = sum(1 for point in landscape if point.get("qualifies"))
+    judged = all("qualifies" in point for point in landscape)  # files before issue 17 carry no verdict
+    qualified = f", {sum(1 for point in landscape if point['qualifies'])} qualify" if judged else ""
     span = "no qualifying span" if document["span"] is None else f"span s = {document['span']:.4f} m"
     table = Table(
         title=f"Free-swimming fin calibration of {literal(document['vehicle'])}: {span} "
         f"for a straight cruise at {document['target_speed']:.4g} m/s "
-        f"({len(landscape)} fins in the landscape, {qualified} qualify)"
+        f"({len(landscape)} fins in the landscape{qualified})"
     )
     for column, justify in (("quantity", "left"), ("value", "right"), ("unit", "left")):
         table.add_column(column, justify=justify)
