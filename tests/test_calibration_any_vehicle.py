@@ -255,6 +255,26 @@ def test_own_vehicle_calibrates_and_writes_a_valid_vehicle(tmp_path, vehicle, le
     calibrated = load_vehicle(out / "vehicle.yaml")
     assert calibrated.fin.span == pytest.approx(span)
     assert replaced(calibrated, {"fin.span": own.fin_span}) == own  # only the fin changed
+    _flies_a_square_of_15_lengths(tmp_path, out / "vehicle.yaml", length)
+
+
+def _flies_a_square_of_15_lengths(tmp_path, vehicle_file, length):
+    """Acceptance of issue 17: the square of 15 L (radius 0.31 L), default guidance otherwise."""
+    side, corners = 15 * length, [[1, 0], [1, 1], [0, 1], [0, 0]]
+    mission = {
+        "name": "square-15L",
+        "initial_state": {"position": [0.0, 0.0, 0.0], "attitude_deg": [0.0, 0.0, 0.0]},
+        "waypoints": [[side * x, side * y, 0.0] for x, y in corners],
+        "guidance": {"radius": 0.31 * length},
+        "simulation": {"max_time": 600.0, "coast_time": 5.0},
+    }
+    (tmp_path / "square.yaml").write_text(yaml.safe_dump(mission))
+    done = run_bauv(["mission", "square.yaml", "--vehicle", str(vehicle_file), "--out", "sq"], cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((tmp_path / "sq" / "summary.json").read_text())
+    assert all(leg["reached"] for leg in summary["legs"]) and len(summary["legs"]) == 4
+    assert summary["average_efficiency"] >= 80.0
+    assert min(leg["efficiency"] for leg in summary["legs"]) >= 60.0
 
 
 @pytest.mark.slow
