@@ -45,7 +45,8 @@ def test_one_schedule_entry_is_singular(tmp_path):
 
 def test_report_shows_a_calibration_and_names_every_result_file(tmp_path):
     (tmp_path / "cal").mkdir()
-    (tmp_path / "cal" / "calibration.json").write_text((DOCS / "calibration.json").read_text())
+    for name in ("calibration.json", "calibration.md", "vehicle.yaml"):  # the whole set of `--out docs`
+        (tmp_path / "cal" / name).write_bytes((DOCS / name).read_bytes())
     result = run_bauv(["report", "cal"], tmp_path)
     assert result.returncode == 0, result.stderr
     assert "span s = 0.0593 m" in " ".join(result.stdout.split())
