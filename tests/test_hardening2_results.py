@@ -417,7 +417,13 @@ def _damage_member(draw, out: Path, summary: str, member: str) -> None:
         _restamp(out, summary, member)  # a forger who recomputes the checksum
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+# derandomized: CI draws the same 25 damages every run (a new draw that fails would stop a
+# landing for a reason unrelated to it); explore more with --hypothesis-seed=N, as done for
+# seeds 11-16 when this was set.
+@settings(
+    max_examples=25, deadline=None, derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)  # fmt: skip
 @given(data=st.data())
 @pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_damaged_result_directories_never_crash_report_or_plot(made, tmp_path, monkeypatch, capsys, data):
@@ -473,3 +479,16 @@ def test_a_campaign_summary_whose_axes_are_a_number_is_refused_by_plot(tmp_path)
     with pytest.raises(InputError) as refused:
         _campaign_fields(_Fields(tmp_path / "campaign.json", document))
     assert refused.value.field == "axes"
+
+
+def test_a_value_rich_cannot_render_is_one_line_not_an_internal_error(tmp_path):
+    # found by the property test in CI: a campaign table cell altered to a float
+    # (rich's NotRenderableError, exit 1) is a damaged result (exit 2)
+    from rich.errors import NotRenderableError
+
+    from bauv_cli.cli.common import reported
+    from bauv_cli.config.errors import InputError
+
+    with pytest.raises(InputError) as refused, reported(tmp_path / "campaign.json"):
+        raise NotRenderableError("unable to render float")
+    assert "incomplete or altered result file" in refused.value.message

@@ -174,6 +174,29 @@ def about(file: Path | None) -> Iterator[None]:
         raise
 
 
+#: What drawing or printing a damaged result raises: a missing, mistyped or extreme field,
+#: or a value rich cannot render (``rich.errors.ConsoleError``, imported when it happens).
+DAMAGED_RESULT_ERRORS = (LookupError, AttributeError, TypeError, ValueError, ArithmeticError)
+
+
+@contextmanager
+def reported(file: Path) -> Iterator[None]:
+    """A result file the tables or figures cannot show (a damaged field) is bad input, one line.
+
+    The files were checked when read (bounded, finite, of their schema); what still fails
+    while printing or drawing them is a field altered to another type or an extreme value.
+    ``--debug`` shows the traceback.
+    """
+    from rich.errors import ConsoleError
+
+    try:
+        yield
+    except (*DAMAGED_RESULT_ERRORS, ConsoleError) as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(file, "", f"incomplete or altered result file ({str(exc)[:200]!r})") from None
+
+
 @contextmanager
 def result_fields(file: Path) -> Iterator[None]:
     """A result file that lacks a field the tables need is bad input, not a crash."""

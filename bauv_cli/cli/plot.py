@@ -82,6 +82,7 @@ def plot(
     """  # noqa: D301 - \b is click's no-rewrap marker
 
     def action() -> None:
-        draw_figures(directory, fmt.value)
+        with common.reported(directory):
+            draw_figures(directory, fmt.value)
 
     common.guarded(ctx, action)

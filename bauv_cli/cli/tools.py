@@ -7,8 +7,7 @@ module they only parse, call and print; what they run is imported when they run.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -106,15 +105,6 @@ def validate(
     common.guarded(ctx, action, every_problem=True)
 
 
-@contextmanager
-def _reported(file: Path) -> Iterator[None]:
-    """A result file the tables cannot print (a missing, mistyped or extreme field) is bad input."""
-    try:
-        yield
-    except (LookupError, AttributeError, TypeError, ValueError, ArithmeticError) as exc:
-        raise InputError(file, "", f"incomplete or altered result file ({str(exc)[:200]!r})") from None
-
-
 def _print_mission(document: dict[str, Any]) -> None:
     from bauv_cli.cli.mission import print_mission
 
@@ -188,7 +178,7 @@ def report(
         from bauv_cli.io.results import read_result_document
 
         result = read_result_document(directory)  # the kind by the summary's schema tag
-        with _reported(result.path):
+        with common.reported(result.path):
             REPORTS[result.kind](result.document)
 
     common.guarded(ctx, action)
