@@ -42,7 +42,13 @@ MAX_COORDINATE = 5000.0
 
 
 class Guidance(FileModel):
-    """Guidance settings (Section 2.6.1, Eqs. 51-53, Figure 10); every key has a default."""
+    """Guidance settings (Section 2.6.1, Eqs. 51-53, Figure 10); every key has a default.
+
+    The vehicle-dependent keys (``turn_radius``, ``lead_time``, ``approach_distance``,
+    ``cruise_frequency``, ``turn_frequency``) default to None: "from the vehicle", the values
+    its turning-circle trial gives (:mod:`bauv_cli.guidance.characteristics`; docs/model.md,
+    "Guidance defaults from the vehicle"). A value written in the file is used as is.
+    """
 
     law: Literal["paper", "proportional"] = Field(
         "paper",
@@ -67,8 +73,8 @@ class Guidance(FileModel):
         le=90.0,
         description="Heading-error band inside which the fin flaps full range, straight [deg].",
     )
-    lead_time: Real = Field(
-        1.0,
+    lead_time: Real | None = Field(
+        None,
         ge=0.0,
         le=60.0,
         description="paper law: the rules act on the heading error predicted this far ahead "
@@ -81,23 +87,23 @@ class Guidance(FileModel):
         description="paper law: a predicted error beyond it turns at turn_frequency; between "
         "the dead-band and it, half span at cruise_frequency, a gentler turn [deg].",
     )
-    approach_distance: Real = Field(
-        3.0,
+    approach_distance: Real | None = Field(
+        None,
         ge=0.0,
         le=1000.0,
         description="paper law: within this distance of the waypoint the dead-band shrinks to "
         "the angle that keeps the predicted miss within half the radius [m] (0: never).",
     )
-    cruise_frequency: Real = Field(
-        2.0, ge=MIN_FREQUENCY, le=MAX_FREQUENCY,
+    cruise_frequency: Real | None = Field(
+        None, ge=MIN_FREQUENCY, le=MAX_FREQUENCY,
         description="Full-range flapping frequency on course [Hz] (the paper: 2 Hz).",
     )  # fmt: skip
-    turn_frequency: Real = Field(
-        3.5, ge=MIN_FREQUENCY, le=MAX_FREQUENCY,
+    turn_frequency: Real | None = Field(
+        None, ge=MIN_FREQUENCY, le=MAX_FREQUENCY,
         description="Half-span biased flapping frequency in turns [Hz] (the paper: 3.5 Hz).",
     )  # fmt: skip
-    turn_radius: Real = Field(
-        1.0,
+    turn_radius: Real | None = Field(
+        None,
         ge=0.0,
         le=100.0,
         description="Turning radius the rules assume [m]: a target inside the turning circle "

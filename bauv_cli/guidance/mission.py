@@ -40,6 +40,11 @@ from bauv_cli.config.nomenclature import PATH_STATE as PATH_STATE
 from bauv_cli.config.scenario import Current
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.dynamics.plant import PlantModel
+from bauv_cli.guidance.characteristics import (
+    VEHICLE_FIELDS,
+    guidance_defaults,
+    vehicle_characteristics,
+)
 from bauv_cli.guidance.rules import (
     GuidanceSettings,
     decide,
@@ -176,9 +181,19 @@ class MissionRun:
 
 
 def guidance_settings(vehicle: Vehicle, mission: Mission) -> GuidanceSettings:
-    """The SI guidance settings of a mission, with the turning side of this vehicle's fin."""
-    sign = turn_sign(fin_load_model(vehicle), mission.guidance.turn_frequency)
-    return GuidanceSettings.from_file(mission.guidance, sign)
+    """The SI guidance settings of a mission, with the turning side of this vehicle's fin.
+
+    The vehicle-dependent keys the mission leaves out come from the vehicle's turning-circle
+    trial (:func:`~bauv_cli.guidance.characteristics.vehicle_characteristics`, cached), which
+    is flown only when one of them is left out.
+    """
+    guidance = mission.guidance
+    defaults = None
+    if any(getattr(guidance, name) is None for name in VEHICLE_FIELDS):
+        defaults = guidance_defaults(vehicle_characteristics(vehicle))
+    unsigned = GuidanceSettings.from_file(guidance, 1.0, defaults)
+    sign = turn_sign(fin_load_model(vehicle), unsigned.turn_frequency)
+    return replace(unsigned, turn_sign=sign)
 
 
 def _requested(before: MissionState, after: MissionState) -> dict:

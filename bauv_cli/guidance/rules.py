@@ -21,6 +21,7 @@ The side is derived from the propulsion model (:func:`turn_sign`), not assumed.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 from bauv_cli.config.mission import Guidance
@@ -37,6 +38,12 @@ from bauv_cli.simulation.waypoints import desired_heading, distance_to, heading_
 POSITIVE_BIAS_CASE = 2
 #: Table 3's half-span case whose bias is negative (centre to port).
 NEGATIVE_BIAS_CASE = 3
+#: The guidance's vehicle-dependent defaults as tuned on the paper's vehicle (before they came
+#: from the vehicle's trial): what :meth:`GuidanceSettings.from_file` uses without a vehicle.
+PAPER_VEHICLE_DEFAULTS = {
+    "turn_radius": 1.0, "lead_time": 1.0, "approach_distance": 3.0,
+    "cruise_frequency": 2.0, "turn_frequency": 3.5,
+}  # fmt: skip
 #: Bias below which the proportional law flaps full range [rad].
 SMALLEST_BIAS = math.radians(0.01)
 
@@ -77,6 +84,9 @@ class GuidanceSettings:
     turn_sign
         +1 when a positive bias (Table 3 case 2) turns the nose toward increasing psi, else -1
         (:func:`turn_sign`).
+    sources
+        (key, where its value came from) for each vehicle-dependent key: ``"file"`` (the
+        mission's own value), ``"vehicle"`` (the vehicle's trial) or ``"paper vehicle"``.
     """
 
     law: str
@@ -94,10 +104,30 @@ class GuidanceSettings:
     yaw_rate_gain: float
     max_bias: float
     turn_sign: float
+    sources: tuple[tuple[str, str], ...] = ()
 
     @classmethod
-    def from_file(cls, guidance: Guidance, sign: float) -> GuidanceSettings:
-        """Settings of a validated ``guidance`` block (degrees to radians)."""
+    def from_file(
+        cls, guidance: Guidance, sign: float, defaults: Mapping[str, float] | None = None
+    ) -> GuidanceSettings:
+        """Settings of a validated ``guidance`` block (degrees to radians).
+
+        A vehicle-dependent key left None in the file takes its value from ``defaults`` (the
+        vehicle's, :func:`~bauv_cli.guidance.characteristics.guidance_defaults`), else from
+        :data:`PAPER_VEHICLE_DEFAULTS`; ``sources`` records which (``"file"``, ``"vehicle"`` or
+        ``"paper vehicle"``) for each of those keys.
+        """
+        values, sources = {}, []
+        for name in PAPER_VEHICLE_DEFAULTS:
+            written = getattr(guidance, name)
+            if written is not None:
+                values[name], source = float(written), "file"
+            elif defaults is not None:
+                values[name], source = float(defaults[name]), "vehicle"
+            else:
+                values[name], source = PAPER_VEHICLE_DEFAULTS[name], "paper vehicle"
+            sources.append((name, source))
+        guidance = guidance.model_copy(update=values)
         return cls(
             law=guidance.law,
             radius=guidance.radius,
@@ -114,6 +144,7 @@ class GuidanceSettings:
             yaw_rate_gain=guidance.yaw_rate_gain,
             max_bias=math.radians(guidance.max_bias_deg),
             turn_sign=sign,
+            sources=tuple(sources),
         )
 
 

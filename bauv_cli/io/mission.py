@@ -43,7 +43,7 @@ def guidance_block(run: MissionRun) -> dict[str, Any]:
         "cruise_frequency": s.cruise_frequency,
         "turn_frequency": s.turn_frequency, "turn_radius": s.turn_radius, "gain": s.gain,
         "yaw_rate_gain": s.yaw_rate_gain, "max_bias_deg": math.degrees(s.max_bias),
-        "turn_sign": s.turn_sign,
+        "turn_sign": s.turn_sign, "sources": dict(s.sources),
     }  # fmt: skip
 
 

@@ -1,0 +1,187 @@
+"""A vehicle's measured manoeuvring characteristics and the guidance defaults they give.
+
+:func:`vehicle_characteristics` flies the turning-circle trial (:mod:`bauv_cli.guidance.maneuver`)
+once per vehicle, at the Froude-scaled cruise and turn frequencies, and caches its figures by
+a hash of the vehicle's content and the package version (docs/model.md, "Guidance defaults
+from the vehicle"). :func:`guidance_defaults` turns them into the vehicle-dependent defaults
+of the guidance: ``turn_radius``, ``lead_time``, ``approach_distance``, ``cruise_frequency``
+and ``turn_frequency`` (the dead-band stays an angle).
+
+The cache is a directory of small ``key = value`` text files: ``$BAUV_CACHE_DIR``, else
+``$XDG_CACHE_HOME/bauv``, else ``~/.cache/bauv``. A directory that cannot be written (a
+read-only install, a Dask worker without a home) leaves the figures in memory only; a damaged
+file is ignored and the trial run again. Files are written atomically (a temporary file
+renamed over the name), so two workers measuring the same vehicle never read half a file.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import tempfile
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+
+from bauv_cli import __version__
+from bauv_cli.config.nomenclature import MAX_FREQUENCY, MIN_FREQUENCY
+from bauv_cli.config.schema import Vehicle
+from bauv_cli.guidance.maneuver import PAPER_LENGTH, ManeuverSettings, froude_turn_frequency, run_trial
+
+#: The paper's full-range cruise frequency [Hz] (Froude-scaled to other hulls).
+PAPER_CRUISE_FREQUENCY = 2.0
+#: The paper's lead time [s] and approach distance [m] (tuned on the paper's vehicle).
+PAPER_LEAD_TIME, PAPER_APPROACH_DISTANCE = 1.0, 3.0
+#: The turning-circle trial on the paper's vehicle (``bauv maneuver turning-circle``): the
+#: time to 90 deg of heading change [s] and the steady radius [m] the paper values go with
+#: (4 significant digits).
+PAPER_TIME_TO_90, PAPER_STEADY_RADIUS = 2.677, 0.7634
+#: The vehicle-dependent fields of the ``guidance`` block.
+VEHICLE_FIELDS = ("turn_radius", "lead_time", "approach_distance", "cruise_frequency", "turn_frequency")
+#: Significant digits the derived defaults keep (they are written into the summary).
+DIGITS = 3
+#: In-process cache: key -> characteristics (also what an unwritable directory falls back to).
+_MEMORY: dict[str, VehicleCharacteristics] = {}
+
+
+@dataclass(frozen=True)
+class VehicleCharacteristics:
+    """What the turning-circle trial measured on one vehicle (SI).
+
+    Attributes
+    ----------
+    hull_length
+        L [m].
+    cruise_frequency, turn_frequency
+        The approach and turn frequencies the trial flew [Hz].
+    approach_speed
+        Mean speed of the straight approach [m/s].
+    steady_radius
+        Radius of the circle fitted to the steady turn [m].
+    steady_yaw_rate
+        Yaw rate of the steady turn [rad/s].
+    time_to_90
+        Time from the execute to 90 deg of heading change [s].
+    tactical_diameter
+        Transfer at 180 deg of heading change [m].
+    """
+
+    hull_length: float
+    cruise_frequency: float
+    turn_frequency: float
+    approach_speed: float
+    steady_radius: float
+    steady_yaw_rate: float
+    time_to_90: float
+    tactical_diameter: float
+
+
+def _clipped(frequency: float) -> float:
+    return round(min(MAX_FREQUENCY, max(MIN_FREQUENCY, frequency)), 6)
+
+
+def trial_frequencies(vehicle: Vehicle) -> tuple[float, float]:
+    """The Froude-scaled cruise 2 sqrt(0.6446/L) and turn 3.5 sqrt(0.6446/L) frequencies [Hz]."""
+    length = vehicle.hull.l
+    cruise = PAPER_CRUISE_FREQUENCY * math.sqrt(PAPER_LENGTH / length)
+    return _clipped(cruise), _clipped(froude_turn_frequency(length))
+
+
+def measure_characteristics(vehicle: Vehicle) -> VehicleCharacteristics:
+    """Fly the turning-circle trial on ``vehicle`` (no cache); ValueError if it does not settle."""
+    cruise, turn = trial_frequencies(vehicle)
+    settings = ManeuverSettings("turning-circle", frequency=cruise, turn_frequency=turn)
+    run = run_trial(vehicle, settings.resolved(vehicle))
+    figures = run.figures
+    needed = ("approach_speed", "steady_radius", "steady_yaw_rate", "time_to_90", "tactical_diameter")
+    missing = [key for key in needed if not _finite(figures.get(key))]
+    if not run.settled or missing:
+        raise ValueError(
+            f"the turning-circle trial gives no guidance defaults for vehicle {vehicle.name!r}: "
+            f"{run.reason or 'no ' + ', '.join(missing)}; write them in the mission's guidance block"
+        )
+    return VehicleCharacteristics(vehicle.hull.l, cruise, turn, *(float(figures[key]) for key in needed))
+
+
+def _finite(value: object) -> bool:
+    return isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0
+
+
+def cache_key(vehicle: Vehicle) -> str:
+    """sha256 of the vehicle's content (its model_dump JSON) and the package version."""
+    content = f"bauv {__version__}\n{vehicle.model_dump_json()}"
+    return hashlib.sha256(content.encode()).hexdigest()
+
+
+def cache_directory() -> Path:
+    """``$BAUV_CACHE_DIR``, else ``$XDG_CACHE_HOME/bauv``, else ``~/.cache/bauv``."""
+    if os.environ.get("BAUV_CACHE_DIR"):
+        return Path(os.environ["BAUV_CACHE_DIR"])
+    if os.environ.get("XDG_CACHE_HOME"):
+        return Path(os.environ["XDG_CACHE_HOME"]) / "bauv"
+    return Path.home() / ".cache" / "bauv"
+
+
+def _read(path: Path) -> VehicleCharacteristics | None:
+    """The characteristics in ``path``, or None if it is missing or damaged."""
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+        values = dict(line.split(" = ", 1) for line in lines if line and not line.startswith("#"))
+        numbers = {f.name: float(values[f.name]) for f in fields(VehicleCharacteristics)}
+    except (OSError, ValueError, KeyError, UnicodeDecodeError):
+        return None
+    if not all(math.isfinite(v) and v > 0.0 for v in numbers.values()):
+        return None
+    return VehicleCharacteristics(**numbers)
+
+
+def _write(path: Path, found: VehicleCharacteristics) -> None:
+    """Write atomically (a temporary file renamed over ``path``); silent when not writable."""
+    text = "# bauv vehicle characteristics (turning-circle trial)\n" + "".join(
+        f"{name} = {value!r}\n" for name, value in asdict(found).items()
+    )
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".txt")
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            stream.write(text)
+        os.replace(temporary, path)
+    except OSError:
+        return
+
+
+def vehicle_characteristics(vehicle: Vehicle) -> VehicleCharacteristics:
+    """The vehicle's characteristics: from memory, else the cache directory, else the trial."""
+    key = cache_key(vehicle)
+    if key in _MEMORY:
+        return _MEMORY[key]
+    path = cache_directory() / f"characteristics-{key}.txt"
+    found = _read(path)
+    if found is None:
+        found = measure_characteristics(vehicle)
+        _write(path, found)
+    _MEMORY[key] = found
+    return found
+
+
+def _significant(value: float) -> float:
+    return float(f"{value:.{DIGITS}g}")
+
+
+def guidance_defaults(found: VehicleCharacteristics) -> dict[str, float]:
+    """The vehicle-dependent guidance defaults (docs/model.md, "Guidance defaults from the vehicle").
+
+    ``turn_radius`` = the steady radius; ``cruise_frequency`` and ``turn_frequency`` = the
+    trial's; ``lead_time`` = 1 s x time_to_90 / 2.677 s (the yaw response scales with the time
+    the vehicle takes to turn); ``approach_distance`` = 3 m x steady_radius / 0.7634 m (the
+    geometry of the approach scales with the turning circle).
+    """
+    return {
+        "turn_radius": _significant(found.steady_radius),
+        "lead_time": _significant(PAPER_LEAD_TIME * found.time_to_90 / PAPER_TIME_TO_90),
+        "approach_distance": _significant(
+            PAPER_APPROACH_DISTANCE * found.steady_radius / PAPER_STEADY_RADIUS
+        ),
+        "cruise_frequency": found.cruise_frequency,
+        "turn_frequency": found.turn_frequency,
+    }
