@@ -30,12 +30,15 @@ from bauv_cli.guidance.maneuver import PAPER_LENGTH, ManeuverSettings, froude_tu
 
 #: The paper's full-range cruise frequency [Hz] (Froude-scaled to other hulls).
 PAPER_CRUISE_FREQUENCY = 2.0
-#: The paper's lead time [s] and approach distance [m] (tuned on the paper's vehicle).
-PAPER_LEAD_TIME, PAPER_APPROACH_DISTANCE = 1.0, 3.0
+#: The paper's lead time [s] (tuned on the paper's vehicle).
+PAPER_LEAD_TIME = 1.0
+#: Approach distance in steady turning radii [-] (docs/model.md, "Guidance defaults from the
+#: vehicle": the paper vehicle's 3 m is 3.9 R; 7 R flies the 15-L square on 10 of 11
+#: Froude-scaled copies of it, 3.9 R on 6).
+APPROACH_RADII = 7.0
 #: The turning-circle trial on the paper's vehicle (``bauv maneuver turning-circle``): the
-#: time to 90 deg of heading change [s] and the steady radius [m] the paper values go with
-#: (4 significant digits).
-PAPER_TIME_TO_90, PAPER_STEADY_RADIUS = 2.677, 0.7634
+#: time to 90 deg of heading change [s] the paper's lead time goes with (4 significant digits).
+PAPER_TIME_TO_90 = 2.677
 #: The vehicle-dependent fields of the ``guidance`` block.
 VEHICLE_FIELDS = ("turn_radius", "lead_time", "approach_distance", "cruise_frequency", "turn_frequency")
 #: Significant digits the derived defaults keep (they are written into the summary).
@@ -173,15 +176,13 @@ def guidance_defaults(found: VehicleCharacteristics) -> dict[str, float]:
 
     ``turn_radius`` = the steady radius; ``cruise_frequency`` and ``turn_frequency`` = the
     trial's; ``lead_time`` = 1 s x time_to_90 / 2.677 s (the yaw response scales with the time
-    the vehicle takes to turn); ``approach_distance`` = 3 m x steady_radius / 0.7634 m (the
-    geometry of the approach scales with the turning circle).
+    the vehicle takes to turn); ``approach_distance`` = 7 steady radii (the geometry of the
+    final approach scales with the turning circle).
     """
     return {
         "turn_radius": _significant(found.steady_radius),
         "lead_time": _significant(PAPER_LEAD_TIME * found.time_to_90 / PAPER_TIME_TO_90),
-        "approach_distance": _significant(
-            PAPER_APPROACH_DISTANCE * found.steady_radius / PAPER_STEADY_RADIUS
-        ),
+        "approach_distance": _significant(APPROACH_RADII * found.steady_radius),
         "cruise_frequency": found.cruise_frequency,
         "turn_frequency": found.turn_frequency,
     }
