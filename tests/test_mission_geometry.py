@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from bauv_cli.config.loading import builtin_missions, load_mission
-from bauv_cli.config.mission import Guidance, Mission
+from bauv_cli.config.mission import Mission
 from bauv_cli.config.overrides import replaced
-from bauv_cli.guidance.mission import run_mission
+from bauv_cli.guidance.mission import guidance_settings, run_mission
 from bauv_cli.metrics.legs import leg_table
 
 pytestmark = pytest.mark.slow
@@ -91,15 +91,19 @@ def test_moved_missions_fly_the_same_legs(vehicle, table5_legs, transform):
         assert leg.arrival_time == pytest.approx(reference.arrival_time, abs=3.0)
 
 
-#: The shipped guidance's thresholds (config/mission.py); each is moved by -50 % and +50 %.
-DEFAULTS = {"deadband_deg": 10.0, "update_period": 0.5, "lead_time": 1.0, "turn_radius": 1.0,
-            "radius": 0.2, "sharp_turn_deg": 30.0, "approach_distance": 3.0}  # fmt: skip
+#: The shipped guidance's thresholds for the built-in vehicle (config/mission.py; lead_time,
+#: turn_radius, approach_distance from its turning-circle trial, guidance.characteristics);
+#: each is moved by -50 % and +50 %.
+DEFAULTS = {"deadband_deg": 10.0, "update_period": 0.5, "lead_time": 1.0, "turn_radius": 0.763,
+            "radius": 0.2, "sharp_turn_deg": 30.0, "approach_distance": 5.34}  # fmt: skip
 NEIGHBOURS = [(name, factor * value) for name, value in DEFAULTS.items() for factor in (0.5, 1.5)]
 
 
-def test_the_neighbours_are_those_of_the_shipped_defaults():
-    defaults = Guidance()
-    assert {name: getattr(defaults, name) for name in DEFAULTS} == DEFAULTS
+def test_the_neighbours_are_those_of_the_shipped_defaults(vehicle):
+    settings = guidance_settings(vehicle, load_mission(builtin_missions()["paper-table4"]))
+    in_file_units = {**vars(settings), "deadband_deg": math.degrees(settings.deadband),
+                     "sharp_turn_deg": math.degrees(settings.sharp_turn)}  # fmt: skip
+    assert {name: in_file_units[name] for name in DEFAULTS} == pytest.approx(DEFAULTS)
 
 
 @pytest.mark.parametrize("name", ["paper-table4", "paper-table5", "square"])
