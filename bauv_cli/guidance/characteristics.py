@@ -24,6 +24,7 @@ from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
 from bauv_cli import __version__
+from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.nomenclature import MAX_FREQUENCY, MIN_FREQUENCY
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.guidance.maneuver import PAPER_LENGTH, ManeuverSettings, froude_turn_frequency, run_trial
@@ -91,7 +92,7 @@ def trial_frequencies(vehicle: Vehicle) -> tuple[float, float]:
 
 
 def measure_characteristics(vehicle: Vehicle) -> VehicleCharacteristics:
-    """Fly the turning-circle trial on ``vehicle`` (no cache); ValueError if it does not settle."""
+    """Fly the turning-circle trial on ``vehicle`` (no cache); SimulationError if it does not settle."""
     cruise, turn = trial_frequencies(vehicle)
     settings = ManeuverSettings("turning-circle", frequency=cruise, turn_frequency=turn)
     run = run_trial(vehicle, settings.resolved(vehicle))
@@ -99,7 +100,7 @@ def measure_characteristics(vehicle: Vehicle) -> VehicleCharacteristics:
     needed = ("approach_speed", "steady_radius", "steady_yaw_rate", "time_to_90", "tactical_diameter")
     missing = [key for key in needed if not _finite(figures.get(key))]
     if not run.settled or missing:
-        raise ValueError(
+        raise SimulationError(
             f"the turning-circle trial gives no guidance defaults for vehicle {vehicle.name!r}: "
             f"{run.reason or 'no ' + ', '.join(missing)}; write them in the mission's guidance block"
         )
