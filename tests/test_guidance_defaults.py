@@ -175,7 +175,6 @@ def _square_of_15_lengths(length: float) -> Mission:
     )
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("k", [0.55, 2.0])
 def test_vehicles_not_tuned_for_fly_the_square_with_their_own_defaults(cache, k):
     vehicle = scale_vehicle(load_vehicle(), k)
