@@ -21,7 +21,7 @@ from bauv_cli.metrics.legs import leg_table
 VEHICLE_FIELDS = ("turn_radius", "lead_time", "approach_distance", "cruise_frequency", "turn_frequency")
 FAKE = VehicleCharacteristics(
     hull_length=0.6446, cruise_frequency=2.0, turn_frequency=3.5, approach_speed=0.75,
-    steady_radius=0.5, steady_yaw_rate=0.4, time_to_90=5.354, tactical_diameter=1.0,
+    steady_radius=0.5, steady_yaw_rate=0.4, time_to_90=5.3534, tactical_diameter=1.0,
 )  # fmt: skip
 
 
@@ -59,8 +59,8 @@ def test_the_defaults_follow_the_vehicles_turning_circle(cache):
     ).figures
     settings = guidance_settings(vehicle, _empty_guidance_mission())
     assert settings.turn_radius == pytest.approx(figures["steady_radius"], rel=5e-3)
-    assert settings.lead_time == pytest.approx(1.0 * figures["time_to_90"] / 2.677, rel=5e-3)
-    assert settings.approach_distance == pytest.approx(7.0 * figures["steady_radius"], rel=5e-3)
+    assert settings.lead_time == pytest.approx(1.0 * figures["time_to_90"] / 2.6767, rel=5e-3)
+    assert settings.approach_distance == pytest.approx(9.0 * figures["steady_radius"], rel=5e-3)
     assert (settings.cruise_frequency, settings.turn_frequency) == pytest.approx((2.0, 3.5))
     assert dict(settings.sources) == dict.fromkeys(VEHICLE_FIELDS, "vehicle")
     assert settings.turn_radius < 0.8  # not the 1.0 m tuned by hand
@@ -77,7 +77,7 @@ def test_the_rules_applied_to_given_characteristics(counted):
     settings = guidance_settings(load_vehicle(), _empty_guidance_mission())
     assert settings.turn_radius == 0.5
     assert settings.lead_time == pytest.approx(2.0)  # time_to_90 twice the paper vehicle's
-    assert settings.approach_distance == pytest.approx(3.5)  # 7 x 0.5 m
+    assert settings.approach_distance == pytest.approx(4.5)  # 9 x 0.5 m
     assert len(counted) == 1
 
 
@@ -143,7 +143,7 @@ def test_a_missions_own_values_win_and_the_summary_says_where_each_came_from(cou
     )
     settings = guidance_settings(load_vehicle(), mission)
     assert settings.turn_radius == 2.5 and settings.cruise_frequency == 1.8
-    assert settings.approach_distance == pytest.approx(3.5)  # still the vehicle's
+    assert settings.approach_distance == pytest.approx(4.5)  # still the vehicle's
     block = guidance_block(SimpleNamespace(settings=settings))
     assert block["turn_radius"] == 2.5
     assert block["sources"] == {

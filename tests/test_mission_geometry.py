@@ -94,8 +94,8 @@ def test_moved_missions_fly_the_same_legs(vehicle, table5_legs, transform):
 #: The shipped guidance's thresholds for the built-in vehicle (config/mission.py; lead_time,
 #: turn_radius, approach_distance from its turning-circle trial, guidance.characteristics);
 #: each is moved by -50 % and +50 %.
-DEFAULTS = {"deadband_deg": 10.0, "update_period": 0.5, "lead_time": 1.0, "turn_radius": 0.763,
-            "radius": 0.2, "sharp_turn_deg": 30.0, "approach_distance": 5.34}  # fmt: skip
+DEFAULTS = {"deadband_deg": 10.0, "update_period": 0.5, "lead_time": 1.0, "turn_radius": 0.7634,
+            "radius": 0.2, "sharp_turn_deg": 30.0, "approach_distance": 6.871}  # fmt: skip
 NEIGHBOURS = [(name, factor * value) for name, value in DEFAULTS.items() for factor in (0.5, 1.5)]
 
 

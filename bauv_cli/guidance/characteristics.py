@@ -34,16 +34,16 @@ PAPER_CRUISE_FREQUENCY = 2.0
 #: The paper's lead time [s] (tuned on the paper's vehicle).
 PAPER_LEAD_TIME = 1.0
 #: Approach distance in steady turning radii [-] (docs/model.md, "Guidance defaults from the
-#: vehicle": the paper vehicle's 3 m is 3.9 R; 7 R flies the 15-L square on 10 of 11
-#: Froude-scaled copies of it, 3.9 R on 6).
-APPROACH_RADII = 7.0
+#: vehicle": the paper vehicle's 3 m is 3.9 R; 9 R flies the 15-L square on 11 of 11
+#: Froude-scaled copies of it and on both calibrated vehicles of the tests, 3.9 R on 6 of 11).
+APPROACH_RADII = 9.0
 #: The turning-circle trial on the paper's vehicle (``bauv maneuver turning-circle``): the
-#: time to 90 deg of heading change [s] the paper's lead time goes with (4 significant digits).
-PAPER_TIME_TO_90 = 2.677
+#: time to 90 deg of heading change [s] the paper's lead time goes with (5 significant digits).
+PAPER_TIME_TO_90 = 2.6767
 #: The vehicle-dependent fields of the ``guidance`` block.
 VEHICLE_FIELDS = ("turn_radius", "lead_time", "approach_distance", "cruise_frequency", "turn_frequency")
 #: Significant digits the derived defaults keep (they are written into the summary).
-DIGITS = 3
+DIGITS = 4
 #: In-process cache: key -> characteristics (also what an unwritable directory falls back to).
 _MEMORY: dict[str, VehicleCharacteristics] = {}
 
@@ -176,8 +176,8 @@ def guidance_defaults(found: VehicleCharacteristics) -> dict[str, float]:
     """The vehicle-dependent guidance defaults (docs/model.md, "Guidance defaults from the vehicle").
 
     ``turn_radius`` = the steady radius; ``cruise_frequency`` and ``turn_frequency`` = the
-    trial's; ``lead_time`` = 1 s x time_to_90 / 2.677 s (the yaw response scales with the time
-    the vehicle takes to turn); ``approach_distance`` = 7 steady radii (the geometry of the
+    trial's; ``lead_time`` = 1 s x time_to_90 / 2.6767 s (the yaw response scales with the time
+    the vehicle takes to turn); ``approach_distance`` = 9 steady radii (the geometry of the
     final approach scales with the turning circle).
     """
     return {
