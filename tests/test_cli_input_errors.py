@@ -173,6 +173,7 @@ def test_report_refuses_broken_result_files(tmp_path, text, words):
     assert "Traceback" not in result.stderr
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_vehicle_file_alone_is_not_judged_by_a_step_it_does_not_have(tmp_path):
     """Fast limb gains need a small simulation.dt, which only a scenario sets."""
     fast = tmp_path / "fast.yaml"

@@ -332,6 +332,7 @@ def test_other_commands_print_the_first_problem_with_its_suggestion(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_suggestion_inside_a_list_an_optional_section_and_a_vehicle(tmp_path):
     data = _builtin_vehicle()
     data["mechanism"]["kpp"] = data["mechanism"].pop("kp")

@@ -105,6 +105,7 @@ def test_the_closest_approach_agrees_between_the_kernel_and_the_reference(vehicl
     assert a.closest < a.distance
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_waypoint_spacing_is_3d(tmp_path):
     """Above one another but far apart in depth: not within the radius (was refused in 2-D)."""
     file = _mission(tmp_path / "spaced.yaml", (0.0, 0.0, 0.0), [(0.1, 0.0, 2.0), (0.1, 0.1, 3.0)])
@@ -133,6 +134,7 @@ def test_the_leg_table_wraps_between_points_at_80_columns(tmp_path):
     assert "E_d after the coast" in done.stdout.replace("\n", " ")  # the caption explains it
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_sheared_current_deep_down_is_refused(tmp_path):
     extra = "environment: {current: {speed: 0.1, shear: 1.0}}\n"
     deep = _mission(tmp_path / "deep.yaml", (1.0, 0.0, 0.0), [(-5.0, 15.0, 50.0)], extra=extra)
@@ -176,6 +178,7 @@ def test_a_vehicle_that_leaves_the_water_fails_on_both_paths(vehicle):
     assert "left the water" in messages[0]
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_leaping_vehicle_does_not_arrive(vehicle, tmp_path):
     import yaml
 
@@ -189,6 +192,7 @@ def test_a_leaping_vehicle_does_not_arrive(vehicle, tmp_path):
     assert "Traceback" not in done.stderr
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_validate_checks_a_vehicles_gains_at_the_default_step(vehicle, tmp_path):
     import yaml
 

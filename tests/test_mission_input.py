@@ -97,6 +97,7 @@ def test_report_refuses_a_damaged_mission_summary(tmp_path, paper):
     assert "Traceback" not in result.stderr
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_shipped_missions_validate(tmp_path):
     for name in ("paper-table4", "paper-table5", "square"):
         result = run_bauv(["validate", name], tmp_path)
@@ -123,6 +124,7 @@ def test_user_text_in_a_mission_is_printed_literally(tmp_path):
     assert "\x1b" not in result.stdout
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_mission_out_of_time_exits_1_with_its_results_and_report_shows_them(tmp_path):
     data = _mission(simulation={"max_time": 4.0, "coast_time": 0.0})
     path = tmp_path / "short.yaml"

@@ -53,6 +53,7 @@ def test_the_checkout_scenarios_are_the_packaged_ones():
         assert checkout.read_text() == path.read_text()
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_a_builtin_scenario_runs_by_name_from_any_directory(tmp_path):
     result = run_bauv(["validate", "sideways"], tmp_path)
     assert result.returncode == 0, result.stderr

@@ -156,6 +156,7 @@ def test_actuator_block_says_the_limbs_are_too_slow(sideways_pd):
     assert any("rated" in w for w in report.warnings)
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_sweep_command_writes_the_contract_files(tmp_path):
     result = run_bauv(["sweep", "--controller", "ideal"], tmp_path)
     assert result.returncode == 0, result.stderr

@@ -59,6 +59,7 @@ def test_a_fin_that_ends_inside_the_hull_is_refused(tmp_path):
     assert "fin.length" in line and "ends inside the hull" in line, line
 
 
+@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_limbs_shorter_than_the_actuator_at_rest_are_a_warning_not_an_error(tmp_path):
     result = run_bauv(["validate", str(builtin_vehicle_path())], tmp_path)
     assert result.returncode == 0
