@@ -80,7 +80,7 @@ def _publish(
     )
     paths = write_calibration(out, document, markdown, vehicle_yaml)
     common.console.print(calibration_table(document))
-    common.say("wrote " + ", ".join(str(p) for p in paths))
+    common.said_wrote(paths)
 
 
 def _optional(check: Callable[[float], float]) -> Callable[[float | None], float | None]:
@@ -119,11 +119,10 @@ def calibrate(
     def action() -> None:
         from bauv_cli.config.errors import SimulationError
         from bauv_cli.config.loading import load_vehicle
-        from bauv_cli.io.files import check_output_dir
         from bauv_cli.simulation.calibration import calibrate_span, default_target_speed, fin_landscape
         from bauv_cli.simulation.checks import check_runnable
 
-        check_output_dir(out, inputs=(vehicle,))
+        common.output_dir(out, (vehicle,))
         model = load_vehicle(vehicle)
         target = default_target_speed(model) if speed is None else speed
         with common.about(vehicle), model_fields_named():

@@ -216,7 +216,7 @@ def _resume_and_fly(
     paths = store.publish(table, document)
     try:
         print_campaign(document, failed_examples(columns))
-        common.say("wrote " + ", ".join(str(p) for p in paths))
+        common.said_wrote(paths)
     except KeyboardInterrupt as exc:
         code = common.TERMINATED if isinstance(exc, common.Terminated) else common.INTERRUPTED
         word = "terminated" if code == common.TERMINATED else "interrupted"
@@ -236,13 +236,10 @@ def _prepared_and_target(
     """Every check before the lock and the cluster: the options, the output folder, the file."""
     from bauv_cli.campaign.setup import prepare_campaign
     from bauv_cli.io.campaign import check_layout
-    from bauv_cli.io.files import check_output_dir
 
     if scheduler is not None and not scheduler.strip():
         raise InputError(None, "--scheduler", "empty address: give tcp://HOST:PORT, or leave the option out")
-    target = check_output_dir(
-        out or Path("outputs/campaign") / campaign_file.stem, inputs=(campaign_file, vehicle)
-    )
+    target = common.output_dir(out or Path("outputs/campaign") / campaign_file.stem, (campaign_file, vehicle))
     if not campaign_file.exists():
         raise InputError(campaign_file, "", "file does not exist")
     prepared = prepare_campaign(campaign_file, vehicle)

@@ -29,10 +29,9 @@ def coeffs(
     def action() -> None:
         from bauv_cli.config.loading import load_vehicle
         from bauv_cli.io.coeffs import coeffs_document, write_coeffs
-        from bauv_cli.io.files import check_output_dir
         from bauv_cli.io.tables import coefficients_table, geometry_table
 
-        check_output_dir(out, inputs=(vehicle,))
+        common.output_dir(out, (vehicle,))
         model = load_vehicle(vehicle)
         document = coeffs_document(model)
         paths = write_coeffs(out, document)  # files first: a closed pipe cannot lose them
@@ -41,6 +40,6 @@ def coeffs(
         if document["overridden"]:
             overridden = ", ".join(document["overridden"])
             common.console.print(f"[yellow]overridden from the vehicle file:[/] {literal(overridden)}")
-        common.say("wrote " + ", ".join(str(p) for p in paths))
+        common.said_wrote(paths)
 
     common.guarded(ctx, action)

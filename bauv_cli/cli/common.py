@@ -14,7 +14,7 @@ import math
 import os
 import sys
 import traceback
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -125,6 +125,25 @@ def fail(message: str) -> NoReturn:
 def say(text: str) -> None:
     """Print a line of plain text (paths, names, values from the user) literally."""
     console.print(visible(text), markup=False, highlight=False, soft_wrap=True)
+
+
+def said_wrote(paths: Sequence[Path]) -> None:
+    """The last line of a command that wrote results: ``wrote PATH, PATH``."""
+    say("wrote " + ", ".join(str(p) for p in paths))
+
+
+def output_dir(out: Path, inputs: Sequence[Path | None], plot: bool = False) -> Path:
+    """Check the output directory (and, with ``--plot``, its ``figures/``) before any run.
+
+    Both are checked before a run that might take long; ``inputs`` are the files the command
+    reads, which no result may replace (:func:`bauv_cli.io.files.check_output_dir`).
+    """
+    from bauv_cli.io.files import check_output_dir
+
+    target = check_output_dir(out, inputs=tuple(inputs))
+    if plot:
+        check_output_dir(target / "figures", inputs=tuple(inputs))
+    return target
 
 
 def note(text: str) -> None:

@@ -83,7 +83,7 @@ def fly_trial(settings: Any, vehicle: Path | None, target: Path, plot: bool) -> 
     common.console.print(maneuver_table(document))
     common.print_actuator(document["actuator"])
     common.print_warning(run.fin_flow.warning())
-    common.say("wrote " + ", ".join(str(p) for p in paths))
+    common.said_wrote(paths)
     plot_after(target, plot)
     if not run.settled:
         common.error_console.print(f"trial failed: {run.reason}", markup=False, highlight=False)
@@ -116,11 +116,8 @@ def maneuver(
 
     def action() -> None:
         from bauv_cli.guidance.maneuver import ManeuverSettings
-        from bauv_cli.io.files import check_output_dir
 
-        target = check_output_dir(out or Path("outputs/maneuver") / kind, inputs=(vehicle,))
-        if plot:
-            check_output_dir(target / "figures", inputs=(vehicle,))
+        target = common.output_dir(out or Path("outputs/maneuver") / kind, (vehicle,), plot)
         settings = ManeuverSettings(
             kind=kind, frequency=frequency, turn_frequency=turn_frequency, side=side.value,
             execute_deg=execute_deg,

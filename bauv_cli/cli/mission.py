@@ -78,14 +78,10 @@ def mission(
 
     def action() -> None:
         from bauv_cli.guidance.mission import run_mission
-        from bauv_cli.io.files import check_output_dir
         from bauv_cli.io.mission import mission_document, write_mission
 
-        target = check_output_dir(
-            out or Path("outputs/mission") / mission_file.stem, inputs=(mission_file, vehicle)
-        )
-        if plot:  # the figures' folder too, before a run that might take long
-            check_output_dir(target / "figures", inputs=(mission_file, vehicle))
+        default = Path("outputs/mission") / mission_file.stem
+        target = common.output_dir(out or default, (mission_file, vehicle), plot)
         plan, model, vehicle_path, plant = common.mission_and_vehicle(mission_file, vehicle)
         plan = _with_law(plan, law, mission_file)
         start = time.perf_counter()
@@ -95,7 +91,7 @@ def mission(
         paths = write_mission(target, run, document)
         print_mission(document)
         common.print_warning(run.fin_flow.warning())
-        common.say("wrote " + ", ".join(str(p) for p in paths))
+        common.said_wrote(paths)
         plot_after(target, plot)
         if not document["completed"]:
             raise typer.Exit(code=1)

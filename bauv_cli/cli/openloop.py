@@ -40,15 +40,11 @@ def openloop(
     """
 
     def action() -> None:
-        from bauv_cli.io.files import check_output_dir
         from bauv_cli.io.trajectory import final_state_table, openloop_document, write_openloop
         from bauv_cli.simulation.openloop import run_open_loop
 
-        target = check_output_dir(
-            out or Path("outputs/openloop") / scenario_file.stem, inputs=(scenario_file, vehicle)
-        )
-        if plot:  # the figures' folder too, before a run that might take long
-            check_output_dir(target / "figures", inputs=(scenario_file, vehicle))
+        default = Path("outputs/openloop") / scenario_file.stem
+        target = common.output_dir(out or default, (scenario_file, vehicle), plot)
         scenario, model, vehicle_path, plant = common.scenario_and_vehicle(scenario_file, vehicle)
         start = time.perf_counter()
         with (
@@ -62,7 +58,7 @@ def openloop(
         common.console.print(final_state_table(document))
         common.print_actuator(document["actuator"])
         common.print_warning(run.fin_flow.warning())
-        common.say("wrote " + ", ".join(str(p) for p in paths))
+        common.said_wrote(paths)
         plot_after(target, plot)
 
     common.guarded(ctx, action)

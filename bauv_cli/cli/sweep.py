@@ -60,14 +60,11 @@ def sweep(
 
     def action() -> None:
         from bauv_cli.config.loading import load_vehicle
-        from bauv_cli.io.files import check_output_dir
         from bauv_cli.io.sweep import sweep_document, sweep_table, write_sweep
         from bauv_cli.simulation.checks import check_runnable
         from bauv_cli.simulation.sweep import run_sweep, sweep_plan
 
-        target = check_output_dir(out or Path("outputs/sweep") / mode.value, inputs=(vehicle,))
-        if plot:  # the figures' folder too, before a run that might take long
-            check_output_dir(target / "figures", inputs=(vehicle,))
+        target = common.output_dir(out or Path("outputs/sweep") / mode.value, (vehicle,), plot)
         model = load_vehicle(vehicle)
         with common.about(vehicle):
             check_runnable(model, controller=controller.value)
@@ -78,7 +75,7 @@ def sweep(
         paths = write_sweep(target, result, document)
         common.console.print(sweep_table(document))
         common.print_actuator(document["actuator"])
-        common.say("wrote " + ", ".join(str(p) for p in paths))
+        common.said_wrote(paths)
         plot_after(target, plot)
 
     common.guarded(ctx, action)
