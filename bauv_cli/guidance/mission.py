@@ -30,6 +30,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.mission import Mission
 
 #: Mission columns sampled after the swimming outputs (interface contract).
@@ -173,6 +174,9 @@ class MissionRun:
     fin_flow: FinFlowReport
     schedule: tuple[tuple[float, FlappingParameters], ...] = ()
     current: Current = field(default_factory=Current)
+    #: The vehicle's steady turning radius from its turning-circle trial [m] (None when the
+    #: trial does not settle): the radius of the legs' turn-limited distance.
+    steady_radius: float | None = None
 
     @property
     def path_length(self) -> np.ndarray:
@@ -194,6 +198,14 @@ def guidance_settings(vehicle: Vehicle, mission: Mission) -> GuidanceSettings:
     unsigned = GuidanceSettings.from_file(guidance, 1.0, defaults)
     sign = turn_sign(fin_load_model(vehicle), unsigned.turn_frequency)
     return replace(unsigned, turn_sign=sign)
+
+
+def measured_steady_radius(vehicle: Vehicle) -> float | None:
+    """The steady radius of the vehicle's turning-circle trial [m] (cached), None if it fails."""
+    try:
+        return vehicle_characteristics(vehicle).steady_radius
+    except SimulationError:
+        return None
 
 
 def _requested(before: MissionState, after: MissionState) -> dict:
@@ -488,5 +500,5 @@ def run_mission(
         coast_time=sim.coast_time, actuator=actuator, tracking=tracking,
         fin_flow=fin_flow_report(result.output("fin_axial_flow")),
         schedule=tuple(flown_schedule(result, state0.command)),
-        current=mission.environment.current,
+        current=mission.environment.current, steady_radius=measured_steady_radius(vehicle),
     )  # fmt: skip
