@@ -50,10 +50,11 @@ class Guidance(FileModel):
     "Guidance defaults from the vehicle"). A value written in the file is used as is.
     """
 
-    law: Literal["paper", "proportional"] = Field(
-        "paper",
-        description="paper: if-then rules on the heading error (Figure 10); proportional: "
-        "bias proportional to the heading error with yaw-rate damping.",
+    law: Literal["los", "paper", "proportional"] = Field(
+        "los",
+        description="los: line-of-sight path following along each leg with integral action and "
+        "a crab into the current (the default); paper: if-then rules on the heading error "
+        "(Figure 10); proportional: bias proportional to the heading error with yaw-rate damping.",
     )
     radius: Real = Field(0.2, gt=0.0, le=100.0, description="Waypoint acceptance radius r [m].")
     update_period: Real = Field(
@@ -121,7 +122,22 @@ class Guidance(FileModel):
         15.0,
         gt=0.0,
         le=15.0,
-        description="proportional law: largest bias |b| [deg]; the amplitude is 30 deg - |b|.",
+        description="proportional and los laws: largest bias |b| [deg]; the amplitude is 30 deg - |b|.",
+    )
+    lookahead: Real | None = Field(
+        None, gt=0.0, le=1000.0,
+        description="los law: lookahead distance Delta along the leg [m] (default: from the "
+        "vehicle, 3 steady turning radii).",
+    )  # fmt: skip
+    integral_gain: Real = Field(
+        0.2, ge=0.0, le=10.0,
+        description="los law: kappa, the weight of the integrated cross-track error (ILOS) [-] "
+        "(0: plain LOS).",
+    )  # fmt: skip
+    current_known: bool = Field(
+        False,
+        description="los law: true: the crab angle uses the current's true value; false: the "
+        "current estimated from the velocity over ground (as a DVL or GNSS gives it).",
     )
 
 

@@ -126,9 +126,10 @@ CASE_ALIASES: dict[str, dict[str, int]] = {
 
 
 # -- guidance and calibration: choices and defaults of the command line ---------------------
-#: Guidance laws a mission can name: the paper's if-then rules, and a proportional bias with
-#: yaw-rate damping (beyond the paper).
-GUIDANCE_LAWS = ("paper", "proportional")
+#: Guidance laws a mission can name: line-of-sight path following (the default, beyond the
+#: paper), the paper's if-then rules, and a proportional bias with yaw-rate damping (beyond the
+#: paper).
+GUIDANCE_LAWS = ("los", "paper", "proportional")
 #: Default cruise target of the fin calibration [m/s] (docs/calibration.md, "Target").
 TARGET_CRUISE_SPEED = 0.75
 

@@ -41,7 +41,11 @@ APPROACH_RADII = 9.0
 #: time to 90 deg of heading change [s] the paper's lead time goes with (5 significant digits).
 PAPER_TIME_TO_90 = 2.6767
 #: The vehicle-dependent fields of the ``guidance`` block.
-VEHICLE_FIELDS = ("turn_radius", "lead_time", "approach_distance", "cruise_frequency", "turn_frequency")
+VEHICLE_FIELDS = (
+    "turn_radius", "lead_time", "approach_distance", "cruise_frequency", "turn_frequency", "lookahead",
+)  # fmt: skip
+#: The los law's lookahead distance in steady turning radii [-] (docs/model.md, "The los law").
+LOOKAHEAD_RADII = 3.0
 #: Significant digits the derived defaults keep (they are written into the summary).
 DIGITS = 4
 #: In-process cache: key -> characteristics (also what an unwritable directory falls back to).
@@ -186,4 +190,5 @@ def guidance_defaults(found: VehicleCharacteristics) -> dict[str, float]:
         "approach_distance": _significant(APPROACH_RADII * found.steady_radius),
         "cruise_frequency": found.cruise_frequency,
         "turn_frequency": found.turn_frequency,
+        "lookahead": _significant(LOOKAHEAD_RADII * found.steady_radius),
     }

@@ -24,6 +24,7 @@ ds/dt = |d(x, y, z)/dt| (Eq. 54), so that R_D is integrated with the states.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -46,12 +47,15 @@ from bauv_cli.guidance.characteristics import (
     guidance_defaults,
     vehicle_characteristics,
 )
+from bauv_cli.guidance.los import LegFrame, current_estimate, integral_step, is_straight
 from bauv_cli.guidance.rules import (
     GuidanceSettings,
+    LosInputs,
     decide,
     desired_heading,
     distance_to,
     heading_error,
+    los_rule,
     mirror_consistent,
     turn_sign,
 )
@@ -75,6 +79,9 @@ from bauv_cli.simulation.swim import (
     swim_rhs,
 )
 from bauv_cli.simulation.waypoints import distance_from_state
+
+#: Time constant of the los law's current estimate [s] (docs/model.md, "The los law").
+CURRENT_TIME_CONSTANT = 5.0
 
 
 @dataclass(frozen=True)
@@ -104,6 +111,18 @@ class MissionState:
         End of the coast [s] (inf before the last arrival).
     decisions
         Number of decisions so far.
+    xy_at_update, u_at_update
+        Position [m] and surge speed through the water [m/s] at the last decision (the los
+        law's velocity over ground and speed log).
+    los_integral
+        The los law's integrated cross-track error y_int [m], reset at each waypoint.
+    current_estimate
+        The los law's estimate of the current (v_x, v_y) [m/s].
+    turn_side
+        The side the los law's turn in progress is committed to (+1, -1; 0 none).
+    opening, retries
+        Whether the los law is opening the distance to the active waypoint, and how many times
+        it has started to on this leg.
     """
 
     generator: FlappingGenerator
@@ -117,6 +136,13 @@ class MissionState:
     decisions: int = 0
     yaw_rate: float = 0.0
     passing: int = -1
+    xy_at_update: tuple[float, float] = (0.0, 0.0)
+    u_at_update: float = 0.0
+    los_integral: float = 0.0
+    current_estimate: tuple[float, float] = (0.0, 0.0)
+    turn_side: int = 0
+    opening: bool = False
+    retries: int = 0
 
 
 @dataclass(frozen=True)
@@ -197,7 +223,10 @@ def guidance_settings(vehicle: Vehicle, mission: Mission) -> GuidanceSettings:
         defaults = guidance_defaults(vehicle_characteristics(vehicle))
     unsigned = GuidanceSettings.from_file(guidance, 1.0, defaults)
     sign = turn_sign(fin_load_model(vehicle), unsigned.turn_frequency)
-    return replace(unsigned, turn_sign=sign)
+    water = mission.environment.current
+    toward = math.radians(water.direction_deg)
+    current = tuple(v * f for v in (water.speed, water.shear) for f in (math.cos(toward), math.sin(toward)))
+    return replace(unsigned, turn_sign=sign, current=(current[0], current[1], current[2], current[3]))
 
 
 def measured_steady_radius(vehicle: Vehicle) -> float | None:
@@ -234,10 +263,13 @@ class _Mission:
     def __init__(
         self, model: SwimModel, settings: GuidanceSettings, waypoints: np.ndarray,
         max_time: float, coast_time: float, dt: float, current: np.ndarray,
+        start: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ) -> None:  # fmt: skip
         self.model = model
         self.settings = settings
         self.waypoints = waypoints
+        corners = [(float(start[0]), float(start[1])), *((float(w[0]), float(w[1])) for w in waypoints)]
+        self.legs = tuple(LegFrame.between(a, b) for a, b in itertools.pairwise(corners))
         self.n_waypoints = len(waypoints)
         self.max_time = max_time
         self.coast_time = coast_time
@@ -282,11 +314,14 @@ class _Mission:
         due, so that periods that are not a whole number of steps do not drift); a decision
         at an arrival restarts it.
         """
-        x_d, y_d, z_d = self.target(state).tolist()
-        error = heading_error(desired_heading(x[0], x[1], x_d, y_d), x[5])
         rate = self.mean_yaw_rate(t, x, state)
-        distance = distance_to(x[0], x[1], x[2], x_d, y_d, z_d)
-        decided = decide(self.settings, error, distance, rate)
+        if self.settings.law == "los":
+            decided, state = self.los_decision(t, x, state, rate)
+        else:
+            x_d, y_d, z_d = self.target(state).tolist()
+            error = heading_error(desired_heading(x[0], x[1], x_d, y_d), x[5])
+            distance = distance_to(x[0], x[1], x[2], x_d, y_d, z_d)
+            decided = decide(self.settings, error, distance, rate)
         command = mirror_consistent(decided, state.command)
         generator = state.generator
         if command != state.command:
@@ -296,8 +331,44 @@ class _Mission:
         return replace(
             state, generator=generator, command=command, psi_at_update=float(x[5]),
             t_at_update=t, next_update=max(due, t + self.tolerance), decisions=state.decisions + 1,
-            yaw_rate=rate,
+            yaw_rate=rate, xy_at_update=(float(x[0]), float(x[1])), u_at_update=float(x[6]),
         )  # fmt: skip
+
+    def los_decision(
+        self, t: float, x: np.ndarray, state: MissionState, rate: float
+    ) -> tuple[FlappingParameters, MissionState]:
+        """The los law's command and its updated integral and current estimate."""
+        settings, leg = self.settings, self.legs[min(state.leg, self.n_waypoints - 1)]
+        elapsed = t - state.t_at_update
+        speed = 0.5 * (float(x[6]) + state.u_at_update) if elapsed > 0.0 else float(x[6])
+        integral, estimate = state.los_integral, state.current_estimate
+        if elapsed > 0.0:
+            _, cross = leg.along_and_cross(float(x[0]), float(x[1]))
+            integral = integral_step(
+                integral, cross, settings.lookahead, settings.integral_gain, speed * elapsed
+            )
+            if elapsed >= 0.5 * settings.update_period:
+                ground = ((x[0] - state.xy_at_update[0]) / elapsed, (x[1] - state.xy_at_update[1]) / elapsed)
+                straight = is_straight(state.command, settings.max_bias) and state.command.amplitude > 0.0
+                weight = 1.0 - math.exp(-elapsed / CURRENT_TIME_CONSTANT) if straight else 0.0
+                mean_heading = 0.5 * (float(x[5]) + state.psi_at_update)
+                estimate = current_estimate(estimate, ground, mean_heading, speed, weight)
+        current = self.true_current(float(x[2])) if settings.current_known else estimate
+        seen = LosInputs(
+            float(x[0]), float(x[1]), float(x[5]), rate, settings.integral_gain * integral, current,
+            speed, state.turn_side, state.opening,
+        )  # fmt: skip
+        command, side, opening = los_rule(settings, leg, seen)
+        retries = state.retries + (1 if opening and not state.opening else 0)
+        return command, replace(
+            state, los_integral=integral, current_estimate=estimate, turn_side=side, opening=opening,
+            retries=retries,
+        )  # fmt: skip
+
+    def true_current(self, depth: float) -> tuple[float, float]:
+        """The current's (v_x, v_y) at ``depth`` [m/s] (``current_known``)."""
+        vx, vy, sx, sy = self.settings.current
+        return (vx + sx * depth, vy + sy * depth)
 
     def initial(self, t0: float, x0: np.ndarray) -> MissionState:
         probe = MissionState(
@@ -322,7 +393,7 @@ class _Mission:
         """Waypoint ``state.leg`` reached: open its pass, head for the next or stop the fin."""
         leg = state.leg + 1
         info = {"leg": state.leg}
-        state = replace(state, passing=state.leg)
+        state = replace(state, passing=state.leg, los_integral=0.0, turn_side=0, opening=False, retries=0)
         if leg < self.n_waypoints:
             new = self.apply(t, x, replace(state, leg=leg))
             return EventOutcome(params=new, info={**info, **_requested(state, new)})
@@ -467,7 +538,10 @@ def run_mission(
     settings = guidance_settings(vehicle, mission)
     waypoints = np.array(mission.waypoints, dtype=float)
     current = current_array(mission.environment.current)
-    flight = _Mission(model, settings, waypoints, sim.max_time, sim.coast_time, sim.dt, current)
+    flight = _Mission(
+        model, settings, waypoints, sim.max_time, sim.coast_time, sim.dt, current,
+        start=tuple(mission.initial_state.position),
+    )  # fmt: skip
     eta0, nu0 = mission.initial_state.eta, mission.initial_state.velocity  # nu: through the water
     probe_state = np.concatenate((np.asarray(eta0, float), np.asarray(nu0, float)))
     state0 = flight.initial(0.0, probe_state)

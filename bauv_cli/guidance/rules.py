@@ -25,6 +25,17 @@ from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 from bauv_cli.config.mission import Guidance
+from bauv_cli.guidance.los import (
+    OPEN_RADII,
+    PLANNING_RADII,
+    LegFrame,
+    committed_error,
+    crab_heading,
+    heading_bias,
+    los_course,
+    shorter_turn_side,
+    turn_centre_distance,
+)
 from bauv_cli.propulsion.fin_load import FinLoadModel, mean_captive_side_force
 from bauv_cli.propulsion.flapping import (
     MAX_BETA_DEG,
@@ -42,7 +53,7 @@ NEGATIVE_BIAS_CASE = 3
 #: from the vehicle's trial): what :meth:`GuidanceSettings.from_file` uses without a vehicle.
 PAPER_VEHICLE_DEFAULTS = {
     "turn_radius": 1.0, "lead_time": 1.0, "approach_distance": 3.0,
-    "cruise_frequency": 2.0, "turn_frequency": 3.5,
+    "cruise_frequency": 2.0, "turn_frequency": 3.5, "lookahead": 3.0,
 }  # fmt: skip
 #: Bias below which the proportional law flaps full range [rad].
 SMALLEST_BIAS = math.radians(0.01)
@@ -81,6 +92,15 @@ class GuidanceSettings:
         Proportional law: bias per mean yaw rate [s].
     max_bias
         Proportional law: largest |b| [rad].
+    lookahead
+        los law: lookahead distance Delta [m].
+    integral_gain
+        los law: kappa of the integral term [-].
+    current_known
+        los law: whether the crab uses ``current`` (the true current) rather than the estimate.
+    current
+        The current's (v_x, v_y) at the surface [m/s] and its shear (dv_x/dz, dv_y/dz) [1/s]
+        (what ``current_known`` lets the guidance use).
     turn_sign
         +1 when a positive bias (Table 3 case 2) turns the nose toward increasing psi, else -1
         (:func:`turn_sign`).
@@ -105,6 +125,10 @@ class GuidanceSettings:
     max_bias: float
     turn_sign: float
     sources: tuple[tuple[str, str], ...] = ()
+    lookahead: float = 2.0
+    integral_gain: float = 0.0
+    current_known: bool = False
+    current: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
     @classmethod
     def from_file(
@@ -145,6 +169,9 @@ class GuidanceSettings:
             max_bias=math.radians(guidance.max_bias_deg),
             turn_sign=sign,
             sources=tuple(sources),
+            lookahead=guidance.lookahead,
+            integral_gain=guidance.integral_gain,
+            current_known=guidance.current_known,
         )
 
 
@@ -277,10 +304,92 @@ def mirror_consistent(command: FlappingParameters, previous: FlappingParameters)
 def decide(
     settings: GuidanceSettings, error: float, distance: float, mean_yaw_rate: float
 ) -> FlappingParameters:
-    """The flapping parameters the guidance law chooses at an update instant."""
+    """The flapping parameters the ``paper`` or ``proportional`` law chooses at an update instant."""
     if settings.law == "proportional":
+        if settings.turn_radius > 0.0 and inside_turning_circle(distance, error, settings.turn_radius):
+            return full_range(settings)  # open the distance first: turning now would orbit
         return proportional_rule(settings, error, mean_yaw_rate)
     return paper_rule(settings, error, distance, mean_yaw_rate)
+
+
+@dataclass(frozen=True)
+class LosInputs:
+    """What the ``los`` law observes at an update instant (SI, earth frame).
+
+    Attributes
+    ----------
+    x, y, psi
+        Position [m] and heading [rad].
+    mean_yaw_rate
+        d psi / dt over the last update period [rad/s].
+    offset
+        The integral term kappa y_int [m].
+    current
+        The current (v_x, v_y) the crab uses [m/s]: the estimate, or the true value.
+    speed
+        Speed through the water [m/s].
+    turn_side
+        The side a turn in progress is committed to (+1 starboard, -1 port, 0 none).
+    opening
+        Whether the last decision was opening the distance to the waypoint.
+    """
+
+    x: float
+    y: float
+    psi: float
+    mean_yaw_rate: float
+    offset: float
+    current: tuple[float, float]
+    speed: float
+    turn_side: int = 0
+    opening: bool = False
+
+
+def los_rule(
+    settings: GuidanceSettings, leg: LegFrame, seen: LosInputs
+) -> tuple[FlappingParameters, int, bool]:
+    """The ``los`` law (:mod:`bauv_cli.guidance.los`): ILOS course, crab, heading controller.
+
+    Returns the command, the turn side it is committed to and whether it is opening the
+    distance (both carried to the next decision in ``seen``):
+
+    * an error beyond ``sharp_turn`` starts a turn to the side whose turn-then-straight path to
+      the waypoint is shorter (:func:`~bauv_cli.guidance.los.shorter_turn_side`), held until
+      the error is back inside ``sharp_turn`` (an error near 180 deg would otherwise flip the
+      side from one update to the next and loop);
+    * a waypoint inside the planning circle of the turn it needs (a missed pass, or a target
+      close abeam) is first opened: full range straight until it is
+      :data:`~bauv_cli.guidance.los.OPEN_RADII` planning radii away, then turned to.
+    """
+    target = (leg.x1, leg.y1)
+    radius = PLANNING_RADII * (
+        settings.turn_radius if settings.turn_radius > 0.0 else 0.5 * settings.lookahead
+    )
+    distance = math.hypot(leg.x1 - seen.x, leg.y1 - seen.y)
+    if seen.opening and distance < OPEN_RADII * radius:
+        return full_range(settings), 0, True
+    course = los_course(leg, seen.x, seen.y, settings.lookahead, seen.offset)
+    error = heading_error(crab_heading(course, seen.current, seen.speed), seen.psi)
+    side = 0 if seen.opening else seen.turn_side
+    if abs(committed_error(error, side)) <= settings.sharp_turn:
+        side = 0
+    elif side == 0:
+        side = shorter_turn_side(seen.x, seen.y, seen.psi, target, radius)
+    to_target = heading_error(desired_heading(seen.x, seen.y, leg.x1, leg.y1), seen.psi)
+    turning_to = side if side != 0 else (1 if to_target > 0.0 else -1)
+    if (side != 0 or abs(to_target) > settings.sharp_turn) and turn_centre_distance(
+        seen.x, seen.y, seen.psi, target, radius, turning_to
+    ) < radius:
+        return full_range(settings), 0, True  # inside the circle of this turn: open the distance
+    error = committed_error(error, side)
+    damping = settings.gain * settings.lead_time  # k_e (e - T_lead r_mean)
+    bias = settings.turn_sign * heading_bias(
+        error, seen.mean_yaw_rate, settings.gain, damping, settings.max_bias
+    )
+    frequency = settings.turn_frequency if abs(error) > settings.sharp_turn else settings.cruise_frequency
+    if abs(bias) < SMALLEST_BIAS:
+        return flapping_case(SIDEWAYS, 1, frequency), side, False
+    return biased_flapping(bias, frequency), side, False
 
 
 __all__ = ["desired_heading", "distance_to", "heading_error", "wrap_angle"]  # Eqs. 51-53, re-exported

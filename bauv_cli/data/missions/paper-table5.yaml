@@ -8,5 +8,5 @@ waypoints:
   - [0.0, 30.0, 0.0]
   - [5.0, 15.0, 0.0]
   - [0.0, 0.0, 0.0]
-guidance: {}
+guidance: {law: paper}             # the paper's if-then rules (Figure 10); the default is los
 simulation: {max_time: 400.0, coast_time: 5.0}
