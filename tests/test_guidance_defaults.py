@@ -18,7 +18,9 @@ from bauv_cli.guidance.mission import guidance_settings, run_mission
 from bauv_cli.io.mission import guidance_block
 from bauv_cli.metrics.legs import leg_table
 
-VEHICLE_FIELDS = ("turn_radius", "lead_time", "approach_distance", "cruise_frequency", "turn_frequency")
+VEHICLE_FIELDS = (
+    "turn_radius", "lead_time", "approach_distance", "cruise_frequency", "turn_frequency", "lookahead",
+)  # fmt: skip
 FAKE = VehicleCharacteristics(
     hull_length=0.6446, cruise_frequency=2.0, turn_frequency=3.5, approach_speed=0.75,
     steady_radius=0.5, steady_yaw_rate=0.4, time_to_90=5.3534, tactical_diameter=1.0,
@@ -148,13 +150,13 @@ def test_a_missions_own_values_win_and_the_summary_says_where_each_came_from(cou
     assert block["turn_radius"] == 2.5
     assert block["sources"] == {
         "turn_radius": "file", "lead_time": "vehicle", "approach_distance": "vehicle",
-        "cruise_frequency": "file", "turn_frequency": "vehicle",
+        "cruise_frequency": "file", "turn_frequency": "vehicle", "lookahead": "vehicle",
     }  # fmt: skip
 
 
 def test_a_mission_that_writes_every_value_does_not_fly_the_trial(counted):
     pinned = {"turn_radius": 1.0, "lead_time": 1.0, "approach_distance": 3.0,
-              "cruise_frequency": 2.0, "turn_frequency": 3.5}  # fmt: skip
+              "cruise_frequency": 2.0, "turn_frequency": 3.5, "lookahead": 3.0}  # fmt: skip
     mission = replaced(_empty_guidance_mission(), {f"guidance.{k}": v for k, v in pinned.items()})
     settings = guidance_settings(load_vehicle(), mission)
     assert counted == []
