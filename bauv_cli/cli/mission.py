@@ -17,9 +17,12 @@ from bauv_cli.config.nomenclature import GUIDANCE_LAWS
 
 def print_mission(document: dict[str, Any]) -> None:
     """The leg table, the notes and the actuator block of a mission document."""
-    from bauv_cli.io.mission import leg_rich_table, mission_notes
+    from bauv_cli.io.mission import leg_metrics_table, leg_rich_table, mission_notes
 
     common.console.print(leg_rich_table(document))
+    beyond = leg_metrics_table(document)
+    if beyond is not None:
+        common.console.print(beyond)
     for note in mission_notes(document):
         common.say(note)
     common.print_actuator(document["actuator"])
@@ -63,7 +66,8 @@ def mission(
     """The paper's Set 3: fly a waypoint mission and print its leg table (Tables 4-5).
 
     Writes summary.json (bauv.mission/1: per leg I_D, R_D, E_rel, E_d and arrival time, the
-    means, limb demand and tracking error) and trajectory.csv (with waypoint, psi_d,
+    cross-track error, turn-limited distance and efficiency and speed made good, the means,
+    limb demand and tracking error) and trajectory.csv (with waypoint, psi_d,
     heading_error, E_d). Exits 1, with the results written, when max_time runs out before
     every waypoint is reached.
 

@@ -193,3 +193,18 @@ SAMPLE_UNITS: dict[str, str] = {
     "fin_axial_flow": "m/s",
     "waypoint": "-", "psi_d": "rad", "heading_error": "rad", "E_d": "m", PATH_STATE: "m",
 }  # fmt: skip
+
+# -- mission legs: the metrics beyond the paper (docs/model.md, "Leg metrics beyond the paper") --
+#: Per-leg fields of a mission summary beyond the paper's I_D, R_D, E_rel and E_d, then the
+#: mission's own (means over the reached legs, the mission's speed made good, counts).
+LEG_METRIC_NAMES: tuple[str, ...] = (
+    "cross_track_max", "cross_track_rms", "turn_limited_distance", "turn_limited_efficiency",
+    "speed_made_good", "average_turn_limited_efficiency", "min_turn_limited_efficiency",
+    "max_cross_track_rms", "go_arounds",
+)  # fmt: skip
+#: Their units.
+LEG_METRIC_UNITS: dict[str, str] = {
+    "cross_track_max": "m", "cross_track_rms": "m", "turn_limited_distance": "m",
+    "turn_limited_efficiency": "%", "speed_made_good": "m/s", "average_turn_limited_efficiency": "%",
+    "min_turn_limited_efficiency": "%", "max_cross_track_rms": "m", "go_arounds": "-",
+}  # fmt: skip

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from rich.table import Table
 
-from bauv_cli.config.nomenclature import SAMPLE_UNITS, SCHEMA_MISSION
+from bauv_cli.config.nomenclature import LEG_METRIC_UNITS, SAMPLE_UNITS, SCHEMA_MISSION
 from bauv_cli.guidance.mission import MISSION_OUTPUT_NAMES, PATH_STATE, MissionRun
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import literal
@@ -22,7 +22,7 @@ MISSION_UNITS = {
     **UNITS, **{name: SAMPLE_UNITS[name] for name in ("psi_d", "heading_error", "E_d", PATH_STATE)},
     "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",
     "accuracy_at_switch": "m", "accuracy_after_coast": "m", "arrival_time": "s",
-    "sim_time": "s", "wall_time": "s",
+    "sim_time": "s", "wall_time": "s", **LEG_METRIC_UNITS,
 }  # fmt: skip
 
 
@@ -64,6 +64,12 @@ def mission_document(
         "legs": [asdict(leg) for leg in table.legs],
         "average_efficiency": table.average_efficiency,
         "average_accuracy": table.average_accuracy,
+        "average_turn_limited_efficiency": table.average_turn_limited_efficiency,
+        "min_turn_limited_efficiency": table.min_turn_limited_efficiency,
+        "speed_made_good": table.speed_made_good,
+        "max_cross_track_rms": table.max_cross_track_rms,
+        "go_arounds": table.go_arounds,
+        "steady_radius": run.steady_radius,
         "final_accuracy": table.legs[-1].accuracy_after_coast if table.completed else None,
         "distance_travelled": float(run.path_length[-1]),
         "start": list(run.start),
@@ -147,6 +153,50 @@ def leg_rich_table(document: dict[str, Any]) -> Table:
     return table
 
 
+#: The columns of the table of leg metrics beyond the paper: header, leg field, digits.
+LEG_METRIC_COLUMNS = (
+    ("XTE max m", "cross_track_max", 3), ("XTE rms m", "cross_track_rms", 3),
+    ("TL dist m", "turn_limited_distance", 3), ("TL eff %", "turn_limited_efficiency", 1),
+    ("SMG m/s", "speed_made_good", 3),
+)  # fmt: skip
+#: Its caption.
+LEG_METRIC_CAPTION = (
+    "XTE: 3-D distance to the straight leg from its start to its target (max, time-weighted RMS). "
+    "TL: the turn-limited distance (arc on the steady turning circle, then a straight line to the "
+    "waypoint's circle; a lower bound) and 100 x TL / R_D. SMG: I_D / leg time."
+)
+
+
+def _number(value: Any, digits: int) -> str:
+    return "–" if value is None else f"{value:.{digits}f}"
+
+
+def leg_metrics_table(document: dict[str, Any]) -> Table | None:
+    """The legs' metrics beyond the paper (None for a summary written before they existed)."""
+    legs = document["legs"]
+    if not any("cross_track_rms" in leg for leg in legs):
+        return None
+    radius = document.get("steady_radius")
+    about = "" if radius is None else f" (steady turning radius {radius:.3f} m)"
+    table = Table(title=f"Legs beyond the paper{about}", caption=LEG_METRIC_CAPTION)
+    table.add_column("leg", justify="right")
+    for header, _, _ in LEG_METRIC_COLUMNS:
+        table.add_column(header, justify="right")
+    for leg in legs:
+        table.add_row(str(leg["index"]), *(_number(leg.get(key), n) for _, key, n in LEG_METRIC_COLUMNS))
+    mission = {
+        "cross_track_rms": document.get("max_cross_track_rms"),
+        "turn_limited_efficiency": document.get("average_turn_limited_efficiency"),
+        "speed_made_good": document.get("speed_made_good"),
+    }
+    table.add_row(
+        "mission", "", f"{_number(mission['cross_track_rms'], 3)} (max)", "",
+        _number(mission["turn_limited_efficiency"], 1), _number(mission["speed_made_good"], 3),
+        end_section=True,
+    )  # fmt: skip
+    return table
+
+
 def mission_notes(document: dict[str, Any]) -> list[str]:
     """One-line notes under the leg table: the coast, the tracking error, the reason."""
     notes = []
@@ -159,6 +209,10 @@ def mission_notes(document: dict[str, Any]) -> list[str]:
     if "beta_peak_deg" in tracking:
         notes.append(
             f"fin tracking error: peak {tracking['beta_peak_deg']:.2f}°, RMS {tracking['beta_rms_deg']:.2f}°"
+        )
+    if document.get("go_arounds"):
+        notes.append(
+            f"{document['go_arounds']} leg(s) flew more than twice their turn-limited distance (go-arounds)"
         )
     if not document["completed"]:
         notes.append(f"not completed: {document['reason']}")
