@@ -167,3 +167,63 @@ def test_report_reads_a_summary_written_before_the_leg_metrics(table4, tmp_path)
     assert "E_rel" in done.stdout and "TL eff" not in done.stdout
     fresh = run_bauv(["report", str(out)], cwd=tmp_path)
     assert fresh.returncode == 0 and "TL eff" in fresh.stdout
+
+
+# -- campaign rows ------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def campaign_row(tmp_path_factory):
+    from bauv_cli.campaign.runner import run_case
+    from bauv_cli.campaign.setup import prepare_campaign
+
+    folder = tmp_path_factory.mktemp("campaign")
+    file = folder / "campaign.yaml"
+    file.write_text("name: c\nbase: {mission: paper-table4}\naxes:\n"
+                    "  - {path: mission.guidance.radius, values: [0.2]}\n")  # fmt: skip
+    prepared = prepare_campaign(file)
+    index, key, overrides = prepared.runs()[0]
+    return prepared, run_case(prepared.base, index, key, overrides)
+
+
+def test_a_campaign_row_carries_the_leg_metrics(campaign_row):
+    _, row = campaign_row
+    assert row["status"] == "reached", row.get("error")
+    tl, real = row["leg_turn_limited_distance"][0], row["leg_real_distance"][0]
+    assert row["leg_turn_limited_efficiency"] == [pytest.approx(100.0 * tl / real)]
+    assert (
+        row["mean_turn_limited_efficiency"]
+        == row["min_turn_limited_efficiency"]
+        == pytest.approx(100.0 * tl / real)
+    )
+    assert row["speed_made_good"] == pytest.approx(row["leg_ideal_distance"][0] / row["arrival_time"])
+    assert row["max_cross_track_rms"] == pytest.approx(row["leg_cross_track_rms"][0])
+    assert row["leg_cross_track_max"][0] >= row["leg_cross_track_rms"][0] > 0.0
+    assert row["go_arounds"] == (1 if real > 2.0 * tl else 0) == 0
+
+
+def test_the_store_keeps_the_metrics_and_reads_rows_written_before_them(campaign_row, tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from bauv_cli.io.campaign import CampaignStore, fingerprint
+
+    prepared, row = campaign_row
+    store = CampaignStore(tmp_path / "new", prepared, 1, batch_rows=1)
+    store.add(row)
+    store.flush()
+    stored = store.stored()
+    assert stored.column("go_arounds").to_pylist() == [0]
+    assert stored.column("speed_made_good").to_pylist() == [pytest.approx(row["speed_made_good"])]
+    # a part written before the metrics existed: its rows read back with those cells empty
+    old = tmp_path / "old"
+    (old / "parts").mkdir(parents=True)
+    new_names = {name for name in stored.schema.names if "turn_limited" in name or "cross_track" in name}
+    new_names |= {"speed_made_good", "leg_speed_made_good", "go_arounds"}
+    table = stored.drop_columns(sorted(new_names))
+    table = table.replace_schema_metadata({b"bauv.campaign.fingerprint": fingerprint(prepared).encode()})
+    pq.write_table(table, old / "parts" / "part-000001.parquet")
+    back = CampaignStore(old, prepared, 1, batch_rows=1).stored()
+    assert back.column("go_arounds").to_pylist() == [None]
+    assert back.column("mean_efficiency").to_pylist() == [pytest.approx(row["mean_efficiency"])]
+    assert back.schema.field("leg_speed_made_good").type == pa.list_(pa.float64())

@@ -117,6 +117,23 @@ def _limb_columns(actuator: Any, tracking: Any, final: np.ndarray) -> dict[str, 
     }
 
 
+def leg_metric_columns(table: Any) -> dict[str, Any]:
+    """The row's leg metrics beyond the paper (docs/model.md, "Leg metrics beyond the paper")."""
+    legs = table.legs
+    return {
+        "mean_turn_limited_efficiency": _number(table.average_turn_limited_efficiency),
+        "min_turn_limited_efficiency": _number(table.min_turn_limited_efficiency),
+        "speed_made_good": _number(table.speed_made_good),
+        "max_cross_track_rms": _number(table.max_cross_track_rms),
+        "go_arounds": table.go_arounds,
+        "leg_cross_track_max": [_number(leg.cross_track_max) for leg in legs],
+        "leg_cross_track_rms": [_number(leg.cross_track_rms) for leg in legs],
+        "leg_turn_limited_distance": [_number(leg.turn_limited_distance) for leg in legs],
+        "leg_turn_limited_efficiency": [_number(leg.turn_limited_efficiency) for leg in legs],
+        "leg_speed_made_good": [_number(leg.speed_made_good) for leg in legs],
+    }
+
+
 def mission_columns(run: Any) -> dict[str, Any]:
     """The row's metrics of a finished mission (legs up to the first one not reached)."""
     from bauv_cli.metrics.legs import leg_table
@@ -137,6 +154,7 @@ def mission_columns(run: Any) -> dict[str, Any]:
         "leg_arrival_time": [_number(leg.arrival_time) for leg in legs],
         "leg_real_distance": [float(leg.real_distance) for leg in legs],
         "leg_ideal_distance": [float(leg.ideal_distance) for leg in legs],
+        **leg_metric_columns(table),
         "sim_time": float(run.result.final_time),
         "distance_travelled": float(run.path_length[-1]),
         **_limb_columns(run.actuator, run.tracking, run.result.final_state),

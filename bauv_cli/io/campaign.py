@@ -68,6 +68,10 @@ ROW_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
     ("speed_ratio", _FLOAT), ("force_ratio", _FLOAT), ("stroke_ratio", _FLOAT),
     ("actuator_feasible", pa.bool_()), ("beta_peak_deg", _FLOAT), ("beta_rms_deg", _FLOAT),
     ("final_x", _FLOAT), ("final_y", _FLOAT), ("final_z", _FLOAT), ("final_psi_deg", _FLOAT),
+    ("mean_turn_limited_efficiency", _FLOAT), ("min_turn_limited_efficiency", _FLOAT),
+    ("speed_made_good", _FLOAT), ("max_cross_track_rms", _FLOAT), ("go_arounds", pa.int64()),
+    ("leg_cross_track_max", _LIST), ("leg_cross_track_rms", _LIST), ("leg_turn_limited_distance", _LIST),
+    ("leg_turn_limited_efficiency", _LIST), ("leg_speed_made_good", _LIST),
     ("wall_time", _FLOAT), ("worker", pa.string()),
 )  # fmt: skip
 UNITS = {
@@ -76,6 +80,9 @@ UNITS = {
     "leg_ideal_distance": "m", "sim_time": "s", "distance_travelled": "m", "peak_limb_speed": "m/s",
     "peak_limb_force": "N", "beta_peak_deg": "deg", "beta_rms_deg": "deg", "final_x": "m",
     "final_y": "m", "final_z": "m", "final_psi_deg": "deg", "wall_time": "s",
+    "mean_turn_limited_efficiency": "%", "min_turn_limited_efficiency": "%", "speed_made_good": "m/s",
+    "max_cross_track_rms": "m", "go_arounds": "-", "leg_cross_track_max": "m", "leg_cross_track_rms": "m",
+    "leg_turn_limited_distance": "m", "leg_turn_limited_efficiency": "%", "leg_speed_made_good": "m/s",
 }  # fmt: skip
 
 
@@ -253,7 +260,7 @@ class CampaignStore:
             table = pq.read_table(pa.BufferReader(_part_bytes(part)))
             if (table.schema.metadata or {}).get(FINGERPRINT_KEY) != self.fingerprint.encode():
                 raise self._foreign(part)
-            return table.select(self.schema.names).cast(self.schema)
+            return self._in_schema(table)
         except (OSError, ValueError, KeyError, pa.ArrowException) as exc:
             reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         aside = part.with_name(f"damaged-{part.name}")
@@ -268,10 +275,21 @@ class CampaignStore:
         )
         return None
 
+    def _in_schema(self, table: pa.Table) -> pa.Table:
+        """Stored rows in the campaign's schema.
+
+        A metric column added since they were written (:data:`ROW_COLUMNS`, e.g. the leg
+        metrics beyond the paper) is empty (null) in them.
+        """
+        added = {name: kind for name, kind in ROW_COLUMNS if name not in table.schema.names}
+        for name, kind in added.items():
+            table = table.append_column(pa.field(name, kind), pa.nulls(len(table), type=kind))
+        return table.select(self.schema.names).cast(self.schema)
+
     def stored(self) -> pa.Table:
         """Every stored row, one per key (the last stored wins), in design order."""
         published = self._published()
-        tables = [] if published is None else [published.select(self.schema.names).cast(self.schema)]
+        tables = [] if published is None else [self._in_schema(published)]
         for part in self._parts():
             table = self._read_part(part)
             if table is not None:
