@@ -169,6 +169,25 @@ def test_report_reads_a_summary_written_before_the_leg_metrics(table4, tmp_path)
     assert fresh.returncode == 0 and "TL eff" in fresh.stdout
 
 
+def test_the_figure_reader_takes_summaries_with_and_without_the_leg_metrics(table4, tmp_path):
+    from bauv_cli.io.results import read_result_directory
+
+    out, _ = table4
+    fresh = read_result_directory(out).mission.legs[0]
+    expected = json.loads((out / "summary.json").read_text())["legs"][0]
+    assert fresh.turn_limited_efficiency == pytest.approx(expected["turn_limited_efficiency"])
+    assert fresh.cross_track_rms == pytest.approx(expected["cross_track_rms"])
+    old = tmp_path / "old"
+    old.mkdir()
+    document = json.loads((out / "summary.json").read_text())
+    for name in NEW_LEG_FIELDS:
+        del document["legs"][0][name]
+    (old / "summary.json").write_text(json.dumps(document))
+    (old / "trajectory.csv").write_bytes((out / "trajectory.csv").read_bytes())
+    legacy = read_result_directory(old).mission.legs[0]
+    assert legacy.turn_limited_distance is None and legacy.efficiency == pytest.approx(expected["efficiency"])
+
+
 # -- campaign rows ------------------------------------------------------------------------------
 
 

@@ -76,6 +76,19 @@ class LegRow:
     arrival_time: float | None
     reached: bool
     accuracy_at_switch: float | None = None
+    #: The leg metrics beyond the paper (None in summaries written before them).
+    cross_track_max: float | None = None
+    cross_track_rms: float | None = None
+    turn_limited_distance: float | None = None
+    turn_limited_efficiency: float | None = None
+    speed_made_good: float | None = None
+
+
+#: The leg metrics beyond the paper a mission summary may hold (optional when read).
+LEG_METRIC_FIELDS = (
+    "cross_track_max", "cross_track_rms", "turn_limited_distance", "turn_limited_efficiency",
+    "speed_made_good",
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -331,6 +344,7 @@ def _mission_fields(fields: _Fields) -> MissionFields:
                 arrival_time=fields.number(f"{at}.arrival_time", optional=True),
                 reached=fields.flag(f"{at}.reached"),
                 accuracy_at_switch=fields.number(f"{at}.accuracy_at_switch", optional=True),
+                **{name: fields.number(f"{at}.{name}", optional=True) for name in LEG_METRIC_FIELDS},
             )
         )
     waypoints = tuple(fields.point(f"waypoints.{k}") for k, _ in enumerate(fields.items("waypoints")))
