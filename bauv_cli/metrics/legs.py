@@ -133,7 +133,9 @@ def cross_track(
     return float(error.max()), float(math.sqrt(squared / duration))
 
 
-def _window(run: MissionRun, t0: float, state0: np.ndarray, t1: float, state1: np.ndarray):
+def _window(
+    run: MissionRun, t0: float, state0: np.ndarray, t1: float, state1: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Times and positions of the samples within [t0, t1], with the exact states at both ends."""
     time, xyz = run.result.time, run.result.states[:, :3]
     inside = (time > t0) & (time < t1)
