@@ -1,11 +1,15 @@
-"""The runs of a campaign: grid and random designs, the draws from the seed, the run keys.
+"""The runs of a campaign: grid, random and tours designs, the draws from the seed, the run keys.
 
 A design is a numbered list of runs; run ``i`` is a tuple of (path, value) overrides. A grid
 enumerates every combination of the axes' points, the last axis fastest. A random design draws
 ``runs`` samples: each distribution axis from its law (a normal law truncated to its bounds by
 inverting the CDF), each list or range axis one of its points with equal chances; the draws of
 axis ``k`` come from ``numpy.random.SeedSequence(seed, spawn_key=(k,))``, so they are the same on
-every machine and adding an axis leaves the others' draws alone.
+every machine and adding an axis leaves the others' draws alone. A tours design flies the
+axes' grid over each of its random tours (:mod:`bauv_cli.campaign.tours`), the tours outermost:
+run ``i`` is grid point ``i % G`` of tour ``i // G`` (``G`` grid points), its overrides the
+grid's, then ``("tour", k)`` (a label, no field of the files: the row's ``tour`` column) and
+the tour's start, heading, waypoints and ``max_time``.
 
 A run's key is a hash of its overrides (paths sorted, numbers as floats): the same parameters
 give the same key in any campaign, which is how a resumed campaign knows what it has.
@@ -14,19 +18,23 @@ give the same key in any campaign, which is how a resumed campaign knows what it
 from __future__ import annotations
 
 import hashlib
+import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.special import ndtr, ndtri
 
-from bauv_cli.config.campaign import Axis, Campaign
+from bauv_cli.campaign.tours import Tour, draw_tour, tour_overrides
+from bauv_cli.config.campaign import Axis, Campaign, Tours
 from bauv_cli.config.overrides import Parts, parse_path
 
 #: One run's parameters: (dotted path, value) per axis, in the file's order.
 Overrides = tuple[tuple[str, object], ...]
 #: Hex digits of a run key.
 KEY_LENGTH = 20
+#: The column (and override label) of a tours design's tour index.
+TOUR_COLUMN = "tour"
 
 
 @dataclass(frozen=True)
@@ -49,6 +57,13 @@ class AxisPlan:
 def axis_plans(campaign: Campaign) -> tuple[AxisPlan, ...]:
     """The campaign's axes with parsed paths (the paths are checked elsewhere)."""
     return tuple(AxisPlan(a.path, parse_path(a.path), a.points(), a) for a in campaign.axes)
+
+
+def tour_plan(count: int) -> AxisPlan:
+    """The tour index as an axis of the results (its column, its per-tour summary): 0 .. count-1."""
+    points = tuple(range(count))
+    axis = Axis.model_construct(path=TOUR_COLUMN, values=points, range=None, distribution=None)
+    return AxisPlan(TOUR_COLUMN, (TOUR_COLUMN,), points, axis)
 
 
 def _draw(plan: AxisPlan, seed: int, index: int, count: int) -> np.ndarray:
@@ -91,9 +106,16 @@ class Design:
         self.plans = axis_plans(campaign)
         self.kind = campaign.design
         self.count = campaign.run_count
+        self._grid_plans = self.plans
         self._sizes = [len(p.points or ()) for p in self.plans]
         self._draws: list[np.ndarray] = []
         self._first: np.ndarray | None = None  # random: the first draw of each distinct set
+        self.tours: tuple[Tour, ...] = ()  # tours: every tour, drawn once (raises TourError)
+        self._tours_spec: Tours | None = campaign.tours
+        if self.kind == "tours":
+            assert campaign.tours is not None
+            self.tours = tuple(draw_tour(campaign.tours, k) for k in range(campaign.tours.count))
+            self.plans = (*self.plans, tour_plan(campaign.tours.count))
         if self.kind == "random":
             assert campaign.seed is not None
             self._draws = [_draw(p, campaign.seed, k, self.count) for k, p in enumerate(self.plans)]
@@ -117,18 +139,27 @@ class Design:
         if not 0 <= index < self.count:
             raise IndexError(index)
         if self.kind == "grid":
-            picks: list[int] = []
-            rest = index
-            for size in reversed(self._sizes):
-                rest, pick = divmod(rest, size)
-                picks.append(pick)
-            picks.reverse()
-            return tuple((p.path, (p.points or ())[k]) for p, k in zip(self.plans, picks, strict=True))
+            return self._grid_overrides(index)
+        if self.kind == "tours":
+            assert self._tours_spec is not None
+            tour, point = divmod(index, math.prod(self._sizes))
+            label = ((TOUR_COLUMN, tour),)
+            return self._grid_overrides(point) + label + tour_overrides(self._tours_spec, self.tours[tour])
         values: list[tuple[str, object]] = []
         for plan, draws in zip(self.plans, self._draws, strict=True):
             draw = draws[index]
             values.append((plan.path, plan.points[int(draw)] if plan.points is not None else float(draw)))
         return tuple(values)
+
+    def _grid_overrides(self, index: int) -> Overrides:
+        """Point ``index`` of the axes' grid, the last axis fastest."""
+        picks: list[int] = []
+        rest = index
+        for size in reversed(self._sizes):
+            rest, pick = divmod(rest, size)
+            picks.append(pick)
+        picks.reverse()
+        return tuple((p.path, (p.points or ())[k]) for p, k in zip(self._grid_plans, picks, strict=True))
 
     def __iter__(self) -> Iterator[Overrides]:
         return (self.overrides(i) for i in range(self.count))

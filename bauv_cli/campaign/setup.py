@@ -3,7 +3,8 @@
 :func:`prepare_campaign` loads the campaign file, its base mission or scenario and the vehicle,
 checks that the vehicle can fly the base, that every axis path names a field of the schemas
 and that the schemas accept every value of every list and range axis and the bounds (and mean)
-of every distribution, each applied alone to the base. Anything wrong is one
+of every distribution, each applied alone to the base, and that the base with each tour of a
+tours design is a valid mission (:func:`check_tours`). Anything wrong is one
 :class:`~bauv_cli.config.errors.InputError` naming the campaign file and the axis. A combination
 of values that only fails together (or a vehicle that validates but cannot fly) is found by
 its run, which is recorded as failed.
@@ -18,9 +19,10 @@ from typing import Any
 
 from bauv_cli.campaign.design import Design, distinct_runs
 from bauv_cli.campaign.runner import BaseCase, split_overrides
+from bauv_cli.campaign.tours import TourError, tour_overrides
 from bauv_cli.config.campaign import Axis, Campaign
 from bauv_cli.config.errors import InputError
-from bauv_cli.config.overrides import PathError, check_path, parse_path, validated
+from bauv_cli.config.overrides import PathError, check_path, parse_path, replaced, validated
 
 
 @dataclass(frozen=True)
@@ -129,6 +131,29 @@ def check_axes(file: Path, campaign: Campaign, base: BaseCase) -> None:
                 ) from None
 
 
+def check_tours(file: Path, campaign: Campaign, base: BaseCase, design: Design) -> None:
+    """Refuse a tours design whose tours the base mission's schema refuses (the first one)."""
+    if campaign.tours is None:
+        return
+    for tour in design.tours:
+        changes = {
+            path.removeprefix("mission."): value for path, value in tour_overrides(campaign.tours, tour)
+        }
+        try:
+            replaced(base.plan, changes, base.plan_file)
+        except InputError as exc:
+            where = f"mission.{exc.field}" if exc.field else "mission"
+            raise InputError(file, "tours", f"tour {tour.index} is refused: {where}: {exc.message}") from None
+
+
+def _design(file: Path, campaign: Campaign) -> Design:
+    """The campaign's design (a tour that cannot be drawn is an :class:`InputError` on ``tours``)."""
+    try:
+        return Design(campaign)
+    except TourError as exc:
+        raise InputError(file, "tours", str(exc)) from None
+
+
 def prepare_campaign(file: Path, vehicle: Path | None = None) -> PreparedCampaign:
     """Load and check a campaign (module docstring); ``vehicle`` overrides the file's."""
     from bauv_cli.config.loading import builtin_vehicle_path, load_mission, load_scenario, load_vehicle
@@ -147,4 +172,6 @@ def prepare_campaign(file: Path, vehicle: Path | None = None) -> PreparedCampaig
         raise InputError(exc.file or vehicle_name, exc.field, exc.message) from None
     base = BaseCase(model, plan, vehicle_name, str(plan_path))
     check_axes(file, campaign, base)
-    return PreparedCampaign(file, campaign, base, Design(campaign), plan_path, vehicle_path)
+    design = _design(file, campaign)
+    check_tours(file, campaign, base, design)
+    return PreparedCampaign(file, campaign, base, design, plan_path, vehicle_path)

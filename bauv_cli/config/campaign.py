@@ -6,9 +6,10 @@ base:
   mission: paper-table4            # a mission file (relative to this file) or a built-in name
   # scenario: sideways             # ... or a scenario (exactly one of the two)
   # vehicle: ../configs/bauv.yaml  # optional; default: the base's own vehicle, else built-in
-design: grid                       # grid: every combination; random: `runs` samples
-runs: 270                          # grid: optional check of the count; random: required
+design: grid                       # grid: every combination; random: `runs` samples; tours
+runs: 270                          # grid, tours: optional check of the count; random: required
 seed: 2022                         # random: required (every sample follows from it)
+# tours: {count: 100, seed: 18}    # design: tours only (random tours, :class:`Tours`)
 axes:
   - path: mission.guidance.deadband_deg            # dotted path into vehicle. / mission. / scenario.
     values: [2.5, 5.0, 10.0]
@@ -39,6 +40,19 @@ MAX_AXES = 16
 MAX_POINTS = 10_000
 #: Most runs in one campaign (a bound on the work a file can ask for).
 MAX_RUNS = 10_000_000
+#: Most tours of a tours design.
+MAX_TOURS = 100_000
+#: Most waypoints of one random tour.
+MAX_TOUR_WAYPOINTS = 100
+#: Largest side of a tours design's box [m] (its corners well inside the missions' coordinates).
+MAX_BOX = 1000.0
+#: Mission fields a tours design sets for every run (an axis may not vary them).
+TOUR_PATHS = (
+    "mission.initial_state.position",
+    "mission.initial_state.attitude_deg",
+    "mission.waypoints",
+    "mission.simulation.max_time",
+)
 #: Digits kept of a range's points (0.1 + 0.2 is written 0.3).
 RANGE_DIGITS = 12
 
@@ -199,6 +213,55 @@ def _same(a: object, b: object) -> bool:
     return isinstance(a, bool) == isinstance(b, bool) and a == b
 
 
+class Tours(FileModel):
+    """Random planar tours (design: tours): ``count`` tours drawn from ``seed`` in a square box.
+
+    The drawing itself is :mod:`bauv_cli.campaign.tours`; docs/campaigns.md, "Tours".
+    """
+
+    count: StrictInt = Field(ge=1, le=MAX_TOURS, description="Number of tours.")
+    seed: StrictInt = Field(ge=0, le=2**63 - 1, description="Seed of every tour (tour k: spawn key k).")
+    box: Real = Field(
+        30.0, gt=0.0, le=MAX_BOX, description="Side of the square [-box/2, box/2]^2 every point lies in [m]."
+    )
+    waypoints: tuple[StrictInt, StrictInt] = Field(
+        (3, 6), description="[min, max] waypoints of a tour (uniform integer, both included)."
+    )
+    leg_length: tuple[Real, Real] = Field(
+        (2.0, 15.0), description="[min, max] length of a leg [m] (uniform)."
+    )
+    sharp_turn_fraction: Real = Field(
+        0.35, ge=0.0, le=1.0, description="Chance that a turn is sharper than sharp_turn_deg."
+    )
+    sharp_turn_deg: Real = Field(
+        150.0, gt=0.0, lt=180.0, description="A sharp turn's angle lies in [sharp_turn_deg, 180] [deg]."
+    )
+    time_per_metre: Real = Field(
+        4.0, gt=0.0, le=1000.0, description="max_time of a tour: time_margin + this x its length [s/m]."
+    )
+    time_margin: Real = Field(
+        60.0, ge=0.0, le=1e4, description="max_time of a tour: this + time_per_metre x length [s]."
+    )
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Tours:
+        low, high = self.waypoints
+        if not 1 <= low <= high <= MAX_TOUR_WAYPOINTS:
+            raise ValueError(
+                f"waypoints: [{low}, {high}] must be [min, max] with 1 <= min <= max <= {MAX_TOUR_WAYPOINTS}"
+            )
+        shortest, longest = self.leg_length
+        if not 0.0 < shortest <= longest:
+            raise ValueError(
+                f"leg_length: [{shortest:g}, {longest:g}] must be [min, max] with 0 < min <= max"
+            )
+        if longest > self.box:
+            raise ValueError(
+                f"leg_length: the longest leg, {longest:g} m, exceeds the box's side, box = {self.box:g} m"
+            )
+        return self
+
+
 class CampaignBase(FileModel):
     """What every run starts from: one mission or one scenario, and optionally the vehicle."""
 
@@ -229,14 +292,19 @@ class Campaign(FileModel):
 
     name: StrictStr = Field(min_length=1, max_length=200, description="Campaign name.")
     base: CampaignBase
-    design: Literal["grid", "random"] = Field(
-        "grid", description="grid: every combination of the axes' points; random: `runs` samples."
+    design: Literal["grid", "random", "tours"] = Field(
+        "grid",
+        description="grid: every combination of the axes' points; random: `runs` samples; "
+        "tours: the axes' grid flown over random tours.",
     )
     runs: StrictInt | None = Field(
         None, ge=1, le=MAX_RUNS, description="random: number of samples; grid: the expected count (a check)."
     )
     seed: StrictInt | None = Field(None, ge=0, le=2**63 - 1, description="random: the seed of every draw.")
-    axes: tuple[Axis, ...] = Field(min_length=1, max_length=MAX_AXES, description="The parameters varied.")
+    axes: tuple[Axis, ...] = Field(
+        (), max_length=MAX_AXES, description="The parameters varied (a tours design may have none)."
+    )
+    tours: Tours | None = Field(None, description="design: tours: the random tours.")
 
     @model_validator(mode="after")
     def _consistent(self) -> Campaign:
@@ -252,6 +320,12 @@ class Campaign(FileModel):
                         f"axes.{index}.path: {self.axes[inner].path} lies inside {self.axes[outer].path} "
                         f"(axes.{outer}), which is varied too: vary one of them"
                     )
+        if self.design != "tours" and not self.axes:
+            raise ValueError(f"axes: a {self.design} design needs at least one axis")
+        if self.design == "tours":
+            return self._consistent_tours()
+        if self.tours is not None:
+            raise ValueError("tours: a tours block needs design: tours")
         if self.design == "random":
             if self.runs is None:
                 raise ValueError("runs: a random design needs a run count")
@@ -270,6 +344,35 @@ class Campaign(FileModel):
             raise ValueError("seed: a grid design draws nothing (leave the seed out)")
         return self
 
+    def _consistent_tours(self) -> Campaign:
+        """A tours design: a mission base, its tours block, grid axes that leave the tour alone."""
+        if self.tours is None:
+            raise ValueError("tours: a tours design needs a tours block (count and seed at least)")
+        if self.base.kind != "mission":
+            raise ValueError("base.scenario: a tours design flies a mission: give base.mission")
+        if self.seed is not None:
+            raise ValueError("seed: a tours design takes its seed in tours.seed (leave this one out)")
+        for index, axis in enumerate(self.axes):
+            if axis.distribution is not None:
+                raise ValueError(f"axes.{index}.distribution: a tours design varies list and range axes only")
+            for fixed in TOUR_PATHS:
+                shorter = min(len(axis.parts()), fixed.count(".") + 1)
+                if axis.parts()[:shorter] == tuple(fixed.split("."))[:shorter]:
+                    raise ValueError(
+                        f"axes.{index}.path: {axis.path}: each tour sets {fixed}, which no axis may vary"
+                    )
+        count = self.grid_count() * self.tours.count
+        if count > MAX_RUNS:
+            raise ValueError(
+                f"tours.count: the axes' grid times the tours is {count} runs, more than {MAX_RUNS}"
+            )
+        if self.runs is not None and self.runs != count:
+            raise ValueError(
+                f"runs: {self.grid_count()} grid points x {self.tours.count} tours is {count} runs, "
+                f"not {self.runs}"
+            )
+        return self
+
     def grid_count(self) -> int:
         """Number of combinations of the axes' points (list and range axes)."""
         return math.prod(len(axis.points() or ()) for axis in self.axes)
@@ -277,4 +380,8 @@ class Campaign(FileModel):
     @property
     def run_count(self) -> int:
         """Runs the design asks for (before identical runs are merged)."""
-        return self.runs if self.design == "random" and self.runs is not None else self.grid_count()
+        if self.design == "random" and self.runs is not None:
+            return self.runs
+        if self.design == "tours" and self.tours is not None:
+            return self.grid_count() * self.tours.count
+        return self.grid_count()
