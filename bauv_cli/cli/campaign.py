@@ -36,9 +36,11 @@ def describe_campaign(path: Path) -> str:
     runs = prepared.run_count()
     repeated = len(prepared.design) - runs
     axes = len(definition.axes)
+    tours = definition.tours
     return (
         f"{definition.name}, {definition.design} design, {runs} runs"
         + (f" ({repeated} repeated draws merged)" if repeated else "")
+        + (f" ({tours.count} tours x {definition.grid_count()} grid points)" if tours is not None else "")
         + f" over {axes} ax{'is' if axes == 1 else 'es'}, base {prepared.base.kind} "
         f"{prepared.base.plan.name}, vehicle {prepared.base.vehicle.name}"
     )
