@@ -307,8 +307,12 @@ def campaign(
     batches under parts/), and publishes campaign.parquet (one row per run) and campaign.json
     (bauv.campaign/1: definition, counts, per-axis success rate and mean E_rel with 95 %
     intervals). Rerun the same command after a stop to resume. Exits 1 when runs failed.
+    Designs: grid, random, and tours (seeded random waypoint tours in a box, each flown over
+    the axes' grid; docs/campaigns.md, "Tours").
 
     Example: bauv campaign missions/campaign-guidance.yaml
+
+    Example: bauv campaign missions/campaign-tours.yaml   (100 random tours x 2 guidance laws)
 
     Example: bauv campaign my.yaml --scheduler tcp://10.0.0.5:8786 --out results/c1
     """
