@@ -40,8 +40,8 @@ MAX_AXES = 16
 MAX_POINTS = 10_000
 #: Most runs in one campaign (a bound on the work a file can ask for).
 MAX_RUNS = 10_000_000
-#: Most tours of a tours design.
-MAX_TOURS = 100_000
+#: Most tours of a tours design (campaign.json summarises each one: see docs/campaigns.md, "Tours").
+MAX_TOURS = 10_000
 #: Most waypoints of one random tour.
 MAX_TOUR_WAYPOINTS = 100
 #: Largest side of a tours design's box [m] (its corners well inside the missions' coordinates).
