@@ -213,7 +213,9 @@ def test_runs_are_the_axes_grid_over_the_tours_tours_outermost():
 def test_the_shipped_tours_campaign_validates(capsys):
     assert call_bauv(["validate", str(ROOT / "missions" / "campaign-tours.yaml")]) == 0
     out = capsys.readouterr().out
-    assert "campaign-tours, tours design, 200 runs (100 tours" in out
+    assert "campaign-tours, tours design, 200 runs (100 tours x 2 grid points)" in out
+    assert call_bauv(["campaign", "--help"]) == 0
+    assert "missions/campaign-tours.yaml" in capsys.readouterr().out
 
 
 @pytest.mark.slow
