@@ -36,9 +36,11 @@ def describe_campaign(path: Path) -> str:
     runs = prepared.run_count()
     repeated = len(prepared.design) - runs
     axes = len(definition.axes)
+    tours = definition.tours
     return (
         f"{definition.name}, {definition.design} design, {runs} runs"
         + (f" ({repeated} repeated draws merged)" if repeated else "")
+        + (f" ({tours.count} tours x {definition.grid_count()} grid points)" if tours is not None else "")
         + f" over {axes} ax{'is' if axes == 1 else 'es'}, base {prepared.base.kind} "
         f"{prepared.base.plan.name}, vehicle {prepared.base.vehicle.name}"
     )
@@ -305,8 +307,12 @@ def campaign(
     batches under parts/), and publishes campaign.parquet (one row per run) and campaign.json
     (bauv.campaign/1: definition, counts, per-axis success rate and mean E_rel with 95 %
     intervals). Rerun the same command after a stop to resume. Exits 1 when runs failed.
+    Designs: grid, random, and tours (seeded random waypoint tours in a box, each flown over
+    the axes' grid; docs/campaigns.md, "Tours").
 
     Example: bauv campaign missions/campaign-guidance.yaml
+
+    Example: bauv campaign missions/campaign-tours.yaml   (100 random tours x 2 guidance laws)
 
     Example: bauv campaign my.yaml --scheduler tcp://10.0.0.5:8786 --out results/c1
     """
