@@ -193,6 +193,39 @@ def turn_table(results, characteristics) -> list[str]:
     return lines
 
 
+def side_of(rule: str) -> int:
+    """+1 / -1 for a turn toward increasing / decreasing psi, 0 for straight."""
+    return {"+": 1, "-": -1}.get(rule[-1], 0)
+
+
+def _median(values: list[float]) -> str:
+    return f"{statistics.median(values):.1f}" if values else "–"
+
+
+def reversal_table(results) -> list[str]:
+    """The limit cycle: turns that reverse the previous turn, and what the heading does then."""
+    lines = [
+        "| update period | turn decisions | reversals (turn after a turn the other way) "
+        "| median turn toward the new side, 1st period ° | 2nd period ° |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for period in sorted({period for period, _ in results}):
+        turns, first, second = 0, [], []
+        for (p, _), (_, _, decisions) in results.items():
+            if p != period:
+                continue
+            for before, now, after in zip(decisions[:-1], decisions[1:], [*decisions[2:], None], strict=True):
+                side = side_of(now.rule)
+                turns += side != 0
+                if side == 0 or side_of(before.rule) != -side or before.leg != now.leg:
+                    continue
+                first.append(side * now.turn)
+                if after is not None and after.leg == now.leg and side_of(after.rule) == side:
+                    second.append(side * after.turn)
+        lines.append(f"| {period:g} s | {turns} | {len(first)} | {_median(first)} | {_median(second)} |")
+    return lines
+
+
 def missed_passes(run, leg, radius: float, grow: float = 0.3, near: float = 2.0) -> list[tuple[float, float]]:
     """(time [s], closest [m]) of each pass of a leg that missed its waypoint: a local minimum
     of E_d before the arrival, inside ``near`` and outside the radius, after which E_d grows by
@@ -262,7 +295,13 @@ def main() -> None:
     vehicle = load_vehicle()
     results = {(period, name): fly(vehicle, name, period) for period in periods for name in MISSIONS}
     characteristics = vehicle_characteristics(vehicle)
-    for block in (legs_table(results), turn_table(results, characteristics), approach_table(results)):
+    blocks = (
+        legs_table(results),
+        turn_table(results, characteristics),
+        reversal_table(results),
+        approach_table(results),
+    )
+    for block in blocks:
         print("\n".join(block), end="\n\n")
     for period in args.log:
         if period not in periods:
