@@ -28,7 +28,7 @@ import math
 import statistics
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import bauv_cli.guidance.mission as mission_module
 from bauv_cli.config import load_vehicle
@@ -284,12 +284,148 @@ def log_table(results, period: float) -> list[str]:
     return lines
 
 
+#: Yaw rate of half-span flapping at the cruise frequency held 2 s, measured by this study
+#: (the "gentle" rows at 2 s: a median 24 deg per 2 s) [rad/s].
+GENTLE_YAW_RATE = 0.2
+
+
+def candidate_rule(kind: str, sharp_yaw_rate: float):
+    """A changed paper law for ``--candidates`` (identical to the shipped one when T <= T_lead)."""
+    from bauv_cli.guidance import rules
+
+    def decide(settings, error, distance, mean_yaw_rate):
+        period, lead = settings.update_period, settings.lead_time
+        if period <= lead:
+            return rules.decide(settings, error, distance, mean_yaw_rate)
+        if kind == "horizon":  # predict to the next decision, not only T_lead ahead
+            settings = replace(settings, lead_time=period)
+        elif kind == "sharp":  # the 3.5 Hz turn only for errors larger than its turn per update
+            settings = replace(settings, sharp_turn=max(settings.sharp_turn, sharp_yaw_rate * period))
+        elif kind == "predicted":
+            return predicted_choice(settings, error, distance, mean_yaw_rate, sharp_yaw_rate)
+        return rules.decide(settings, error, distance, mean_yaw_rate)
+
+    return decide
+
+
+def predicted_choice(settings, error, distance, mean_yaw_rate, sharp_yaw_rate):
+    """Of straight, gentle and sharp, the action whose heading error at the next decision is the
+    smallest: e - T_lead r - side r_a (T - T_lead), the hull keeping its rate for T_lead."""
+    from bauv_cli.guidance import rules
+
+    lead, period = settings.lead_time, settings.update_period
+    predicted = wrap_angle(error - lead * mean_yaw_rate)
+    straight = rules.full_range(settings)
+    if abs(predicted) <= approach_deadband(settings, distance):
+        return straight
+    if settings.turn_radius > 0.0 and rules.inside_turning_circle(distance, error, settings.turn_radius):
+        return straight
+    side = 1.0 if predicted > 0.0 else -1.0
+    options = [
+        (abs(predicted), None),
+        (abs(predicted - side * GENTLE_YAW_RATE * (period - lead)), settings.cruise_frequency),
+        (abs(predicted - side * sharp_yaw_rate * (period - lead)), settings.turn_frequency),
+    ]
+    _, frequency = min(options, key=lambda option: option[0])
+    if frequency is None:
+        return straight
+    case = rules.POSITIVE_BIAS_CASE if side * settings.turn_sign > 0.0 else rules.NEGATIVE_BIAS_CASE
+    return rules.flapping_case(rules.SIDEWAYS, case, frequency)
+
+
+@contextmanager
+def replaced_decide(decide) -> Iterator[None]:
+    original = mission_module.decide
+    mission_module.decide = decide
+    try:
+        yield
+    finally:
+        mission_module.decide = original
+
+
+#: (label, candidate rule or None, guidance keys) flown by ``--candidates`` at 2 s.
+CANDIDATES = (
+    ("shipped rules", None, {}),
+    ("horizon T instead of T_lead", "horizon", {}),
+    ("sharp turn only beyond r_turn T", "sharp", {}),
+    ("predicted error at the next decision", "predicted", {}),
+    ("tuned: dead-band 20°, sharp 60°, no approach rule", None,
+     {"deadband_deg": 20.0, "sharp_turn_deg": 60.0, "approach_distance": 0.0}),
+    ("tuned, dead-band 18°", None, {"deadband_deg": 18.0, "sharp_turn_deg": 60.0, "approach_distance": 0.0}),
+    ("tuned, dead-band 22°", None, {"deadband_deg": 22.0, "sharp_turn_deg": 60.0, "approach_distance": 0.0}),
+    ("tuned, sharp 55°", None, {"deadband_deg": 20.0, "sharp_turn_deg": 55.0, "approach_distance": 0.0}),
+    ("tuned, arrival sampled every 0.25 s", None,
+     {"deadband_deg": 20.0, "sharp_turn_deg": 60.0, "approach_distance": 0.0, "arrival_check_period": 0.25}),
+    ("shipped rules, arrival sampled every 0.25 s", None, {"arrival_check_period": 0.25}),
+)  # fmt: skip
+
+
+def candidates_table(vehicle, sharp_yaw_rate: float, period: float = 2.0) -> list[str]:
+    """Changes of the paper law tried at ``period``.
+
+    The rule changes leave the shipped law in force whenever T <= T_lead (so at 0.5 s); the
+    tuned settings would be written for the 2 s update only.
+    """
+    lines = [
+        f"| change at {period:g} s | Table 4 E_rel % | Table 4 arrival s | Table 5 E_rel per leg % "
+        "| Table 5 mean % |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for label, kind, keys in CANDIDATES:
+        tables = []
+        for name in MISSIONS:
+            mission = load_mission(builtin_missions()[name])
+            changes = {f"guidance.{key}": value for key, value in {"update_period": period, **keys}.items()}
+            mission = replaced(mission, changes)
+            if kind is None:
+                tables.append(leg_table(mission_module.run_mission(vehicle, mission)))
+            else:
+                with replaced_decide(candidate_rule(kind, sharp_yaw_rate)):
+                    tables.append(leg_table(mission_module.run_mission(vehicle, mission)))
+        four, five = tables
+        legs = ", ".join(f"{leg.efficiency:.1f}" if leg.reached else "–" for leg in five.legs)
+        lines.append(
+            f"| {label} | {four.legs[0].efficiency:.1f} | {four.legs[0].arrival_time:.1f} | {legs} "
+            f"| {five.average_efficiency:.1f} |"
+        )
+    return lines
+
+
+def arc_then_line(start, heading: float, target, radius: float) -> float:
+    """Shortest path from a pose to a point for a vehicle that turns at most on ``radius`` [m]:
+    an arc toward the target (either side) until it points at it, then the straight line."""
+    best = math.inf
+    for side in (1.0, -1.0):
+        angle, step = 0.0, 1e-4
+        while angle < 2.0 * math.pi:
+            psi = heading + side * angle
+            x = start[0] + side * radius * (math.sin(psi) - math.sin(heading))
+            y = start[1] - side * radius * (math.cos(psi) - math.cos(heading))
+            bearing = math.atan2(target[1] - y, target[0] - x)
+            if abs(wrap_angle(bearing - psi)) < 2.0 * step:
+                best = min(best, radius * angle + math.hypot(target[0] - x, target[1] - y))
+                break
+            angle += step
+    return best
+
+
+def paper_radius_table(radii=(0.7634, 1.0, 1.2, 1.5, 2.0)) -> list[str]:
+    """Table 4's shortest turn-limited path for several turning radii, beside the paper's R_D."""
+    start, target, _, paper_real, _, _ = PAPER_TABLE5[0]
+    lines = ["| turning radius m | shortest arc-then-line path m | paper's R_D m |", "| --- | --- | --- |"]
+    for radius in radii:
+        path = arc_then_line(start, math.radians(-90.0), target, radius)
+        lines.append(f"| {radius:g} | {path:.2f} | {paper_real:.4f} |")
+    return lines
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--period", type=float, action="append", help="update period [s] (repeatable)")
     parser.add_argument(
         "--log", type=float, action="append", default=[], help="print every decision at this period"
     )
+    parser.add_argument("--candidates", action="store_true", help="fly the changes of the law tried at 2 s")
     args = parser.parse_args()
     periods = args.period or [0.5, 2.0]
     vehicle = load_vehicle()
@@ -307,6 +443,9 @@ def main() -> None:
         if period not in periods:
             results.update({(period, name): fly(vehicle, name, period) for name in MISSIONS})
         print("\n".join(log_table(results, period)), end="\n\n")
+    print("\n".join(paper_radius_table()), end="\n\n")
+    if args.candidates:
+        print("\n".join(candidates_table(vehicle, characteristics.steady_yaw_rate)), end="\n\n")
 
 
 if __name__ == "__main__":
