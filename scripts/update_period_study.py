@@ -357,6 +357,12 @@ CANDIDATES = (
     ("tuned, arrival sampled every 0.25 s", None,
      {"deadband_deg": 20.0, "sharp_turn_deg": 60.0, "approach_distance": 0.0, "arrival_check_period": 0.25}),
     ("shipped rules, arrival sampled every 0.25 s", None, {"arrival_check_period": 0.25}),
+    ("tuned 2: T_lead 2 s, dead-band 15°, sharp 30°", None, {"lead_time": 2.0, "deadband_deg": 15.0}),
+    ("tuned 2, dead-band 17°", None, {"lead_time": 2.0, "deadband_deg": 17.0}),
+    ("tuned 3: T_lead 0, dead-band 20°, sharp 60°, no approach rule", None,
+     {"lead_time": 0.0, "deadband_deg": 20.0, "sharp_turn_deg": 60.0, "approach_distance": 0.0}),
+    ("tuned 3, dead-band 18°", None,
+     {"lead_time": 0.0, "deadband_deg": 18.0, "sharp_turn_deg": 60.0, "approach_distance": 0.0}),
 )  # fmt: skip
 
 
