@@ -303,6 +303,8 @@ def candidate_rule(kind: str, sharp_yaw_rate: float):
             settings = replace(settings, sharp_turn=max(settings.sharp_turn, sharp_yaw_rate * period))
         elif kind == "predicted":
             return predicted_choice(settings, error, distance, mean_yaw_rate, sharp_yaw_rate)
+        elif kind == "frequency":
+            return scaled_turn(settings, error, distance, mean_yaw_rate, sharp_yaw_rate)
         return rules.decide(settings, error, distance, mean_yaw_rate)
 
     return decide
@@ -333,6 +335,21 @@ def predicted_choice(settings, error, distance, mean_yaw_rate, sharp_yaw_rate):
     return rules.flapping_case(rules.SIDEWAYS, case, frequency)
 
 
+def scaled_turn(settings, error, distance, mean_yaw_rate, sharp_yaw_rate):
+    """The shipped choice, its half span slowed so that one period turns about e_p: the yaw
+    rate taken proportional to the frequency (the turning radius barely depends on it), the
+    frequency in the paper's 0.5 Hz steps, at least 0.5 Hz."""
+    from bauv_cli.guidance import rules
+
+    command = rules.decide(settings, error, distance, mean_yaw_rate)
+    if command.bias == 0.0:
+        return command
+    predicted = abs(wrap_angle(error - settings.lead_time * mean_yaw_rate))
+    wanted = settings.turn_frequency * predicted / (sharp_yaw_rate * settings.update_period)
+    frequency = max(0.5, round(min(command.frequency, wanted) / 0.5) * 0.5)
+    return replace(command, frequency=frequency)
+
+
 @contextmanager
 def replaced_decide(decide) -> Iterator[None]:
     original = mission_module.decide
@@ -349,6 +366,7 @@ CANDIDATES = (
     ("horizon T instead of T_lead", "horizon", {}),
     ("sharp turn only beyond r_turn T", "sharp", {}),
     ("predicted error at the next decision", "predicted", {}),
+    ("half span slowed to turn e_p in one period", "frequency", {}),
     ("tuned: dead-band 20°, sharp 60°, no approach rule", None,
      {"deadband_deg": 20.0, "sharp_turn_deg": 60.0, "approach_distance": 0.0}),
     ("tuned, dead-band 18°", None, {"deadband_deg": 18.0, "sharp_turn_deg": 60.0, "approach_distance": 0.0}),

@@ -76,7 +76,7 @@ def test_rule_names_follow_the_command(study, settings):
     assert study.rule_name(port, settings) == f"sharp {other}"
 
 
-@pytest.mark.parametrize("kind", ["horizon", "sharp", "predicted"])
+@pytest.mark.parametrize("kind", ["horizon", "sharp", "predicted", "frequency"])
 def test_the_changes_tried_leave_the_shipped_law_at_half_a_second(study, settings, kind):
     rule = study.candidate_rule(kind, 0.458)
     errors = [math.radians(a) for a in (-170, -60, -25, -12, -3, 0, 4, 15, 40, 120)]
