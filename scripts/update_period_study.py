@@ -5,6 +5,7 @@ Run from the checkout (about a minute on the built-in vehicle):
     python scripts/update_period_study.py                 # 0.5 s and 2 s, summary tables
     python scripts/update_period_study.py --log 2.0       # and every decision at 2 s
     python scripts/update_period_study.py --period 0.5 --period 1 --period 2
+    python scripts/update_period_study.py --arrival-check 0.25   # arrival sampled every 0.25 s
 
 It flies ``missions/paper-table4.yaml`` and ``missions/paper-table5.yaml`` with the ``paper``
 law at each update period and logs, at every decision, the heading error e, the mean yaw rate
@@ -102,9 +103,10 @@ def decision_instants(run) -> list[tuple[float, float, int]]:
     return instants
 
 
-def fly(vehicle, name: str, period: float):
+def fly(vehicle, name: str, period: float, arrival_check: float = 0.0):
     """Fly a shipped mission at ``period``; return the run, its leg table and its decisions."""
-    mission = replaced(load_mission(builtin_missions()[name]), {"guidance.update_period": period})
+    changes = {"guidance.update_period": period, "guidance.arrival_check_period": arrival_check}
+    mission = replaced(load_mission(builtin_missions()[name]), changes)
     with recorded_decisions() as calls:
         run = mission_module.run_mission(vehicle, mission)
     instants = decision_instants(run)
@@ -450,10 +452,14 @@ def main() -> None:
         "--log", type=float, action="append", default=[], help="print every decision at this period"
     )
     parser.add_argument("--candidates", action="store_true", help="fly the changes of the law tried at 2 s")
+    parser.add_argument(
+        "--arrival-check", type=float, default=0.0, help="sampled arrival check period [s] (0: every step)"
+    )
     args = parser.parse_args()
     periods = args.period or [0.5, 2.0]
     vehicle = load_vehicle()
-    results = {(period, name): fly(vehicle, name, period) for period in periods for name in MISSIONS}
+    check = args.arrival_check
+    results = {(period, name): fly(vehicle, name, period, check) for period in periods for name in MISSIONS}
     characteristics = vehicle_characteristics(vehicle)
     blocks = (
         legs_table(results),
@@ -465,7 +471,7 @@ def main() -> None:
         print("\n".join(block), end="\n\n")
     for period in args.log:
         if period not in periods:
-            results.update({(period, name): fly(vehicle, name, period) for name in MISSIONS})
+            results.update({(period, name): fly(vehicle, name, period, check) for name in MISSIONS})
         print("\n".join(log_table(results, period)), end="\n\n")
     print("\n".join(paper_radius_table()), end="\n\n")
     if args.candidates:
