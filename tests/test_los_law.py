@@ -271,3 +271,46 @@ def test_a_default_mission_summary_names_the_los_law(tmp_path):
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["guidance"]["law"] == "los"
     assert summary["completed"] is True
+
+
+# -- a bug found: the turn side comes from the waypoint's bearing, the error from the crab ---------
+CROSS_CURRENT_BUG = (
+    "bug in rules.los_rule: the side of a sharp turn is shorter_turn_side() to the waypoint, but "
+    "the error is that of the crabbed course; when they lie on opposite sides of the heading, "
+    "committed_error() turns a 35 deg port error into a 325 deg starboard turn (a loop). Heading "
+    "-5 deg, waypoint 20 m north, current 0.45 m/s toward east: crab heading -40 deg, side +1, "
+    "bias +15 deg"
+)
+
+
+@pytest.mark.xfail(strict=True, reason=CROSS_CURRENT_BUG)
+def test_a_crab_error_to_port_turns_to_port_when_the_waypoint_is_ahead_to_starboard(los_settings):
+    leg = LegFrame.between((0.0, 0.0), (20.0, 0.0))
+    seen = _seen(0.0, 0.0, math.radians(-5.0), current=(0.0, 0.45))
+    # the crab: -asin(0.45 / 0.7) = -40.0 deg; the error -35.0 deg, beyond the 30 deg sharp turn
+    command, side, _ = los_rule(los_settings, leg, seen)
+    assert side == -1
+    assert math.copysign(1.0, command.bias) == -los_settings.turn_sign
+
+
+@pytest.mark.xfail(strict=True, reason=CROSS_CURRENT_BUG + " (in a mission: a 352 deg loop, 29.2 m for 20 m)")
+def test_a_start_heading_5_deg_off_in_a_known_cross_current_does_not_loop(vehicle):
+    """The start 5 deg to port of the waypoint, 0.3 m/s toward east, current_known.
+
+    The crab wants about 25 deg to port; started at 0 or +5 deg the vehicle turns 68-77 deg to
+    port and flies 20.7-20.9 m. Stated: the heading never turns half a circle from its start and
+    the leg is shorter than 24 m.
+    """
+    mission = Mission.model_validate(
+        {
+            "name": "crab", "initial_state": {"position": [0, 0, 0], "attitude_deg": [0, 0, -5.0]},
+            "waypoints": [[20.0, 0.0, 0.0]], "guidance": {"current_known": True},
+            "environment": {"current": {"speed": 0.3, "direction_deg": 90.0}},
+            "simulation": {"max_time": 200.0, "coast_time": 0.0},
+        }
+    )  # fmt: skip
+    run = run_mission(vehicle, mission)
+    assert run.reached, run.reason
+    psi = run.result.state("psi")
+    assert np.max(np.abs(psi - psi[0])) < math.pi
+    assert leg_table(run).legs[0].real_distance < 24.0
