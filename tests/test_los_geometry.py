@@ -27,6 +27,7 @@ from bauv_cli.guidance.los import (
     shorter_turn_side,
     turn_centre_distance,
 )
+from bauv_cli.guidance.rules import inside_turning_circle
 from bauv_cli.metrics.turn_limited import turn_limited_distance
 
 
@@ -426,3 +427,32 @@ def test_turn_centre_distance_closed_form():
     # heading north from the origin with R = 1: the starboard centre (0, 1)
     assert turn_centre_distance(0.0, 0.0, 0.0, (0.0, 1.0), 1.0, 1) == pytest.approx(0.0, abs=1e-15)
     assert turn_centre_distance(0.0, 0.0, 0.0, (0.0, 1.0), 1.0, -1) == pytest.approx(2.0, abs=1e-15)
+
+
+# -- inside_turning_circle (rules) ------------------------------------------------------------------
+@pytest.mark.parametrize(
+    ("distance", "error_deg", "inside"),
+    [
+        (0.99, 30.0, True), (1.01, 30.0, False),  # 2 R sin 30 deg = 1 m for R = 1
+        (1.7, -60.0, True), (1.75, -60.0, False),  # 2 sin 60 deg = 1.732
+        (1.99, 90.0, True), (2.01, 90.0, False),  # abeam: the diameter
+        (1.9, 150.0, True), (2.1, -170.0, False),  # behind: sin taken as 1
+        (0.5, 0.0, False),  # dead ahead is never inside
+    ],
+)  # fmt: skip
+def test_inside_turning_circle_closed_form(distance, error_deg, inside):
+    assert inside_turning_circle(distance, math.radians(error_deg), 1.0) is inside
+
+
+def test_inside_turning_circle_agrees_with_the_turn_centre_distance():
+    """Up to 90 deg off the bow: d < 2 R sin|e| exactly when the target is within R of the centre."""
+    rng = np.random.default_rng(7)
+    for _ in range(500):
+        radius, psi = rng.uniform(0.3, 2.0), rng.uniform(-math.pi, math.pi)
+        distance, error = rng.uniform(0.01, 3.0 * radius), rng.uniform(-0.5 * math.pi, 0.5 * math.pi)
+        if abs(distance - 2.0 * radius * math.sin(abs(error))) < 1e-9:
+            continue
+        target = (distance * math.cos(psi + error), distance * math.sin(psi + error))
+        side = 1 if error > 0 else -1
+        centre = turn_centre_distance(0.0, 0.0, psi, target, radius, side)
+        assert inside_turning_circle(distance, error, radius) is (centre < radius)
