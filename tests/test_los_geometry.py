@@ -315,14 +315,9 @@ def test_a_target_straight_ahead_on_a_unit_circle_is_its_distance(distance, side
     assert arc_then_line(0.0, 0.0, 0.0, (distance, 0.0), R, side) == pytest.approx(distance, abs=1e-12)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "bug in los.arc_then_line: for a target dead ahead the departure heading comes out one "
-        "rounding error below psi, and (side (departure - psi)) % 2 pi turns it into a full circle: "
-        "(0, 0, 0) -> (1, 0) with R = 1 gives 2 pi + 1 = 7.283 m, with R = 0.3 and D = 5: 6.885 m"
-    ),
-)
+# (a bug found by this test and fixed: for a target dead ahead the departure heading came out one
+# rounding below psi, and the modulo turned it into a full circle)
+
 @pytest.mark.parametrize(
     ("distance", "radius"), [(1.0, 1.0), (5.0, 0.3), (13.3, 0.7634), (7.0, 1.0)]
 )  # fmt: skip

@@ -273,8 +273,8 @@ def test_a_default_mission_summary_names_the_los_law(tmp_path):
     assert summary["completed"] is True
 
 
-# -- a bug found: the turn side comes from the waypoint's bearing, the error from the crab ---------
-CROSS_CURRENT_BUG = (
+# -- a bug found and fixed: the turn side came from the waypoint's bearing, the error from the crab
+CROSS_CURRENT_BUG = (  # what these tests found before the fix
     "bug in rules.los_rule: the side of a sharp turn is shorter_turn_side() to the waypoint, but "
     "the error is that of the crabbed course; when they lie on opposite sides of the heading, "
     "committed_error() turns a 35 deg port error into a 325 deg starboard turn (a loop). Heading "
@@ -283,7 +283,6 @@ CROSS_CURRENT_BUG = (
 )
 
 
-@pytest.mark.xfail(strict=True, reason=CROSS_CURRENT_BUG)
 def test_a_crab_error_to_port_turns_to_port_when_the_waypoint_is_ahead_to_starboard(los_settings):
     leg = LegFrame.between((0.0, 0.0), (20.0, 0.0))
     seen = _seen(0.0, 0.0, math.radians(-5.0), current=(0.0, 0.45))
@@ -293,7 +292,6 @@ def test_a_crab_error_to_port_turns_to_port_when_the_waypoint_is_ahead_to_starbo
     assert math.copysign(1.0, command.bias) == -los_settings.turn_sign
 
 
-@pytest.mark.xfail(strict=True, reason=CROSS_CURRENT_BUG + " (in a mission: a 352 deg loop, 29.2 m for 20 m)")
 def test_a_start_heading_5_deg_off_in_a_known_cross_current_does_not_loop(vehicle):
     """The start 5 deg to port of the waypoint, 0.3 m/s toward east, current_known.
 

@@ -110,9 +110,10 @@ class Guidance(FileModel):
         description="Turning radius the rules assume [m]: a target inside the turning circle "
         "is first opened by swimming straight (0: never).",
     )
-    gain: Real = Field(
-        1.0, gt=0.0, le=20.0,
-        description="proportional law: bias per heading error [deg/deg].",
+    gain: Real | None = Field(
+        None, gt=0.0, le=20.0,
+        description="proportional and los laws: bias per heading error [deg/deg] (default: "
+        "1.0 for proportional, 1.2 for los).",
     )  # fmt: skip
     yaw_rate_gain: Real = Field(
         0.5, ge=0.0, le=20.0,
@@ -127,7 +128,7 @@ class Guidance(FileModel):
     lookahead: Real | None = Field(
         None, gt=0.0, le=1000.0,
         description="los law: lookahead distance Delta along the leg [m] (default: from the "
-        "vehicle, 3 steady turning radii).",
+        "vehicle, 6 steady turning radii).",
     )  # fmt: skip
     integral_gain: Real = Field(
         0.2, ge=0.0, le=10.0,

@@ -45,7 +45,7 @@ VEHICLE_FIELDS = (
     "turn_radius", "lead_time", "approach_distance", "cruise_frequency", "turn_frequency", "lookahead",
 )  # fmt: skip
 #: The los law's lookahead distance in steady turning radii [-] (docs/model.md, "The los law").
-LOOKAHEAD_RADII = 3.0
+LOOKAHEAD_RADII = 6.0
 #: Significant digits the derived defaults keep (they are written into the summary).
 DIGITS = 4
 #: In-process cache: key -> characteristics (also what an unwritable directory falls back to).

@@ -44,6 +44,9 @@ PLANNING_RADII = 1.3
 OPEN_RADII = 3.0
 #: Length of a leg's final pure-pursuit part, in lookahead distances [-].
 PURSUIT_LOOKAHEADS = 1.0
+#: Course error beyond which the side of a sharp turn is the side of the shorter
+#: turn-then-straight path to the waypoint rather than the sign of the error [rad].
+AMBIGUOUS_TURN = math.radians(150.0)
 #: Largest crab angle the heading command takes [rad] (a current faster than the vehicle
 #: across the leg cannot be crabbed out: the command then heads straight into it).
 MAX_CRAB = math.radians(80.0)
@@ -172,6 +175,8 @@ def arc_then_line(
         return math.inf
     departure = math.atan2(wy, wx) + side * math.asin(radius / centre_distance)
     arc = (side * (departure - psi)) % (2.0 * math.pi)
+    if arc > 2.0 * math.pi - 1e-9:  # dead ahead, one rounding below the heading: no arc
+        arc = 0.0
     return radius * arc + math.sqrt(centre_distance**2 - radius**2)
 
 

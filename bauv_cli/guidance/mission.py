@@ -342,7 +342,9 @@ class _Mission:
         elapsed = t - state.t_at_update
         speed = 0.5 * (float(x[6]) + state.u_at_update) if elapsed > 0.0 else float(x[6])
         integral, estimate = state.los_integral, state.current_estimate
+        ground_speed = speed
         if elapsed > 0.0:
+            ground_speed = math.hypot(x[0] - state.xy_at_update[0], x[1] - state.xy_at_update[1]) / elapsed
             _, cross = leg.along_and_cross(float(x[0]), float(x[1]))
             integral = integral_step(
                 integral, cross, settings.lookahead, settings.integral_gain, speed * elapsed
@@ -358,12 +360,34 @@ class _Mission:
             float(x[0]), float(x[1]), float(x[5]), rate, settings.integral_gain * integral, current,
             speed, state.turn_side, state.opening,
         )  # fmt: skip
-        command, side, opening = los_rule(settings, leg, seen)
+        command, side, opening = los_rule(settings, self.steering_leg(x, state, ground_speed), seen)
         retries = state.retries + (1 if opening and not state.opening else 0)
         return command, replace(
             state, los_integral=integral, current_estimate=estimate, turn_side=side, opening=opening,
             retries=retries,
         )  # fmt: skip
+
+    def steering_leg(self, x: np.ndarray, state: MissionState, ground_speed: float) -> LegFrame:
+        """The leg the los law steers along: the active one, or the next one in the last moments.
+
+        Within ``lead_time`` of the active waypoint at the present speed over ground, and on course to pass
+        it within half the acceptance radius, the law already steers for the next leg (turn
+        anticipation): the hull answers a bias change about a lead time late, so the turn's
+        entry transient then falls before the arrival, and the heading it changes in the
+        meantime moves the pass by millimetres (docs/model.md, "The los law").
+        """
+        index = min(state.leg, self.n_waypoints - 1)
+        leg = self.legs[index]
+        if index + 1 >= self.n_waypoints:
+            return leg
+        x_v, y_v, psi = float(x[0]), float(x[1]), float(x[5])
+        distance = math.hypot(leg.x1 - x_v, leg.y1 - y_v)
+        if distance > ground_speed * self.settings.lead_time:
+            return leg
+        bearing = heading_error(desired_heading(x_v, y_v, leg.x1, leg.y1), psi)
+        if abs(bearing) >= 0.5 * math.pi or distance * abs(math.sin(bearing)) > 0.5 * self.settings.radius:
+            return leg
+        return self.legs[index + 1]
 
     def true_current(self, depth: float) -> tuple[float, float]:
         """The current's (v_x, v_y) at ``depth`` [m/s] (``current_known``)."""

@@ -26,12 +26,13 @@ from dataclasses import dataclass, replace
 
 from bauv_cli.config.mission import Guidance
 from bauv_cli.guidance.los import (
+    AMBIGUOUS_TURN,
     OPEN_RADII,
     PLANNING_RADII,
     LegFrame,
+    arc_then_line,
     committed_error,
     crab_heading,
-    heading_bias,
     los_course,
     shorter_turn_side,
     turn_centre_distance,
@@ -53,8 +54,11 @@ NEGATIVE_BIAS_CASE = 3
 #: from the vehicle's trial): what :meth:`GuidanceSettings.from_file` uses without a vehicle.
 PAPER_VEHICLE_DEFAULTS = {
     "turn_radius": 1.0, "lead_time": 1.0, "approach_distance": 3.0,
-    "cruise_frequency": 2.0, "turn_frequency": 3.5, "lookahead": 3.0,
+    "cruise_frequency": 2.0, "turn_frequency": 3.5, "lookahead": 6.0,
 }  # fmt: skip
+#: Heading gain k_e of each law when the file leaves ``gain`` out [deg bias per deg error]
+#: (docs/model.md, "The los law": 1.2 for los, measured on the tour field test).
+DEFAULT_GAINS = {"los": 1.2, "paper": 1.0, "proportional": 1.0}
 #: Bias below which the proportional law flaps full range [rad].
 SMALLEST_BIAS = math.radians(0.01)
 
@@ -164,7 +168,7 @@ class GuidanceSettings:
             lead_time=guidance.lead_time,
             sharp_turn=math.radians(guidance.sharp_turn_deg),
             approach_distance=guidance.approach_distance,
-            gain=guidance.gain,
+            gain=guidance.gain if guidance.gain is not None else DEFAULT_GAINS[guidance.law],
             yaw_rate_gain=guidance.yaw_rate_gain,
             max_bias=math.radians(guidance.max_bias_deg),
             turn_sign=sign,
@@ -374,7 +378,11 @@ def los_rule(
     if abs(committed_error(error, side)) <= settings.sharp_turn:
         side = 0
     elif side == 0:
-        side = shorter_turn_side(seen.x, seen.y, seen.psi, target, radius)
+        side = 1 if error > 0.0 else -1  # the way the course error asks for
+        if abs(error) > AMBIGUOUS_TURN or math.isinf(
+            arc_then_line(seen.x, seen.y, seen.psi, target, radius, side)
+        ):
+            side = shorter_turn_side(seen.x, seen.y, seen.psi, target, radius)
     to_target = heading_error(desired_heading(seen.x, seen.y, leg.x1, leg.y1), seen.psi)
     turning_to = side if side != 0 else (1 if to_target > 0.0 else -1)
     if (side != 0 or abs(to_target) > settings.sharp_turn) and turn_centre_distance(
@@ -382,14 +390,32 @@ def los_rule(
     ) < radius:
         return full_range(settings), 0, True  # inside the circle of this turn: open the distance
     error = committed_error(error, side)
-    damping = settings.gain * settings.lead_time  # k_e (e - T_lead r_mean)
-    bias = settings.turn_sign * heading_bias(
-        error, seen.mean_yaw_rate, settings.gain, damping, settings.max_bias
-    )
-    frequency = settings.turn_frequency if abs(error) > settings.sharp_turn else settings.cruise_frequency
+    rate = seen.mean_yaw_rate
+    command = settings.gain * (error - settings.lead_time * rate)  # k_e (e - T_lead r_mean)
+    bias = settings.turn_sign * max(-settings.max_bias, min(settings.max_bias, command))
+    return _los_flapping(settings, bias, los_frequency(settings, error, command, rate)), side, False
+
+
+def los_frequency(settings: GuidanceSettings, error: float, command: float, rate: float) -> float:
+    """The flapping frequency of a ``los`` command [Hz].
+
+    The turn frequency for an error beyond ``sharp_turn`` and to brake: a command saturated
+    against a yaw rate that would turn the heading more than the dead-band within a lead time
+    (the turn frequency's bias stops the hull's turn that the cruise frequency's cannot in
+    time; measured in docs/model.md, "The los law"); else the cruise frequency.
+    """
+    if abs(error) > settings.sharp_turn:
+        return settings.turn_frequency
+    braking = command * rate < 0.0 and abs(rate) * settings.lead_time > settings.deadband
+    if braking and abs(command) >= settings.max_bias:
+        return settings.turn_frequency
+    return settings.cruise_frequency
+
+
+def _los_flapping(settings: GuidanceSettings, bias: float, frequency: float) -> FlappingParameters:
     if abs(bias) < SMALLEST_BIAS:
-        return flapping_case(SIDEWAYS, 1, frequency), side, False
-    return biased_flapping(bias, frequency), side, False
+        return flapping_case(SIDEWAYS, 1, frequency)
+    return biased_flapping(bias, frequency)
 
 
 __all__ = ["desired_heading", "distance_to", "heading_error", "wrap_angle"]  # Eqs. 51-53, re-exported
