@@ -318,6 +318,7 @@ def test_a_target_straight_ahead_on_a_unit_circle_is_its_distance(distance, side
 # (a bug found by this test and fixed: for a target dead ahead the departure heading came out one
 # rounding below psi, and the modulo turned it into a full circle)
 
+
 @pytest.mark.parametrize(
     ("distance", "radius"), [(1.0, 1.0), (5.0, 0.3), (13.3, 0.7634), (7.0, 1.0)]
 )  # fmt: skip

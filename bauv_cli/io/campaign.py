@@ -74,6 +74,13 @@ ROW_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
     ("leg_turn_limited_efficiency", _LIST), ("leg_speed_made_good", _LIST),
     ("wall_time", _FLOAT), ("worker", pa.string()),
 )  # fmt: skip
+#: Row columns added after campaigns were first written (issue 18's leg metrics): rows stored
+#: without them read back with empty cells; any other missing column marks a damaged part.
+LATER_COLUMNS = frozenset({
+    "mean_turn_limited_efficiency", "min_turn_limited_efficiency", "speed_made_good",
+    "max_cross_track_rms", "go_arounds", "leg_cross_track_max", "leg_cross_track_rms",
+    "leg_turn_limited_distance", "leg_turn_limited_efficiency", "leg_speed_made_good",
+})  # fmt: skip
 UNITS = {
     "mean_efficiency": "%", "leg_efficiency": "%", "mean_accuracy": "m", "final_accuracy": "m",
     "leg_accuracy": "m", "arrival_time": "s", "leg_arrival_time": "s", "leg_real_distance": "m",
@@ -281,7 +288,11 @@ class CampaignStore:
         A metric column added since they were written (:data:`ROW_COLUMNS`, e.g. the leg
         metrics beyond the paper) is empty (null) in them.
         """
-        added = {name: kind for name, kind in ROW_COLUMNS if name not in table.schema.names}
+        added = {
+            name: kind
+            for name, kind in ROW_COLUMNS
+            if name not in table.schema.names and name in LATER_COLUMNS
+        }
         for name, kind in added.items():
             table = table.append_column(pa.field(name, kind), pa.nulls(len(table), type=kind))
         return table.select(self.schema.names).cast(self.schema)
