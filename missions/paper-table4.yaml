@@ -5,5 +5,5 @@ initial_state:
   attitude_deg: [0.0, 0.0, -90.0]  # phi, theta, psi [deg]
 waypoints:
   - [-5.0, 15.0, 0.0]
-guidance: {}                       # the shipped guidance (docs/model.md, "Guidance")
+guidance: {law: paper}             # the paper's if-then rules (Figure 10); the default is los
 simulation: {max_time: 200.0, coast_time: 5.0}

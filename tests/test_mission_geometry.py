@@ -71,6 +71,7 @@ def _transformed(mission: Mission, shift=(0.0, 0.0), turn_deg=0.0, mirror=False)
     return _mission(
         move(mission.initial_state.position), -psi if mirror else psi,
         [move(w) for w in mission.waypoints], max_time=mission.simulation.max_time,
+        law=mission.guidance.law,
     )  # fmt: skip
 
 

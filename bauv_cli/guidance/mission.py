@@ -80,6 +80,9 @@ from bauv_cli.simulation.swim import (
 )
 from bauv_cli.simulation.waypoints import distance_from_state
 
+#: Missed passes (the los law opening the distance to its waypoint again) allowed on one leg
+#: before the mission gives up on it [-] (docs/model.md, "The los law").
+MAX_RETRIES = 3
 #: Time constant of the los law's current estimate [s] (docs/model.md, "The los law").
 CURRENT_TIME_CONSTANT = 5.0
 
@@ -203,6 +206,8 @@ class MissionRun:
     #: The vehicle's steady turning radius from its turning-circle trial [m] (None when the
     #: trial does not settle): the radius of the legs' turn-limited distance.
     steady_radius: float | None = None
+    #: (waypoint index, count) of the legs on which the los law missed a pass and went round.
+    missed_passes: tuple[tuple[int, int], ...] = ()
 
     @property
     def path_length(self) -> np.ndarray:
@@ -409,9 +414,19 @@ class _Mission:
 
     # -- events ---------------------------------------------------------------------------
     def update(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
-        """A scheduled decision (the ``update`` event)."""
+        """A scheduled decision (the ``update`` event).
+
+        A los decision that starts opening the distance to the active waypoint is a missed
+        pass (logged with ``missed_pass``); after :data:`MAX_RETRIES` of them on one leg the
+        mission ends (``gave_up``) rather than circle on.
+        """
         new = self.apply(t, x, state, scheduled=True)
-        return EventOutcome(params=new, info=_requested(state, new))
+        info = _requested(state, new)
+        if new.retries > state.retries:
+            info["missed_pass"] = state.leg
+            if new.retries > MAX_RETRIES:
+                return EventOutcome(params=new, terminal=True, info={**info, "gave_up": state.leg})
+        return EventOutcome(params=new, info=info)
 
     def arrive(self, t: float, x: np.ndarray, state: MissionState) -> EventOutcome:
         """Waypoint ``state.leg`` reached: open its pass, head for the next or stop the fin."""
@@ -531,10 +546,39 @@ def _current_note(mission: Mission) -> str:
     current = mission.environment.current
     if current.is_still:
         return ""
+    why = (
+        "the los law crabs into it (a current faster than the vehicle across the leg cannot be crabbed out)"
+        if mission.guidance.law == "los"
+        else f"the {mission.guidance.law} law steers at the waypoint and does not correct for the drift"
+    )
+    shear = f" (shear {current.shear:g} 1/s)" if current.shear else ""
+    return f", in a current of {current.speed:g} m/s toward {current.direction_deg:g} deg{shear}: {why}"
+
+
+def missed_passes(result: SimulationResult) -> tuple[tuple[int, int], ...]:
+    """(waypoint index, missed passes) of every leg on which the los law missed a pass."""
+    counts: dict[int, int] = {}
+    for record in result.events:
+        if "missed_pass" in record.info:
+            leg = int(record.info["missed_pass"])
+            counts[leg] = counts.get(leg, 0) + 1
+    return tuple(sorted(counts.items()))
+
+
+def _unreached_reason(result: SimulationResult, mission: Mission, reached: int) -> str:
+    """Why a mission ended before its last waypoint (gave up, or max_time)."""
+    total = len(mission.waypoints)
+    gave_up = [r for r in result.events if "gave_up" in r.info]
+    distance = f"E_d = {result.output('E_d')[-1]:.3g} m to waypoint {reached + 1}"
+    if gave_up:
+        return (
+            f"waypoint {int(gave_up[0].info['gave_up']) + 1}: its pass was missed {MAX_RETRIES + 1} times "
+            f"at t = {gave_up[0].time:.1f} s ({distance}); the mission gave up with {reached} of {total} "
+            f"waypoints reached{_current_note(mission)}"
+        )
     return (
-        f", in a current of {current.speed:g} m/s toward {current.direction_deg:g} deg"
-        f"{f' (shear {current.shear:g} 1/s)' if current.shear else ''}: the heading guidance "
-        "steers at the waypoint and does not correct for the drift"
+        f"max_time = {mission.simulation.max_time:g} s ran out with {reached} of {total} "
+        f"waypoints reached ({distance}){_current_note(mission)}"
     )
 
 
@@ -585,11 +629,7 @@ def run_mission(
     )  # fmt: skip
     arrivals = arrivals_from_log(result, model.n_states, waypoints)
     reached = len(arrivals) == len(waypoints)
-    reason = "" if reached else (
-        f"max_time = {sim.max_time:g} s ran out with {len(arrivals)} of {len(waypoints)} "
-        f"waypoints reached (E_d = {result.output('E_d')[-1]:.3g} m to waypoint "
-        f"{len(arrivals) + 1}){_current_note(mission)}"
-    )  # fmt: skip
+    reason = "" if reached else _unreached_reason(result, mission, len(arrivals))
     actuator, tracking = limb_reports(vehicle, result.output)
     return MissionRun(
         name=mission.name, result=result, start=tuple(mission.initial_state.position),
@@ -599,4 +639,5 @@ def run_mission(
         fin_flow=fin_flow_report(result.output("fin_axial_flow")),
         schedule=tuple(flown_schedule(result, state0.command)),
         current=mission.environment.current, steady_radius=measured_steady_radius(vehicle),
+        missed_passes=missed_passes(result),
     )  # fmt: skip

@@ -12,6 +12,7 @@ from rich.table import Table
 
 from bauv_cli.config.nomenclature import LEG_METRIC_UNITS, SAMPLE_UNITS, SCHEMA_MISSION
 from bauv_cli.guidance.mission import MISSION_OUTPUT_NAMES, PATH_STATE, MissionRun
+from bauv_cli.guidance.rules import GuidanceSettings
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import literal
 from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS, sample_columns, swim_blocks
@@ -44,7 +45,18 @@ def guidance_block(run: MissionRun) -> dict[str, Any]:
         "turn_frequency": s.turn_frequency, "turn_radius": s.turn_radius, "gain": s.gain,
         "yaw_rate_gain": s.yaw_rate_gain, "max_bias_deg": math.degrees(s.max_bias),
         "turn_sign": s.turn_sign, "sources": dict(s.sources),
+        "lookahead": s.lookahead, "integral_gain": s.integral_gain, "current_known": s.current_known,
+        "current_used": current_used(s),
     }  # fmt: skip
+
+
+def current_used(settings: GuidanceSettings) -> str:
+    """What the guidance knew of the current: the summary's ``guidance.current_used``."""
+    if settings.law != "los":
+        return "none: the law steers at the waypoint"
+    if settings.current_known:
+        return "the true current (guidance.current_known: true)"
+    return "estimated from the velocity over ground (as a DVL or GNSS gives it)"
 
 
 def mission_document(
@@ -59,6 +71,7 @@ def mission_document(
         "completed": table.completed,
         "reached": table.completed,
         "reason": run.reason,
+        "missed_passes": {str(leg + 1): count for leg, count in run.missed_passes},
         "sim_time": run.result.final_time,
         "wall_time": wall_time,
         "legs": [asdict(leg) for leg in table.legs],
@@ -214,6 +227,10 @@ def mission_notes(document: dict[str, Any]) -> list[str]:
         notes.append(
             f"{document['go_arounds']} leg(s) flew more than twice their turn-limited distance (go-arounds)"
         )
+    missed = document.get("missed_passes") or {}
+    if missed:
+        legs = ", ".join(f"waypoint {leg}: {count}" for leg, count in missed.items())
+        notes.append(f"missed passes, each flown round again ({legs})")
     if not document["completed"]:
         notes.append(f"not completed: {document['reason']}")
     return notes
