@@ -1,13 +1,13 @@
 # The tour field test (issue 18): 100 random planar tours of 3-6 waypoints in a 30 m box,
 # legs of 2-15 m, 35 % of the turns sharper than 150 deg, a random start heading, each flown
-# with every guidance law of the axis: 100 tours x 2 laws = 200 missions.
+# with every guidance law of the axis: 100 tours x 3 laws = 300 missions.
 # Run it with `bauv campaign missions/campaign-tours.yaml`; what it is and what it found:
 # docs/campaigns.md, "Tours", and docs/results.md.
 name: campaign-tours
 base:
   mission: tour-base.yaml          # the shipped guidance; each tour sets start, waypoints, max_time
 design: tours
-runs: 200                          # a check: 2 laws x 100 tours
+runs: 300                          # a check: 3 laws x 100 tours
 tours:
   count: 100
   seed: 18                         # tour k follows from (seed, k) alone
@@ -20,4 +20,4 @@ tours:
   time_margin: 60.0                # [s]
 axes:
   - path: mission.guidance.law
-    values: [paper, proportional]  # the lead's default law `los` goes here too (issue 18, item 1)
+    values: [los, paper, proportional]   # los: the default (docs/model.md, "The los law")

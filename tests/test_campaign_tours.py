@@ -190,14 +190,14 @@ def test_a_tour_the_base_mission_refuses_is_named(tmp_path):
 def test_runs_are_the_axes_grid_over_the_tours_tours_outermost():
     prepared = prepare_campaign(ROOT / "missions" / "campaign-tours.yaml")
     runs = prepared.runs()
-    assert len(runs) == prepared.run_count() == 200 == len({key for _, key, _ in runs})
+    assert len(runs) == prepared.run_count() == 300 == len({key for _, key, _ in runs})
     for index, _key, overrides in runs:
         values = dict(overrides)
-        assert values["tour"] == index // 2
-        assert values["mission.guidance.law"] == ("paper", "proportional")[index % 2]
+        assert values["tour"] == index // 3
+        assert values["mission.guidance.law"] == ("los", "paper", "proportional")[index % 3]
     # a run's mission is the base with the tour: start, heading, waypoints, max_time from the length
     tour = prepared.design.tours[7]
-    _, mission, _ = case_models(prepared.base, runs[15][2])
+    _, mission, _ = case_models(prepared.base, runs[23][2])
     assert mission.guidance.law == "proportional"
     assert mission.initial_state.position == tour.start
     assert mission.initial_state.attitude_deg == (0.0, 0.0, tour.heading_deg)
@@ -213,7 +213,7 @@ def test_runs_are_the_axes_grid_over_the_tours_tours_outermost():
 def test_the_shipped_tours_campaign_validates(capsys):
     assert call_bauv(["validate", str(ROOT / "missions" / "campaign-tours.yaml")]) == 0
     out = capsys.readouterr().out
-    assert "campaign-tours, tours design, 200 runs (100 tours x 2 grid points)" in out
+    assert "campaign-tours, tours design, 300 runs (100 tours x 3 grid points)" in out
     assert call_bauv(["campaign", "--help"]) == 0
     assert "missions/campaign-tours.yaml" in capsys.readouterr().out
 

@@ -50,27 +50,33 @@ def _flown_legs(vehicle, mission):
     return run.reached, leg_table(run).legs
 
 
-@pytest.mark.slow
-def test_the_default_law_flies_the_tour_field_test(vehicle):
-    reached, legs, paper_legs = [], [], []
+@pytest.fixture(scope="module")
+def tours_flown(vehicle):
+    """Each shipped tour flown with the default law and with the paper law: (reached, legs)."""
+    flown = []
     for mission in _tour_missions():
         assert mission.guidance.law == "los"  # the shipped default
-        ok, flown = _flown_legs(vehicle, mission)
-        reached.append(ok)
-        legs += flown
-        paper_legs += _flown_legs(vehicle, replaced(mission, {"guidance.law": "paper"}))[1]
+        paper = replaced(mission, {"guidance.law": "paper"})
+        flown.append((_flown_legs(vehicle, mission), _flown_legs(vehicle, paper)))
+    return flown
+
+
+def _made_good(legs):
+    done = [leg for leg in legs if leg.reached]
+    return sum(leg.ideal_distance for leg in done) / sum(
+        leg.arrival_time - leg.departure_time for leg in done
+    )
+
+
+@pytest.mark.slow
+def test_the_default_law_flies_the_tour_field_test(tours_flown):
+    reached = [los[0] for los, _ in tours_flown]
     assert all(reached), f"{reached.count(False)} of {len(reached)} tours not reached"
+    legs = [leg for los, _ in tours_flown for leg in los[1]]
     efficiency = np.array([leg.turn_limited_efficiency for leg in legs])
     assert np.median(efficiency) >= 90.0
     assert np.percentile(efficiency, 10) >= 78.0
-
-    def made_good(flown):
-        done = [leg for leg in flown if leg.reached]
-        return sum(leg.ideal_distance for leg in done) / sum(
-            leg.arrival_time - leg.departure_time for leg in done
-        )
-
-    assert made_good(legs) >= made_good(paper_legs)
+    assert _made_good(legs) >= _made_good([leg for _, paper in tours_flown for leg in paper[1]])
 
 
 @pytest.mark.slow
@@ -79,13 +85,13 @@ def test_the_default_law_flies_the_tour_field_test(vehicle):
     reason="issue 18, still open: 1 of the 441 legs (tour 34, leg 3: 2.2 m after a 10 deg turn, "
     "flown in 7.0 m) misses its pass after a heading overshoot and goes round",
 )
-def test_no_leg_of_the_tour_field_test_goes_round(vehicle):
-    go_arounds = []
-    for index, mission in enumerate(_tour_missions()):
-        legs = _flown_legs(vehicle, mission)[1]
-        go_arounds += [
-            (index, leg.index) for leg in legs if leg.real_distance > 2.0 * leg.turn_limited_distance
-        ]
+def test_no_leg_of_the_tour_field_test_goes_round(tours_flown):
+    go_arounds = [
+        (tour, leg.index)
+        for tour, (los, _) in enumerate(tours_flown)
+        for leg in los[1]
+        if leg.real_distance > 2.0 * leg.turn_limited_distance
+    ]
     assert go_arounds == []
 
 
