@@ -16,8 +16,16 @@ from pathlib import Path
 
 import numpy as np
 
+from bauv_cli.campaign.tours import draw_tour, tour_overrides
 from bauv_cli.config import load_vehicle
-from bauv_cli.config.loading import builtin_missions, builtin_scenarios, load_mission, load_scenario
+from bauv_cli.config.campaign import Campaign
+from bauv_cli.config.loading import (
+    builtin_missions,
+    builtin_scenarios,
+    load_mission,
+    load_scenario,
+    read_yaml_mapping,
+)
 from bauv_cli.config.overrides import replaced
 from bauv_cli.guidance.mission import run_mission
 from bauv_cli.metrics.legs import PAPER_TABLE4_ARRIVAL, PAPER_TABLE5, leg_table
@@ -81,7 +89,32 @@ GOLDEN_DIFF_ISSUE15 = """\
 | square | end | final_position | 0.3070, -1.9112, 0.0360 | -0.7859, -1.3352, 0.0359 | |
 """
 MISSIONS = ("paper-table4", "paper-table5", "square")
-LAWS = ("paper", "proportional")
+LAWS = ("los", "paper", "proportional")
+#: The regeneration of the mission golden in issue 18 (the square now flies the los law; Tables
+#: 4 and 5 pin law: paper and did not move), kept as it was.
+GOLDEN_DIFF_ISSUE18 = """\
+| square leg | field | before (paper law) | after (los law) |
+| --- | --- | --- | --- |
+| 1 | arrival_time s | 17.2753 | 17.3155 |
+| 1 | real_distance m | 9.8684 | 9.8597 |
+| 1 | efficiency % | 101.3340 | 101.4227 |
+| 1 | accuracy m | 0.0701 | 0.0378 |
+| 2 | arrival_time s | 39.9828 | 34.2944 |
+| 2 | real_distance m | 11.1056 | 10.7043 |
+| 2 | efficiency % | 90.0449 | 93.4204 |
+| 2 | accuracy m | 0.0551 | 0.0411 |
+| 3 | arrival_time s | 60.9267 | 50.5270 |
+| 3 | real_distance m | 10.9589 | 10.5326 |
+| 3 | efficiency % | 91.2499 | 94.9433 |
+| 3 | accuracy m | 0.0370 | 0.0364 |
+| 4 | arrival_time s | 83.5238 | 68.3326 |
+| 4 | real_distance m | 10.8798 | 10.7937 |
+| 4 | efficiency % | 91.9131 | 92.6470 |
+| 4 | accuracy m | 0.0828 | 0.0366 |
+| 4 | accuracy_after_coast m | 1.9689 | 2.2531 |
+
+`accuracy_at_switch` stays 0.2000 m on every leg; the final position moves from
+(−0.903, −1.749, 0.036) m to (1.178, −1.920, 0.036) m (the coast after an earlier arrival)."""
 
 
 def fly(vehicle, name: str, **guidance):
@@ -128,6 +161,92 @@ def laws_table(results) -> str:
     return "\n".join(lines)
 
 
+def tour_missions():
+    """The shipped tour field test's missions (missions/campaign-tours.yaml), in tour order."""
+    root = Path(__file__).resolve().parent.parent / "missions"
+    spec = Campaign.model_validate(read_yaml_mapping(root / "campaign-tours.yaml")).tours
+    base = load_mission(root / "tour-base.yaml")
+    for index in range(spec.count):
+        fields = tour_overrides(spec, draw_tour(spec, index))
+        yield replaced(base, {path.removeprefix("mission."): value for path, value in fields})
+
+
+def tours_table(vehicle) -> str:
+    """Per law on the shipped tours: reached, turn-limited efficiency, go-arounds, speed made good."""
+    lines = [
+        "| law | tours reached | legs | TL efficiency median % | p10 % | E_rel median % | p10 % "
+        "| R_D > 2 TL | speed made good m/s |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    missions = list(tour_missions())
+    for law in LAWS:
+        reached, legs = 0, []
+        for mission in missions:
+            run = run_mission(vehicle, replaced(mission, {"guidance.law": law}))
+            reached += run.reached
+            legs += [leg for leg in leg_table(run).legs if leg.reached]
+        tl = np.array([leg.turn_limited_efficiency for leg in legs])
+        erel = np.array([leg.efficiency for leg in legs])
+        around = sum(leg.real_distance > 2.0 * leg.turn_limited_distance for leg in legs)
+        made_good = sum(leg.ideal_distance for leg in legs) / sum(
+            leg.arrival_time - leg.departure_time for leg in legs
+        )
+        lines.append(
+            f"| {law} | {reached} of {len(missions)} | {len(legs)} | {np.median(tl):.1f} | "
+            f"{np.percentile(tl, 10):.1f} | {np.median(erel):.1f} | {np.percentile(erel, 10):.1f} | "
+            f"{around} | {made_good:.3f} |"
+        )
+    return "\n".join(lines)
+
+
+def currents_table(vehicle) -> str:
+    """The square and Table 4 in currents toward 8 directions, per law."""
+    lines = [
+        "| mission | law | current m/s | reached (of 8) | mean E_rel % | least E_rel % |",
+        "| --- | --- | ---: | ---: | ---: | ---: |",
+    ]
+    for name in ("square", "paper-table4"):
+        for law in ("los", "paper"):
+            for speed in (0.15, 0.3, 0.45):
+                reached, efficiency = 0, []
+                for direction in range(0, 360, 45):
+                    fields = {
+                        "guidance.law": law, "environment.current.speed": speed,
+                        "environment.current.direction_deg": float(direction), "simulation.max_time": 1500.0,
+                    }  # fmt: skip
+                    run = run_mission(vehicle, replaced(load_mission(builtin_missions()[name]), fields))
+                    reached += run.reached
+                    efficiency += [leg.efficiency for leg in leg_table(run).legs if leg.reached]
+                lines.append(
+                    f"| {name} | {law} | {speed:g} | {reached} | {np.mean(efficiency):.1f} | "
+                    f"{np.min(efficiency):.1f} |"
+                )
+    return "\n".join(lines)
+
+
+def lawnmower_table(vehicle) -> str:
+    """Per line of the lawnmower survey: cross-track RMS from 2 m after its start, per law."""
+    mission = load_mission(Path(__file__).resolve().parent.parent / "missions" / "lawnmower.yaml")
+    lines = ["| law | " + " | ".join(f"line {k}" for k in range(1, 7)) + " |", "| --- |" + " ---: |" * 6]
+    for law in ("los", "paper"):
+        run = run_mission(vehicle, replaced(mission, {"guidance.law": law}))
+        arrivals = {a.leg: a.time for a in run.arrivals}
+        cells = []
+        for line in range(6):
+            a, b = (np.asarray(mission.waypoints[k][:2]) for k in (2 * line, 2 * line + 1))
+            unit = (b - a) / np.linalg.norm(b - a)
+            x, y, t = run.result.state("x") - a[0], run.result.state("y") - a[1], run.result.time
+            keep = (
+                (t >= arrivals[2 * line]) & (t <= arrivals[2 * line + 1]) & (x * unit[0] + y * unit[1] >= 2.0)
+            )
+            e, tt = (-x * unit[1] + y * unit[0])[keep], t[keep]
+            cells.append(
+                f"{math.sqrt(np.sum(0.5 * (e[1:] ** 2 + e[:-1] ** 2) * np.diff(tt)) / (tt[-1] - tt[0])):.3f}"
+            )
+        lines.append(f"| {law} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def period_table(vehicle) -> str:
     """The paper law at longer update periods, and with the paper's literal rules (e alone)."""
     variants = (
@@ -141,7 +260,7 @@ def period_table(vehicle) -> str:
     ]
     for label, changes in variants:
         for name in MISSIONS:
-            run, table = fly(vehicle, name, **changes)
+            run, table = fly(vehicle, name, law="paper", **changes)
             per_leg = ", ".join(fmt(leg.efficiency, 1) for leg in table.legs)
             arrivals = ", ".join(fmt(leg.arrival_time, 1) for leg in table.legs)
             status = "yes" if run.reached else f"no ({len(run.arrivals)} of {len(run.waypoints)})"
@@ -229,13 +348,42 @@ the decision clock, not the 3-D distance). The sweep golden did not move.
 
 {GOLDEN_DIFF_ISSUE15}
 
+## Guidance that flies any planar mission (issue 18)
+
+The default law is now `los` (line-of-sight path following with turn anticipation and a crab
+into the current; model.md, "The los law"); Tables 4 and 5 pin `law: paper`. Leg metrics
+beyond the paper (model.md, "Leg metrics beyond the paper"): TL = the turn-limited distance,
+TL efficiency = TL / R_D.
+
+**The tour field test** (`bauv campaign missions/campaign-tours.yaml`: 100 random tours of
+3–6 waypoints in a 30 m box, legs 2–15 m, 35 % of the turns sharper than 150°, seed 18):
+
+{tours_table(vehicle)}
+
+**Currents** (the square and Table 4, the current toward 0, 45, …, 315°; `max_time` 1500 s):
+
+{currents_table(vehicle)}
+
+**The lawnmower survey** (`missions/lawnmower.yaml`: 6 lines of 20 m, 3 m apart):
+time-weighted cross-track RMS [m] from each line, from 2 m after its start waypoint to its
+end waypoint.
+
+{lawnmower_table(vehicle)}
+
+The square's regression golden was regenerated once for this issue (`python -m
+tests.golden.regenerate`); Tables 4 and 5 and the sweep golden did not move:
+
+{GOLDEN_DIFF_ISSUE18}
+
 ## Both guidance laws on the three missions
 
 {laws_table(results)}
 
-`paper` is the if-then rule set of Figure 10 (dead-band, half-span bias at 3.5 Hz, open the
-distance to a target inside the turning circle); `proportional` biases the fin in proportion
-to the heading error with yaw-rate damping, at the cruise frequency (model.md, "Guidance").
+`los` follows each leg's line (model.md, "The los law"); `paper` is the if-then rule set of
+Figure 10 (dead-band, half-span bias at 3.5 Hz, open the distance to a target inside the
+turning circle); `proportional` biases the fin in proportion to the heading error with
+yaw-rate damping, at the cruise frequency, and opens a target inside its turning circle too
+(model.md, "Guidance").
 
 ## Why the update period is 0.5 s
 
@@ -264,8 +412,21 @@ swim circles (s = 0.04 m: a 42 m circle at 0.52 m/s; L_f = 0.12 m, s = 0.05 m: 1
 calibration.md). The dorsoventral swim loses its heading and turns: with the fin plate
 horizontal, nothing opposes the hull's Munk moment in yaw.
 """
-    OUT.write_text(text, encoding="utf-8")
+    OUT.write_text(text + kept_sections(), encoding="utf-8")
     print(f"wrote {OUT}")
+
+
+#: The first of the sections of docs/results.md that later issues wrote from their own
+#: measuring commands (trials, calibration of other vehicles, guidance defaults): kept as they
+#: are by this script, which regenerates what comes before.
+KEPT_FROM = "## Manoeuvring trials (issue 17, item 1)"
+
+
+def kept_sections() -> str:
+    """The hand-kept tail of the current docs/results.md (from :data:`KEPT_FROM`), or ''."""
+    current = OUT.read_text(encoding="utf-8") if OUT.is_file() else ""
+    start = current.find(KEPT_FROM)
+    return "" if start < 0 else "\n" + current[start:]
 
 
 if __name__ == "__main__":
