@@ -391,11 +391,12 @@ yaw-rate damping, at the cruise frequency, and opens a target inside its turning
 
 The paper updates every 2 s. Of the periods measured, 0.5 s is the longest whose runs meet
 the bands of the missions issue (Table 4: E_rel 75–95 %, arrival 18–54 s; Table 5: every leg
-at 70 % or more, mean 80–95 %): at 1 s and 2 s every waypoint is still reached, but legs loop
-once round their waypoint before arriving (E_rel 45–65 %). The rules act on the heading error
-predicted one lead time ahead, tighten the dead-band on the approach and turn gently for small
-errors (model.md, "Guidance"); the last rows switch all three off: the paper's literal rules
-at 2 s orbit the waypoints and never reach them within max_time.
+at 70 % or more, mean 80–95 %): at 1 s and 2 s every waypoint is still reached, but some legs
+loop once round their waypoint before arriving (E_rel 27–65 %; why: model.md, "The paper's 2 s
+update"). The rules act on the heading error predicted one lead time ahead, tighten the
+dead-band on the approach and turn gently for small errors (model.md, "Guidance"); the last
+rows switch all three off: the paper's literal rules at 2 s loop round the waypoints (E_rel
+24–55 %) and leave Table 5's last one unreached within max_time.
 
 ## Set 2 (Figures 14 and 16), open loop
 
