@@ -1,6 +1,6 @@
 # A lawnmower survey (issue 18): 6 lines of 20 m, 3 m apart, joined by 3 m legs; the vehicle
 # starts 3 m before the first line, heading along it. Judge it by how well it holds its lines:
-# the legs' cross_track_rms (the line legs are 1, 3, 5, 7, 9 and 11).
+# the legs' cross_track_rms (the survey lines are legs 2, 4, 6, 8, 10 and 12 of the leg table).
 name: lawnmower
 initial_state:
   position: [-3.0, 0.0, 0.0]

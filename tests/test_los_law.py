@@ -312,3 +312,36 @@ def test_a_start_heading_5_deg_off_in_a_known_cross_current_does_not_loop(vehicl
     psi = run.result.state("psi")
     assert np.max(np.abs(psi - psi[0])) < math.pi
     assert leg_table(run).legs[0].real_distance < 24.0
+
+
+# -- found in review: crabbing, the bearing from the heading is the crab angle ----------------------
+def test_crabbing_into_a_strong_current_does_not_open_a_waypoint_dead_ahead(vehicle):
+    """The square in 0.45 m/s toward 45 deg: before the fix the law took the 37-39 deg crab for a
+    waypoint abeam about 1 m out, opened it and went round twice (E_rel 78 %)."""
+    mission = replaced(
+        load_mission(builtin_missions()["square"]),
+        {"environment.current.speed": 0.45, "environment.current.direction_deg": 45.0,
+         "simulation.max_time": 1500.0},
+    )  # fmt: skip
+    run = run_mission(vehicle, mission)
+    assert run.reached
+    assert run.missed_passes == ()
+
+
+def test_missed_passes_are_bounded_and_said(vehicle):
+    """A waypoint 1 m straight below the previous one (a planar law cannot dive): the vehicle
+    passes over it, and after MAX_RETRIES + 1 missed passes the mission gives up with the reason
+    instead of circling until max_time."""
+    from bauv_cli.guidance.mission_log import MAX_RETRIES
+
+    mission = Mission.model_validate(
+        {
+            "name": "below", "initial_state": {"position": [0, 0, 0], "attitude_deg": [0, 0, 0]},
+            "waypoints": [[3, 0, 0], [3, 0, 1]], "simulation": {"max_time": 600.0, "coast_time": 0.0},
+        }
+    )  # fmt: skip
+    run = run_mission(vehicle, mission)
+    assert not run.reached
+    assert run.missed_passes == ((1, MAX_RETRIES + 1),)
+    assert f"missed {MAX_RETRIES + 1} times" in run.reason
+    assert run.result.final_time < 300.0  # it gave up; it did not run to max_time

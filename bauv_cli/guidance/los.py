@@ -10,7 +10,7 @@ Hydrodynamics and Motion Control*, 2nd ed., Section 12.4: LOS and integral LOS g
    leg, NED).
 2. **Course command (ILOS).** chi_d = pi_p - atan((y_e + kappa y_int) / Delta), the
    lookahead Delta from the vehicle's turning radius; y_int integrates
-   Delta y_e / (Delta^2 + (y_e + kappa y_int)^2) (Fossen's ILOS, bounded, and clamped so
+   U Delta y_e / (Delta^2 + (y_e + kappa y_int)^2) (Fossen's ILOS, bounded, and clamped so
    that kappa y_int never exceeds Delta: anti-windup). Within Delta of the waypoint's foot on
    the leg the lookahead point is the waypoint itself (pure pursuit of the centre), so the
    vehicle ends the leg heading at the waypoint, not past it.
@@ -23,8 +23,12 @@ Hydrodynamics and Motion Control*, 2nd ed., Section 12.4: LOS and integral LOS g
    error e = psi_d - psi predicted ``lead_time`` ahead (as the paper law predicts it: the hull
    keeps turning about a second after the bias stops; T_lead comes from the vehicle's
    time to 90 deg), at the cruise frequency, or the turn frequency when |e| exceeds
-   ``sharp_turn``.
-5. **No orbit.** A target inside the turning circle on the side the command turns to
+   ``sharp_turn`` or the command brakes a fast turn
+   (:func:`~bauv_cli.guidance.rules.los_frequency`).
+5. **Turn anticipation.** In the last lead time before a waypoint it is on course to pass, the
+   law already steers for the next leg (``_Mission.steering_leg`` in
+   :mod:`bauv_cli.guidance.mission`).
+6. **No orbit.** A target inside the turning circle on the side the command turns to
    (:func:`~bauv_cli.guidance.rules.inside_turning_circle`) is first opened by swimming
    straight, as the paper law does.
 """
@@ -100,17 +104,17 @@ def los_course(leg: LegFrame, x: float, y: float, lookahead: float, offset: floa
     return wrap_angle(leg.direction - math.atan((cross + offset) / lookahead))
 
 
-def integral_step(integral: float, cross: float, lookahead: float, kappa: float, dt: float) -> float:
-    """y_int after ``dt`` [s] of Fossen's ILOS law, with anti-windup (|kappa y_int| <= Delta).
+def integral_step(integral: float, cross: float, lookahead: float, kappa: float, distance: float) -> float:
+    """y_int [m] after ``distance`` = U dt [m] swum of Fossen's ILOS law, with anti-windup.
 
-    dy_int/dt = Delta y_e / (Delta^2 + (y_e + kappa y_int)^2): the rate falls as the
-    corrected error grows, and the offset is clamped to the lookahead (a 45 deg course bias).
+    dy_int/dt = U Delta y_e / (Delta^2 + (y_e + kappa y_int)^2): the rate falls as the
+    corrected error grows, and |kappa y_int| is clamped to the lookahead (a 45 deg course bias).
     """
     if kappa <= 0.0:
         return 0.0
     rate = lookahead * cross / (lookahead * lookahead + (cross + kappa * integral) ** 2)
     bound = lookahead / kappa
-    return max(-bound, min(bound, integral + rate * dt))
+    return max(-bound, min(bound, integral + rate * distance))
 
 
 def crab_heading(course: float, current: tuple[float, float], speed: float) -> float:
@@ -192,13 +196,6 @@ def committed_error(error: float, side: int) -> float:
     if side == 0 or error * side >= 0.0:
         return error
     return error + side * 2.0 * math.pi
-
-
-def heading_bias(
-    error: float, mean_yaw_rate: float, gain: float, yaw_rate_gain: float, max_bias: float
-) -> float:
-    """The bias command clip(k_e e - k_r r_mean, +-b_max) before the fin's turning sign [rad]."""
-    return max(-max_bias, min(max_bias, gain * error - yaw_rate_gain * mean_yaw_rate))
 
 
 def is_straight(command: FlappingParameters, max_bias: float) -> bool:

@@ -48,6 +48,14 @@ from bauv_cli.guidance.characteristics import (
     vehicle_characteristics,
 )
 from bauv_cli.guidance.los import LegFrame, current_estimate, integral_step, is_straight
+from bauv_cli.guidance.mission_log import (
+    MAX_RETRIES,
+    Arrival,
+    arrivals_from_log,
+    flown_schedule,
+    missed_passes,
+    unreached_reason,
+)
 from bauv_cli.guidance.rules import (
     GuidanceSettings,
     LosInputs,
@@ -80,9 +88,6 @@ from bauv_cli.simulation.swim import (
 )
 from bauv_cli.simulation.waypoints import distance_from_state
 
-#: Missed passes (the los law opening the distance to its waypoint again) allowed on one leg
-#: before the mission gives up on it [-] (docs/model.md, "The los law").
-MAX_RETRIES = 3
 #: Time constant of the los law's current estimate [s] (docs/model.md, "The los law").
 CURRENT_TIME_CONSTANT = 5.0
 
@@ -149,38 +154,6 @@ class MissionState:
 
 
 @dataclass(frozen=True)
-class Arrival:
-    """One waypoint reached: when, where, after how much path.
-
-    Attributes
-    ----------
-    leg
-        Index of the waypoint.
-    time
-        Arrival time [s] (interpolated crossing, or the sampled check instant).
-    state
-        Vehicle state at arrival (12,).
-    path_length
-        Path length s from the start of the mission to the arrival [m] (Eq. 54).
-    distance
-        E_d at arrival, the switch [m] (3-D; the radius, by construction, with continuous
-        arrival).
-    closest
-        The closest approach on the arrival pass [m] (3-D; :func:`arrivals_from_log`).
-    closest_time
-        When it was [s].
-    """
-
-    leg: int
-    time: float
-    state: np.ndarray
-    path_length: float
-    distance: float
-    closest: float = math.nan
-    closest_time: float = math.nan
-
-
-@dataclass(frozen=True)
 class MissionRun:
     """A finished mission: the trajectory, the arrivals and what the limbs needed.
 
@@ -220,7 +193,8 @@ def guidance_settings(vehicle: Vehicle, mission: Mission) -> GuidanceSettings:
 
     The vehicle-dependent keys the mission leaves out come from the vehicle's turning-circle
     trial (:func:`~bauv_cli.guidance.characteristics.vehicle_characteristics`, cached), which
-    is flown only when one of them is left out.
+    these settings fly only when one of them is left out (:func:`run_mission` needs the trial's
+    steady radius anyway, for the legs' turn-limited distance: :func:`measured_steady_radius`).
     """
     guidance = mission.guidance
     defaults = None
@@ -245,21 +219,6 @@ def measured_steady_radius(vehicle: Vehicle) -> float | None:
 def _requested(before: MissionState, after: MissionState) -> dict:
     """What a decision asked of the fin, for the event log (the flapping schedule flown)."""
     return {"requested": after.command} if after.command != before.command else {}
-
-
-def flown_schedule(
-    run_result: SimulationResult, first: FlappingParameters
-) -> list[tuple[float, FlappingParameters]]:
-    """The (time [s], flapping parameters) requests a mission made, its first command at t0.
-
-    Flying them open loop (:func:`~bauv_cli.simulation.swim.run_swim`) repeats the mission's
-    fin motion step for step (the tests' replay of a mission in a current).
-    """
-    requests = [(float(run_result.time[0]), first)]
-    for record in run_result.events:
-        if "requested" in record.info:
-            requests.append((record.time, record.info["requested"]))
-    return requests
 
 
 class _Mission:
@@ -347,9 +306,12 @@ class _Mission:
         elapsed = t - state.t_at_update
         speed = 0.5 * (float(x[6]) + state.u_at_update) if elapsed > 0.0 else float(x[6])
         integral, estimate = state.los_integral, state.current_estimate
-        ground_speed = speed
+        ground_speed, course = speed, float(x[5])  # from rest: the speed log and the heading
         if elapsed > 0.0:
-            ground_speed = math.hypot(x[0] - state.xy_at_update[0], x[1] - state.xy_at_update[1]) / elapsed
+            chord_x, chord_y = x[0] - state.xy_at_update[0], x[1] - state.xy_at_update[1]
+            ground_speed = math.hypot(chord_x, chord_y) / elapsed
+            if ground_speed > 0.0:
+                course = math.atan2(chord_y, chord_x)  # the course over ground of the last period
             _, cross = leg.along_and_cross(float(x[0]), float(x[1]))
             integral = integral_step(
                 integral, cross, settings.lookahead, settings.integral_gain, speed * elapsed
@@ -365,17 +327,18 @@ class _Mission:
             float(x[0]), float(x[1]), float(x[5]), rate, settings.integral_gain * integral, current,
             speed, state.turn_side, state.opening,
         )  # fmt: skip
-        command, side, opening = los_rule(settings, self.steering_leg(x, state, ground_speed), seen)
-        retries = state.retries + (1 if opening and not state.opening else 0)
+        command, side, opening = los_rule(settings, self.steering_leg(x, state, ground_speed, course), seen)
         return command, replace(
-            state, los_integral=integral, current_estimate=estimate, turn_side=side, opening=opening,
-            retries=retries,
+            state, los_integral=integral, current_estimate=estimate, turn_side=side, opening=opening
         )  # fmt: skip
 
-    def steering_leg(self, x: np.ndarray, state: MissionState, ground_speed: float) -> LegFrame:
+    def steering_leg(
+        self, x: np.ndarray, state: MissionState, ground_speed: float, course: float
+    ) -> LegFrame:
         """The leg the los law steers along: the active one, or the next one in the last moments.
 
-        Within ``lead_time`` of the active waypoint at the present speed over ground, and on course to pass
+        Within ``lead_time`` of the active waypoint at the present speed over ground, and on
+        course (over ground: ``course`` [rad], the chord of the last period) to pass
         it within half the acceptance radius, the law already steers for the next leg (turn
         anticipation): the hull answers a bias change about a lead time late, so the turn's
         entry transient then falls before the arrival, and the heading it changes in the
@@ -385,11 +348,11 @@ class _Mission:
         leg = self.legs[index]
         if index + 1 >= self.n_waypoints:
             return leg
-        x_v, y_v, psi = float(x[0]), float(x[1]), float(x[5])
+        x_v, y_v = float(x[0]), float(x[1])
         distance = math.hypot(leg.x1 - x_v, leg.y1 - y_v)
         if distance > ground_speed * self.settings.lead_time:
             return leg
-        bearing = heading_error(desired_heading(x_v, y_v, leg.x1, leg.y1), psi)
+        bearing = heading_error(desired_heading(x_v, y_v, leg.x1, leg.y1), course)
         if abs(bearing) >= 0.5 * math.pi or distance * abs(math.sin(bearing)) > 0.5 * self.settings.radius:
             return leg
         return self.legs[index + 1]
@@ -422,7 +385,8 @@ class _Mission:
         """
         new = self.apply(t, x, state, scheduled=True)
         info = _requested(state, new)
-        if new.retries > state.retries:
+        if new.opening and not state.opening:
+            new = replace(new, retries=state.retries + 1)
             info["missed_pass"] = state.leg
             if new.retries > MAX_RETRIES:
                 return EventOutcome(params=new, terminal=True, info={**info, "gave_up": state.leg})
@@ -508,80 +472,6 @@ class _Mission:
         return np.column_stack((leg + 1.0, psi_d, error, distance))
 
 
-def arrivals_from_log(result: SimulationResult, n_vehicle: int, waypoints: np.ndarray) -> tuple[Arrival, ...]:
-    """The waypoint arrivals recorded in a mission's event log, with their closest approach.
-
-    A waypoint's arrival pass runs from its arrival to its ``closest`` event (the first step
-    end at which E_d grew, located at the step end before), or else to the next arrival or
-    the end of the run, over which E_d only fell; ``closest`` is the smaller of E_d there and
-    E_d at the switch.
-    """
-    switches = [r for r in result.events if r.name in ("arrival", "arrival_check") and "leg" in r.info]
-    closest = {int(r.info["leg"]): r for r in result.events if r.name == "closest"}
-    found = []
-    for position, record in enumerate(switches):
-        leg = int(record.info["leg"])
-        x_d, y_d, z_d = waypoints[leg].tolist()
-        end = closest.get(leg)
-        if end is None and position + 1 < len(switches):
-            end = switches[position + 1]
-        end_time, end_state = (
-            (end.located_time, end.state) if end is not None else (result.final_time, result.final_state)
-        )
-        at_switch = distance_from_state(record.state, x_d, y_d, z_d)
-        nearest = distance_from_state(end_state, x_d, y_d, z_d)
-        found.append(
-            Arrival(
-                leg=leg, time=record.located_time, state=record.state[:12].copy(),
-                path_length=float(record.state[n_vehicle]), distance=at_switch,
-                closest=min(at_switch, nearest),
-                closest_time=record.located_time if at_switch <= nearest else float(end_time),
-            )
-        )  # fmt: skip
-    return tuple(found)
-
-
-def _current_note(mission: Mission) -> str:
-    """Why a mission in a current may not arrive: the water's speed beside the vehicle's own."""
-    current = mission.environment.current
-    if current.is_still:
-        return ""
-    why = (
-        "the los law crabs into it (a current faster than the vehicle across the leg cannot be crabbed out)"
-        if mission.guidance.law == "los"
-        else f"the {mission.guidance.law} law steers at the waypoint and does not correct for the drift"
-    )
-    shear = f" (shear {current.shear:g} 1/s)" if current.shear else ""
-    return f", in a current of {current.speed:g} m/s toward {current.direction_deg:g} deg{shear}: {why}"
-
-
-def missed_passes(result: SimulationResult) -> tuple[tuple[int, int], ...]:
-    """(waypoint index, missed passes) of every leg on which the los law missed a pass."""
-    counts: dict[int, int] = {}
-    for record in result.events:
-        if "missed_pass" in record.info:
-            leg = int(record.info["missed_pass"])
-            counts[leg] = counts.get(leg, 0) + 1
-    return tuple(sorted(counts.items()))
-
-
-def _unreached_reason(result: SimulationResult, mission: Mission, reached: int) -> str:
-    """Why a mission ended before its last waypoint (gave up, or max_time)."""
-    total = len(mission.waypoints)
-    gave_up = [r for r in result.events if "gave_up" in r.info]
-    distance = f"E_d = {result.output('E_d')[-1]:.3g} m to waypoint {reached + 1}"
-    if gave_up:
-        return (
-            f"waypoint {int(gave_up[0].info['gave_up']) + 1}: its pass was missed {MAX_RETRIES + 1} times "
-            f"at t = {gave_up[0].time:.1f} s ({distance}); the mission gave up with {reached} of {total} "
-            f"waypoints reached{_current_note(mission)}"
-        )
-    return (
-        f"max_time = {mission.simulation.max_time:g} s ran out with {reached} of {total} "
-        f"waypoints reached ({distance}){_current_note(mission)}"
-    )
-
-
 def _generator(state: MissionState) -> FlappingGenerator:
     return state.generator
 
@@ -629,7 +519,7 @@ def run_mission(
     )  # fmt: skip
     arrivals = arrivals_from_log(result, model.n_states, waypoints)
     reached = len(arrivals) == len(waypoints)
-    reason = "" if reached else _unreached_reason(result, mission, len(arrivals))
+    reason = "" if reached else unreached_reason(result, mission, len(arrivals))
     actuator, tracking = limb_reports(vehicle, result.output)
     return MissionRun(
         name=mission.name, result=result, start=tuple(mission.initial_state.position),

@@ -383,9 +383,10 @@ def los_rule(
             arc_then_line(seen.x, seen.y, seen.psi, target, radius, side)
         ):
             side = shorter_turn_side(seen.x, seen.y, seen.psi, target, radius)
-    to_target = heading_error(desired_heading(seen.x, seen.y, leg.x1, leg.y1), seen.psi)
-    turning_to = side if side != 0 else (1 if to_target > 0.0 else -1)
-    if (side != 0 or abs(to_target) > settings.sharp_turn) and turn_centre_distance(
+    # the crabbed error, not the bearing from the heading: crabbing into a current the bearing is
+    # the crab angle (37 deg at 0.45 m/s) and would open a waypoint that lies dead ahead on course
+    turning_to = side if side != 0 else (1 if error > 0.0 else -1)
+    if (side != 0 or abs(error) > settings.sharp_turn) and turn_centre_distance(
         seen.x, seen.y, seen.psi, target, radius, turning_to
     ) < radius:
         return full_range(settings), 0, True  # inside the circle of this turn: open the distance

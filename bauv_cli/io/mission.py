@@ -23,7 +23,7 @@ MISSION_UNITS = {
     **UNITS, **{name: SAMPLE_UNITS[name] for name in ("psi_d", "heading_error", "E_d", PATH_STATE)},
     "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",
     "accuracy_at_switch": "m", "accuracy_after_coast": "m", "arrival_time": "s",
-    "sim_time": "s", "wall_time": "s", **LEG_METRIC_UNITS,
+    "sim_time": "s", "wall_time": "s", "steady_radius": "m", **LEG_METRIC_UNITS,
 }  # fmt: skip
 
 
