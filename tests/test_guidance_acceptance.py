@@ -80,11 +80,6 @@ def test_the_default_law_flies_the_tour_field_test(tours_flown):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 18, still open: 1 of the 441 legs (tour 34, leg 3: 2.2 m after a 10 deg turn, "
-    "flown in 7.0 m) misses its pass after a heading overshoot and goes round",
-)
 def test_no_leg_of_the_tour_field_test_goes_round(tours_flown):
     go_arounds = [
         (tour, leg.index)

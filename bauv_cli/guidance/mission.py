@@ -88,6 +88,10 @@ from bauv_cli.simulation.swim import (
 )
 from bauv_cli.simulation.waypoints import distance_from_state
 
+#: The largest bias of a turn anticipated before the waypoint, in ``max_bias`` [-]: the vehicle
+#: is still passing the waypoint, and a full bias held from there built yaw rates that
+#: overshot mild turns onto short legs (docs/model.md, "The los law").
+ANTICIPATION_BIAS_FRACTION = 0.7
 #: Time constant of the los law's current estimate [s] (docs/model.md, "The los law").
 CURRENT_TIME_CONSTANT = 5.0
 
@@ -327,7 +331,10 @@ class _Mission:
             float(x[0]), float(x[1]), float(x[5]), rate, settings.integral_gain * integral, current,
             speed, state.turn_side, state.opening,
         )  # fmt: skip
-        command, side, opening = los_rule(settings, self.steering_leg(x, state, ground_speed, course), seen)
+        steered = self.steering_leg(x, state, ground_speed, course)
+        if steered is not self.legs[min(state.leg, self.n_waypoints - 1)]:  # anticipating
+            settings = replace(settings, max_bias=ANTICIPATION_BIAS_FRACTION * settings.max_bias)
+        command, side, opening = los_rule(settings, steered, seen)
         return command, replace(
             state, los_integral=integral, current_estimate=estimate, turn_side=side, opening=opening
         )  # fmt: skip
