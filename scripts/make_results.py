@@ -95,26 +95,26 @@ LAWS = ("los", "paper", "proportional")
 GOLDEN_DIFF_ISSUE18 = """\
 | square leg | field | before (paper law) | after (los law) |
 | --- | --- | --- | --- |
-| 1 | arrival_time s | 17.2753 | 17.3155 |
-| 1 | real_distance m | 9.8684 | 9.8597 |
-| 1 | efficiency % | 101.3340 | 101.4227 |
-| 1 | accuracy m | 0.0701 | 0.0378 |
-| 2 | arrival_time s | 39.9828 | 34.2944 |
-| 2 | real_distance m | 11.1056 | 10.7043 |
-| 2 | efficiency % | 90.0449 | 93.4204 |
-| 2 | accuracy m | 0.0551 | 0.0411 |
-| 3 | arrival_time s | 60.9267 | 50.5270 |
-| 3 | real_distance m | 10.9589 | 10.5326 |
-| 3 | efficiency % | 91.2499 | 94.9433 |
-| 3 | accuracy m | 0.0370 | 0.0364 |
-| 4 | arrival_time s | 83.5238 | 68.3326 |
-| 4 | real_distance m | 10.8798 | 10.7937 |
-| 4 | efficiency % | 91.9131 | 92.6470 |
-| 4 | accuracy m | 0.0828 | 0.0366 |
-| 4 | accuracy_after_coast m | 1.9689 | 2.2531 |
+| 1 | arrival_time s | 17.2753 | 17.3102 |
+| 1 | real_distance m | 9.8684 | 9.8598 |
+| 1 | efficiency % | 101.3340 | 101.4222 |
+| 1 | accuracy m | 0.0701 | 0.0384 |
+| 2 | arrival_time s | 39.9828 | 34.8563 |
+| 2 | real_distance m | 11.1056 | 10.7846 |
+| 2 | efficiency % | 90.0449 | 92.7247 |
+| 2 | accuracy m | 0.0551 | 0.0428 |
+| 3 | arrival_time s | 60.9267 | 51.5414 |
+| 3 | real_distance m | 10.9589 | 10.5447 |
+| 3 | efficiency % | 91.2499 | 94.8346 |
+| 3 | accuracy m | 0.0370 | 0.0548 |
+| 4 | arrival_time s | 83.5238 | 68.6712 |
+| 4 | real_distance m | 10.8798 | 10.4613 |
+| 4 | efficiency % | 91.9131 | 95.5906 |
+| 4 | accuracy m | 0.0828 | 0.0382 |
+| 4 | accuracy_after_coast m | 1.9689 | 2.0947 |
 
 `accuracy_at_switch` stays 0.2000 m on every leg; the final position moves from
-(−0.903, −1.749, 0.036) m to (1.178, −1.920, 0.036) m (the coast after an earlier arrival)."""
+(−0.903, −1.749, 0.036) m to (−0.893, −1.895, 0.036) m (the coast after an earlier arrival)."""
 
 
 def fly(vehicle, name: str, **guidance):
