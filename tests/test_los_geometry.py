@@ -16,7 +16,6 @@ from hypothesis import strategies as st
 
 from bauv_cli.guidance.los import (
     MAX_CRAB,
-    PURSUIT_LOOKAHEADS,
     LegFrame,
     arc_then_line,
     committed_error,
@@ -163,8 +162,8 @@ def test_within_the_lookahead_of_the_end_the_course_is_the_bearing_of_the_waypoi
     assert los_course(leg, 8.5, 0.5, 2.0, offset=1.7) == pytest.approx(math.atan2(-0.5, 1.5), abs=1e-12)
     # 3 m short of the end, 3 m east: the waypoint is 45 deg to port
     assert los_course(leg, 7.0, 3.0, 4.0) == pytest.approx(-0.25 * math.pi, abs=1e-12)
-    # just outside the pursuit zone the line law holds: 2.5 m short, 1 m east, Delta 2 -> -atan(1/2)
-    assert PURSUIT_LOOKAHEADS * 2.0 < 2.5
+    # just outside the pursuit zone (the last lookahead) the line law holds: 2.5 m short, 1 m east,
+    # Delta 2 -> -atan(1/2)
     assert los_course(leg, 7.5, 1.0, 2.0) == pytest.approx(-math.atan(0.5), abs=1e-12)
 
 

@@ -46,8 +46,6 @@ from bauv_cli.simulation.waypoints import wrap_angle
 PLANNING_RADII = 1.3
 #: Distance to which the los law opens a waypoint it cannot turn to, in planning radii [-].
 OPEN_RADII = 3.0
-#: Length of a leg's final pure-pursuit part, in lookahead distances [-].
-PURSUIT_LOOKAHEADS = 1.0
 #: Course error beyond which the side of a sharp turn is the side of the shorter
 #: turn-then-straight path to the waypoint rather than the sign of the error [rad].
 AMBIGUOUS_TURN = math.radians(150.0)
@@ -99,7 +97,7 @@ def los_course(leg: LegFrame, x: float, y: float, lookahead: float, offset: floa
     than ``lookahead`` the command points at the waypoint (pure pursuit), without the offset.
     """
     along, cross = leg.along_and_cross(x, y)
-    if leg.length - along <= PURSUIT_LOOKAHEADS * lookahead:
+    if leg.length - along <= lookahead:
         return math.atan2(leg.y1 - y, leg.x1 - x)
     return wrap_angle(leg.direction - math.atan((cross + offset) / lookahead))
 
@@ -153,11 +151,16 @@ def current_estimate(
     )
 
 
+def turn_centre(x: float, y: float, psi: float, radius: float, side: int) -> tuple[float, float]:
+    """Centre of the turning circle of ``radius`` on ``side`` (+1 starboard): p + side R n [m]."""
+    return x - side * radius * math.sin(psi), y + side * radius * math.cos(psi)
+
+
 def turn_centre_distance(
     x: float, y: float, psi: float, target: tuple[float, float], radius: float, side: int
 ) -> float:
     """Distance from the centre of the turning circle on ``side`` to ``target`` [m]."""
-    cx, cy = x - side * radius * math.sin(psi), y + side * radius * math.cos(psi)
+    cx, cy = turn_centre(x, y, psi, radius, side)
     return math.hypot(target[0] - cx, target[1] - cy)
 
 
@@ -172,7 +175,7 @@ def arc_then_line(
     distance d_c and bearing beta from c, the departure heading is beta + side asin(R / d_c)
     and the length R theta + sqrt(d_c^2 - R^2); a target inside the circle (d_c < R) has none.
     """
-    cx, cy = x - side * radius * math.sin(psi), y + side * radius * math.cos(psi)
+    cx, cy = turn_centre(x, y, psi, radius, side)
     wx, wy = target[0] - cx, target[1] - cy
     centre_distance = math.hypot(wx, wy)
     if centre_distance <= radius:

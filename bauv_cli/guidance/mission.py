@@ -206,10 +206,7 @@ def guidance_settings(vehicle: Vehicle, mission: Mission) -> GuidanceSettings:
         defaults = guidance_defaults(vehicle_characteristics(vehicle))
     unsigned = GuidanceSettings.from_file(guidance, 1.0, defaults)
     sign = turn_sign(fin_load_model(vehicle), unsigned.turn_frequency)
-    water = mission.environment.current
-    toward = math.radians(water.direction_deg)
-    current = tuple(v * f for v in (water.speed, water.shear) for f in (math.cos(toward), math.sin(toward)))
-    return replace(unsigned, turn_sign=sign, current=(current[0], current[1], current[2], current[3]))
+    return replace(unsigned, turn_sign=sign)
 
 
 def measured_steady_radius(vehicle: Vehicle) -> float | None:
@@ -243,6 +240,7 @@ class _Mission:
         self.coast_time = coast_time
         self.n_vehicle = model.n_states  # the path length comes after these
         self.swim = swim_rhs(model, current)
+        self.current = tuple(float(v) for v in current)  # (v_x, v_y, dv_x/dz, dv_y/dz): pack_current
         self.sampled = swim_outputs(model)
         # event times are step ends: compare them with the integrator's tolerance
         self.tolerance = TIME_TOLERANCE * dt
@@ -321,7 +319,7 @@ class _Mission:
                 integral, cross, settings.lookahead, settings.integral_gain, speed * elapsed
             )
             if elapsed >= 0.5 * settings.update_period:
-                ground = ((x[0] - state.xy_at_update[0]) / elapsed, (x[1] - state.xy_at_update[1]) / elapsed)
+                ground = (chord_x / elapsed, chord_y / elapsed)
                 straight = is_straight(state.command, settings.max_bias) and state.command.amplitude > 0.0
                 weight = 1.0 - math.exp(-elapsed / CURRENT_TIME_CONSTANT) if straight else 0.0
                 mean_heading = 0.5 * (float(x[5]) + state.psi_at_update)
@@ -366,7 +364,7 @@ class _Mission:
 
     def true_current(self, depth: float) -> tuple[float, float]:
         """The current's (v_x, v_y) at ``depth`` [m/s] (``current_known``)."""
-        vx, vy, sx, sy = self.settings.current
+        vx, vy, sx, sy = self.current
         return (vx + sx * depth, vy + sy * depth)
 
     def initial(self, t0: float, x0: np.ndarray) -> MissionState:

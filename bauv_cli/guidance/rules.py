@@ -101,10 +101,7 @@ class GuidanceSettings:
     integral_gain
         los law: kappa of the integral term [-].
     current_known
-        los law: whether the crab uses ``current`` (the true current) rather than the estimate.
-    current
-        The current's (v_x, v_y) at the surface [m/s] and its shear (dv_x/dz, dv_y/dz) [1/s]
-        (what ``current_known`` lets the guidance use).
+        los law: whether the crab uses the true current rather than the estimate.
     turn_sign
         +1 when a positive bias (Table 3 case 2) turns the nose toward increasing psi, else -1
         (:func:`turn_sign`).
@@ -132,7 +129,6 @@ class GuidanceSettings:
     lookahead: float = 2.0
     integral_gain: float = 0.0
     current_known: bool = False
-    current: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
     @classmethod
     def from_file(
