@@ -33,6 +33,8 @@ import math
 
 import numpy as np
 
+from bauv_cli.guidance.los import arc_then_line
+
 #: Step of the theta grid [rad] (0.05 deg).
 GRID_STEP = math.radians(0.05)
 #: Zoom rounds around the best grid point, and points per round.
@@ -105,21 +107,20 @@ def aimed_length(
 ) -> float:
     """The turn after which the line leaves the circle along its tangent through the target.
 
-    Writing headings as complex numbers, target - centre = e^{i psi'} (l - i side R) with l the
-    tangent length sqrt(rho^2 - R^2): psi' = arg(target - centre) + side atan2(R, l). The
-    length is R theta + l - r (inf when the target is within R of the centre).
+    The guidance's turn-then-straight path to the centre
+    (:func:`~bauv_cli.guidance.los.arc_then_line`: R theta + l, l the tangent length
+    sqrt(rho^2 - R^2)) less the radius r, where the line meets the disc; inf when the target is
+    within R of the circle's centre or the tangent point is inside the disc (the arc entered it
+    first).
     """
     centre = start + side * turn_radius * _right_normal(psi)
     gap = target - centre
-    rho2 = float(gap @ gap)
-    if rho2 <= turn_radius**2:
+    tangent2 = float(gap @ gap) - turn_radius**2
+    if tangent2 <= 0.0 or tangent2 < radius**2:
         return math.inf
-    tangent = math.sqrt(rho2 - turn_radius**2)
-    if tangent < radius:
-        return math.inf  # the tangent point is in the disc: the arc entered it first
-    heading = math.atan2(gap[1], gap[0]) + side * math.atan2(turn_radius, tangent)
-    theta = (side * (heading - psi)) % (2.0 * math.pi)
-    return turn_radius * theta + tangent - radius
+    x, y = float(start[0]), float(start[1])
+    goal = (float(target[0]), float(target[1]))
+    return arc_then_line(x, y, psi, goal, turn_radius, int(side)) - radius
 
 
 def grid_minimum(
