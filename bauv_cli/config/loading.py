@@ -71,7 +71,9 @@ def builtin_vehicle_path() -> Path:
 
 
 def _builtin_files(kind: str) -> dict[str, Path]:
-    folder = resources.files("bauv_cli") / "data" / kind
+    folder = resources.files("bauv_cli") / "data"
+    if kind != "vehicles":  # the vehicles sit in data/ itself
+        folder = folder / kind
     return {
         Path(entry.name).stem: Path(str(entry))
         for entry in sorted(folder.iterdir(), key=lambda e: e.name)
@@ -82,6 +84,11 @@ def _builtin_files(kind: str) -> dict[str, Path]:
 def builtin_scenarios() -> dict[str, Path]:
     """The scenarios shipped inside the package (``scenarios/`` of a checkout links to them)."""
     return _builtin_files("scenarios")
+
+
+def builtin_vehicles() -> dict[str, Path]:
+    """The vehicles shipped inside the package: ``bauv`` (the paper's) and ``bauv-trimmed``."""
+    return _builtin_files("vehicles")
 
 
 def builtin_missions() -> dict[str, Path]:
@@ -95,7 +102,8 @@ def _resolve_builtin(path: str | Path, kind: str) -> Path:
         return path
     builtin = _builtin_files(kind)
     name = path.stem if path.suffix in (".yaml", ".yml") else path.name
-    names_builtin = path.parent == Path(".") or path.parent == Path(kind)
+    folder = "configs" if kind == "vehicles" else kind
+    names_builtin = path.parent == Path(".") or path.parent == Path(folder)
     if name in builtin and names_builtin and not path.is_absolute():
         return builtin[name]
     return path
@@ -109,6 +117,15 @@ def resolve_scenario_file(path: str | Path) -> Path:
     always wins, and any other missing path stays missing (no silent substitution).
     """
     return _resolve_builtin(path, "scenarios")
+
+
+def resolve_vehicle_file(path: str | Path) -> Path:
+    """``path`` itself, or the built-in vehicle it names (as :func:`resolve_scenario_file`).
+
+    ``bauv``, ``bauv-trimmed`` or the checkout's ``configs/bauv-trimmed.yaml`` name the
+    shipped vehicles from any directory.
+    """
+    return _resolve_builtin(path, "vehicles")
 
 
 def resolve_mission_file(path: str | Path) -> Path:
@@ -307,7 +324,7 @@ class _NodeCheck:
 
 def load_vehicle(path: str | Path | None = None) -> Vehicle:
     """Load and validate a vehicle file; ``None`` loads the built-in paper vehicle."""
-    path = builtin_vehicle_path() if path is None else Path(path)
+    path = builtin_vehicle_path() if path is None else resolve_vehicle_file(path)
     return validate_mapping(Vehicle, read_yaml_mapping(path), path)
 
 

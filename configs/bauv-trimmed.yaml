@@ -1,0 +1,1 @@
+../bauv_cli/data/bauv-trimmed.yaml
