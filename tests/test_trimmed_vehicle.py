@@ -40,3 +40,11 @@ def test_trimmed_vehicle_is_the_paper_vehicle_with_ballast_at_its_cg():
     # nothing else differs
     assert trimmed.model_dump(exclude={"name", "mass"}) == paper.model_dump(exclude={"name", "mass"})
     assert math.isclose(mass_properties(trimmed).r_g[2], 0.05)
+
+
+def test_validate_names_the_trimmed_vehicle_from_any_directory(tmp_path):
+    from tests.helpers import run_bauv
+
+    done = run_bauv(["validate", "bauv-trimmed"], cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "valid vehicle file (paper-bauv-trimmed)" in done.stdout

@@ -134,9 +134,12 @@ def resolve_mission_file(path: str | Path) -> Path:
 
 
 def resolve_any_file(path: str | Path) -> Path:
-    """A file, else the built-in scenario or mission it names (scenarios first)."""
-    resolved = resolve_scenario_file(path)
-    return resolved if os.path.lexists(resolved) else resolve_mission_file(path)
+    """A file, else the built-in scenario, mission or vehicle it names (in that order)."""
+    for resolve in (resolve_scenario_file, resolve_mission_file):
+        resolved = resolve(path)
+        if os.path.lexists(resolved):
+            return resolved
+    return resolve_vehicle_file(path)
 
 
 def _unreadable_error(path: str | Path, kind: str, names: Iterable[str]) -> InputError:
