@@ -9,6 +9,7 @@ the centre of buoyancy, so the caudal-fin end of the hull has x < 0. See docs/mo
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -20,22 +21,26 @@ from bauv_cli.config.schema import Vehicle
 from bauv_cli.hull import integrate_sections, section_breaks
 
 
-def crossflow_added_mass_2d(vehicle: Vehicle, s: np.ndarray | float) -> np.ndarray:
+def crossflow_added_mass_2d(vehicle: Vehicle, s: np.ndarray | float, *, finned: bool = True) -> np.ndarray:
     """Two-dimensional crossflow added mass A_m(s) [kg/m] at ``s`` [m aft of the nose tip].
 
     Eq. 36, a_m = pi rho r^2, on bare sections; Eq. 37,
     a_mf = pi rho [r^2 + (r^2 - hf^2)^2 / hf^2], inside the fin sections (Newman's circle
-    with fins).
+    with fins). ``finned=False``: Eq. 36 everywhere (the fin section seen edge-on, as the
+    lateral plane sees the caudal fin when it flaps dorsoventrally; docs/model.md,
+    "Dorsoventral physics").
     """
     s = np.asarray(s, dtype=float)
     rho, hf = vehicle.environment.rho, vehicle.hydrodynamics.hf
     r2 = vehicle.hull.radius(s) ** 2
+    bare = np.pi * rho * r2
+    if not finned:
+        return bare
     in_fins = np.zeros(s.shape, dtype=bool)
     for start, end in vehicle.fin_section_bounds():
         in_fins |= (s >= start) & (s <= end)
-    bare = np.pi * rho * r2
-    finned = np.pi * rho * (r2 + (r2 - hf**2) ** 2 / hf**2)
-    return np.where(in_fins, finned, bare)
+    with_fins = np.pi * rho * (r2 + (r2 - hf**2) ** 2 / hf**2)
+    return np.where(in_fins, with_fins, bare)
 
 
 def _breaks(vehicle: Vehicle) -> list[float]:
@@ -64,31 +69,42 @@ def roll_added_mass(vehicle: Vehicle) -> float:
     return -(2.0 / np.pi) * rho * hf**4 * length
 
 
-def crossflow_added_mass(vehicle: Vehicle) -> dict[str, float]:
+def _strip_moments(vehicle: Vehicle, finned: bool) -> tuple[float, float, float]:
+    """∫ A_m dx, ∫ x A_m dx, ∫ x^2 A_m dx over the hull (Eq. 38's integrals)."""
+    breaks = _breaks(vehicle)
+
+    def a_m(s: np.ndarray) -> np.ndarray:
+        return crossflow_added_mass_2d(vehicle, s, finned=finned)
+
+    zeroth = integrate_sections(a_m, breaks)
+    first = integrate_sections(lambda s: _body_x(vehicle, s) * a_m(s), breaks)
+    second = integrate_sections(lambda s: _body_x(vehicle, s) ** 2 * a_m(s), breaks)
+    return zeroth, first, second
+
+
+def crossflow_added_mass(vehicle: Vehicle, *, lateral_fin: bool = True) -> dict[str, float]:
     """Y_vdot, M_wdot, N_rdot and their mirrors by strip theory (Eq. 38 and the relations below it).
 
     Y_vdot = -∫ A_m dx, M_wdot = +∫ x A_m dx, N_rdot = -∫ x^2 A_m dx, with
     Z_wdot = Y_vdot, N_vdot = -M_wdot, Y_rdot = N_vdot, Z_qdot = M_wdot, M_qdot = N_rdot.
     Eq. 38 prints M_wdot with a minus sign; the physical (and Table A2) sign is plus.
+
+    ``lateral_fin``: the lateral plane (Y_vdot, Y_rdot, N_vdot, N_rdot) sees the fin section
+    as Eq. 37 (a vertical fin: sideways flapping, Table A2); ``False``: as Eq. 36 (the caudal
+    fin horizontal, dorsoventral flapping). The vertical plane (Z_wdot, Z_qdot, M_wdot,
+    M_qdot) keeps Eq. 37 in both (docs/model.md, "Dorsoventral physics").
     """
-    breaks = _breaks(vehicle)
-
-    def a_m(s: np.ndarray) -> np.ndarray:
-        return crossflow_added_mass_2d(vehicle, s)
-
-    zeroth = integrate_sections(a_m, breaks)
-    first = integrate_sections(lambda s: _body_x(vehicle, s) * a_m(s), breaks)
-    second = integrate_sections(lambda s: _body_x(vehicle, s) ** 2 * a_m(s), breaks)
-    y_vdot, m_wdot, n_rdot = -zeroth, first, -second
+    vertical = _strip_moments(vehicle, True)
+    lateral = vertical if lateral_fin else _strip_moments(vehicle, False)
     return {
-        "Y_vdot": y_vdot,
-        "Z_wdot": y_vdot,
-        "M_wdot": m_wdot,
-        "Z_qdot": m_wdot,
-        "N_vdot": -m_wdot,
-        "Y_rdot": -m_wdot,
-        "N_rdot": n_rdot,
-        "M_qdot": n_rdot,
+        "Y_vdot": -lateral[0],
+        "Z_wdot": -vertical[0],
+        "M_wdot": vertical[1],
+        "Z_qdot": vertical[1],
+        "N_vdot": -lateral[1],
+        "Y_rdot": -lateral[1],
+        "N_rdot": -lateral[2],
+        "M_qdot": -vertical[2],
     }
 
 
@@ -210,15 +226,18 @@ class CoefficientSet:
         return self.values[name]
 
 
-def compute_coefficients(vehicle: Vehicle) -> CoefficientSet:
-    """Every coefficient of Tables A2-A4 from the vehicle file, with its overrides applied.
+#: The coefficients that the lateral plane's added mass enters (Eq. 38 and Eq. 41); every other
+#: one is the same in both swimming planes.
+LATERAL_COEFFICIENTS: tuple[str, ...] = (
+    "Y_vdot", "Y_rdot", "N_vdot", "N_rdot", "X_vr", "X_rr", "Z_vp", "Z_rp", "M_vp", "M_rp",
+    "N_ur", "N_uv",
+)  # fmt: skip
 
-    Cross terms (Eq. 41) are built from the *overridden* added-mass values, so overriding
-    Y_vdot also moves X_vr, Z_vp, N_uv, ...; overriding a cross term itself only changes it.
-    """
+
+def _coefficient_set(vehicle: Vehicle, lateral_fin: bool) -> CoefficientSet:
     overrides = vehicle.hydrodynamics.overrides
     added = {"X_udot": axial_added_mass(vehicle), "K_pdot": roll_added_mass(vehicle)}
-    added.update(crossflow_added_mass(vehicle))
+    added.update(crossflow_added_mass(vehicle, lateral_fin=lateral_fin))
     added_used = {k: overrides.get(k, v) for k, v in added.items()}
     body, fins = body_lift(vehicle), fin_lift(vehicle)
     computed = {**added, **cross_terms(added, body, fins), **drag(vehicle)}
@@ -230,4 +249,43 @@ def compute_coefficients(vehicle: Vehicle) -> CoefficientSet:
         computed=MappingProxyType({name: float(computed[name]) for name in COEFFICIENT_NAMES}),
         overridden=tuple(name for name in COEFFICIENT_NAMES if name in overrides),
         lift=MappingProxyType({**body, **fins}),
+    )
+
+
+def blend_plane(
+    sideways: Mapping[str, float], dorsoventral: Mapping[str, float], plane_angle: float
+) -> dict[str, float]:
+    """c(gamma) = c_sideways + sin^2(gamma) (c_dorsoventral - c_sideways), name by name.
+
+    Exact for every coefficient: each is linear in the lateral section added mass
+    a_lat(gamma) = a_mf cos^2 gamma + a_bare sin^2 gamma. ``sin(gamma) == 0``: the sideways
+    values themselves (bit for bit).
+    """
+    s = math.sin(plane_angle)
+    if s == 0.0:
+        return dict(sideways)
+    s2 = s * s
+    return {name: value + s2 * (dorsoventral[name] - value) for name, value in sideways.items()}
+
+
+def compute_coefficients(vehicle: Vehicle, plane_angle: float = 0.0) -> CoefficientSet:
+    """Every coefficient of Tables A2-A4 from the vehicle file, with its overrides applied.
+
+    Cross terms (Eq. 41) are built from the *overridden* added-mass values, so overriding
+    Y_vdot also moves X_vr, Z_vp, N_uv, ...; overriding a cross term itself only changes it.
+    Overrides apply in every swimming plane.
+
+    ``plane_angle``: the platform angle gamma [rad] of the flapping plane (0 sideways, the
+    default and Table A2-A3; pi/2 dorsoventral): the caudal fin section's lateral added mass
+    turns with it (:func:`blend_plane`; docs/model.md, "Dorsoventral physics").
+    """
+    sideways = _coefficient_set(vehicle, lateral_fin=True)
+    if math.sin(plane_angle) == 0.0:
+        return sideways
+    dorsoventral = _coefficient_set(vehicle, lateral_fin=False)
+    return CoefficientSet(
+        values=MappingProxyType(blend_plane(sideways.values, dorsoventral.values, plane_angle)),
+        computed=MappingProxyType(blend_plane(sideways.computed, dorsoventral.computed, plane_angle)),
+        overridden=sideways.overridden,
+        lift=sideways.lift,
     )

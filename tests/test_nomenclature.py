@@ -42,7 +42,7 @@ def test_the_modules_read_the_names_from_the_nomenclature():
 
     assert VEHICLE_STATE_NAMES is nomenclature.VEHICLE_STATE_NAMES
     assert PROPULSION_STATE_NAMES is nomenclature.PROPULSION_STATE_NAMES
-    assert SWIM_OUTPUT_NAMES is nomenclature.SWIM_OUTPUT_NAMES and N_OUTPUTS == 21
+    assert SWIM_OUTPUT_NAMES is nomenclature.SWIM_OUTPUT_NAMES and N_OUTPUTS == 22
     assert MISSION_OUTPUT_NAMES is nomenclature.MISSION_OUTPUT_NAMES
     assert PATH_STATE == "path_length"
     assert len(set(NAMED)) == len(NAMED) - len(nomenclature.WRENCH_NAMES)  # the wrench is an output too

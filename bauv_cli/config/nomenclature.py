@@ -147,11 +147,12 @@ WRENCH_NAMES: tuple[str, ...] = ("F_X", "F_Y", "F_Z", "K", "M", "N")
 #: Algebraic outputs of a swimming run, sampled with the states (the compiled
 #: ``swim_outputs_kernel`` writes them in this order): beta, beta_desired [rad], the wrench,
 #: limb lengths d_i [m], speeds d_dot_i [m/s], forces F_i [N], desired lengths d_D_i [m], the
-#: fin's axial flow [m/s].
+#: fin's axial flow [m/s], the platform angle gamma of the flapping plane [rad] (0 sideways,
+#: pi/2 dorsoventral).
 SWIM_OUTPUT_NAMES: tuple[str, ...] = (
     "beta", "beta_desired", *WRENCH_NAMES,
     "d_1", "d_2", "d_3", "d_dot_1", "d_dot_2", "d_dot_3", "F_1", "F_2", "F_3",
-    "d_D_1", "d_D_2", "d_D_3", "fin_axial_flow",
+    "d_D_1", "d_D_2", "d_D_3", "fin_axial_flow", "gamma",
 )  # fmt: skip
 #: Mission columns sampled after the swimming outputs (interface contract): the active
 #: waypoint's index, psi_d and the heading error [rad] (Eqs. 51-52), E_d [m] (Eq. 53, 3-D).
@@ -191,7 +192,7 @@ SAMPLE_UNITS: dict[str, str] = {
     **dict.fromkeys(("F_X", "F_Y", "F_Z"), "N"), **dict.fromkeys(("K", "M", "N"), "N m"),
     **dict.fromkeys(("d_1", "d_2", "d_3", "d_D_1", "d_D_2", "d_D_3"), "m"),
     **dict.fromkeys(("d_dot_1", "d_dot_2", "d_dot_3"), "m/s"), **dict.fromkeys(("F_1", "F_2", "F_3"), "N"),
-    "fin_axial_flow": "m/s",
+    "fin_axial_flow": "m/s", "gamma": "rad",
     "waypoint": "-", "psi_d": "rad", "heading_error": "rad", "E_d": "m", PATH_STATE: "m",
 }  # fmt: skip
 

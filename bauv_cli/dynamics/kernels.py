@@ -6,7 +6,9 @@ The one fast copy of the vehicle's equations of motion. The readable reference f
 (1e-10 relative). Constants are packed once per run (:func:`pack_plant`) into
 
 * ``plant`` (float64, :data:`PLANT_SIZE`): mass properties, the 26 coefficients of Tables
-  A3-A4, W, B, M^-1 row-major and the slice scalars, at the ``P_*`` offsets below;
+  A3-A4, W, B, M^-1 row-major and the slice scalars, at the ``P_*`` offsets below, then the
+  dorsoventral deltas: the 26 coefficients' change from sideways to dorsoventral swimming
+  and that of the mass matrix's (v, r) block (docs/model.md, "Dorsoventral physics");
 * ``slices`` (float64, n x 8): per Gauss-Legendre node 1/r, x/r, w r^2, w r^2 x, (2/3) w r^3,
   4 w r^2, 4 w r^2 x, 4 w r^2 x^2.
 
@@ -40,7 +42,9 @@ P_WEIGHT, P_BUOYANCY = 33, 34
 P_MINV = 35  # 36 entries, row-major
 P_XMIN, P_XMAX, P_RMAX, P_CENTROID, P_BPV, P_RADIATION = 71, 72, 73, 74, 75, 76
 P_MRB = 77  # M_RB, 36 entries, row-major (the rigid body that a sheared current's rate carries)
-PLANT_SIZE = 113
+P_DHYDRO = 113  # 26 entries: c_dorsoventral - c_sideways in plant.HYDRO_ORDER
+P_DMASS = 139  # 4 entries: M_dorsoventral - M_sideways in rows/columns (v, r), row-major
+PLANT_SIZE = 143
 #: The current as the kernels read it: earth-frame (v_x, v_y) at the surface and their rates
 #: with depth (d v_x/dz, d v_y/dz) [m/s, 1/s].
 CURRENT_SIZE = 4
@@ -67,8 +71,14 @@ def pack_plant(
     slices: object,
     buoyancy_per_volume: float,
     radiation_coefficient: float,
+    hydro_delta: tuple[float, ...] | None = None,
+    mass_delta: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Pack a plant's constants into the kernel's two arrays (once per run)."""
+    """Pack a plant's constants into the kernel's two arrays (once per run).
+
+    ``hydro_delta`` (26) and ``mass_delta`` (2 x 2, rows/columns v, r): the dorsoventral
+    deltas (``None``: zero, no change with the flapping plane).
+    """
     plant = np.zeros(PLANT_SIZE)
     plant[P_MASS : P_IZZ + 1] = rigid
     plant[P_HYDRO : P_HYDRO + 26] = hydro
@@ -78,6 +88,10 @@ def pack_plant(
     plant[P_XMIN], plant[P_XMAX] = slices.x_min, slices.x_max
     plant[P_RMAX], plant[P_CENTROID] = slices.radius_max, slices.centroid_x
     plant[P_BPV], plant[P_RADIATION] = buoyancy_per_volume, radiation_coefficient
+    if hydro_delta is not None:
+        plant[P_DHYDRO : P_DHYDRO + 26] = hydro_delta
+    if mass_delta is not None:
+        plant[P_DMASS : P_DMASS + 4] = np.asarray(mass_delta, dtype=float).ravel()
     table = np.column_stack(
         (
             slices.inverse_radius, slices.x_over_radius, slices.area_weights[0],
@@ -116,6 +130,30 @@ def slice_sums_kernel(slices, z, st, ct):
 
 
 @njit(**KERNEL_OPTIONS)
+def _hydro(c, h, u, v, w, p, q, r):
+    """tau_hydro(nu) (Tables A3-A4, Eq. 41) of the 26 coefficients at ``c[h:h+26]``."""
+    f0 = c[h] * u * abs(u) + c[h + 1] * v * r + c[h + 2] * w * q + c[h + 3] * q * q + c[h + 4] * r * r
+    f1 = (
+        c[h + 5] * v * abs(v) + c[h + 6] * u * r + c[h + 7] * u * v + c[h + 8] * w * p
+        + c[h + 9] * p * q
+    )  # fmt: skip
+    f2 = (
+        c[h + 10] * w * abs(w) + c[h + 11] * u * q + c[h + 12] * u * w + c[h + 13] * v * p
+        + c[h + 14] * r * p
+    )  # fmt: skip
+    f3 = c[h + 15] * p * abs(p)
+    f4 = (
+        c[h + 16] * q * abs(q) + c[h + 17] * u * q + c[h + 18] * u * w + c[h + 19] * v * p
+        + c[h + 20] * r * p
+    )  # fmt: skip
+    f5 = (
+        c[h + 21] * r * abs(r) + c[h + 22] * u * r + c[h + 23] * u * v + c[h + 24] * w * p
+        + c[h + 25] * p * q
+    )  # fmt: skip
+    return f0, f1, f2, f3, f4, f5
+
+
+@njit(**KERNEL_OPTIONS)
 def _rigid_and_hydro(c, u, v, w, p, q, r):
     """-C_RB(nu) nu (Eq. 33) plus tau_hydro(nu) (Tables A3-A4, Eq. 41); nu relative to the water."""
     m, x_g, y_g, z_g = c[P_MASS], c[P_XG], c[P_YG], c[P_ZG]
@@ -129,26 +167,38 @@ def _rigid_and_hydro(c, u, v, w, p, q, r):
     f3 = -((i_zz - i_yy) * q * r + m * (y_g * a_w - z_g * a_v))
     f4 = -((i_xx - i_zz) * p * r + m * (z_g * a_u - x_g * a_w))
     f5 = -((i_yy - i_xx) * p * q + m * (x_g * a_v - y_g * a_u))
-    h = P_HYDRO
-    f0 += c[h] * u * abs(u) + c[h + 1] * v * r + c[h + 2] * w * q + c[h + 3] * q * q + c[h + 4] * r * r
-    f1 += (
-        c[h + 5] * v * abs(v) + c[h + 6] * u * r + c[h + 7] * u * v + c[h + 8] * w * p
-        + c[h + 9] * p * q
-    )  # fmt: skip
-    f2 += (
-        c[h + 10] * w * abs(w) + c[h + 11] * u * q + c[h + 12] * u * w + c[h + 13] * v * p
-        + c[h + 14] * r * p
-    )  # fmt: skip
-    f3 += c[h + 15] * p * abs(p)
-    f4 += (
-        c[h + 16] * q * abs(q) + c[h + 17] * u * q + c[h + 18] * u * w + c[h + 19] * v * p
-        + c[h + 20] * r * p
-    )  # fmt: skip
-    f5 += (
-        c[h + 21] * r * abs(r) + c[h + 22] * u * r + c[h + 23] * u * v + c[h + 24] * w * p
-        + c[h + 25] * p * q
-    )  # fmt: skip
-    return f0, f1, f2, f3, f4, f5
+    h0, h1, h2, h3, h4, h5 = _hydro(c, P_HYDRO, u, v, w, p, q, r)
+    return f0 + h0, f1 + h1, f2 + h2, f3 + h3, f4 + h4, f5 + h5
+
+
+@njit(**KERNEL_OPTIONS)
+def _plane_correction(c, plane, y, u, v, w, p, q, r):
+    """Turn M^-1 g of the sideways plant into that of the plane sin^2(gamma) = ``plane``, in place.
+
+    ``y`` (6): M_0^-1 g on entry, with g the sideways forces; adds plane * tau_hydro(nu) of
+    the dorsoventral coefficient deltas and solves with M(gamma) = M_0 + plane E D E^T (E the
+    v and r unit columns, D the 2 x 2 mass delta) by Woodbury's identity:
+    M^-1 = M_0^-1 - M_0^-1 E S (I + E^T M_0^-1 E S)^-1 E^T M_0^-1, S = plane D. Exact.
+    """
+    d = _hydro(c, P_DHYDRO, u, v, w, p, q, r)
+    for i in range(6):
+        row = P_MINV + 6 * i
+        extra = 0.0
+        for j in range(6):
+            extra += c[row + j] * d[j]
+        y[i] += plane * extra
+    s00, s01 = plane * c[P_DMASS], plane * c[P_DMASS + 1]
+    s10, s11 = plane * c[P_DMASS + 2], plane * c[P_DMASS + 3]
+    a11, a15 = c[P_MINV + 7], c[P_MINV + 11]
+    a51, a55 = c[P_MINV + 31], c[P_MINV + 35]
+    k00, k01 = 1.0 + a11 * s00 + a15 * s10, a11 * s01 + a15 * s11  # I + P S
+    k10, k11 = a51 * s00 + a55 * s10, 1.0 + a51 * s01 + a55 * s11
+    det = k00 * k11 - k01 * k10
+    y1, y5 = y[1], y[5]
+    t0, t1 = (k11 * y1 - k01 * y5) / det, (k00 * y5 - k10 * y1) / det  # K^-1 E^T y
+    z0, z1 = s00 * t0 + s01 * t1, s10 * t0 + s11 * t1  # S K^-1 E^T y
+    for i in range(6):
+        y[i] -= c[P_MINV + 6 * i + 1] * z0 + c[P_MINV + 6 * i + 5] * z1
 
 
 @njit(**KERNEL_OPTIONS)
@@ -234,8 +284,12 @@ def vehicle_forces_kernel(c, slices, x, out, status, info):
 
 
 @njit(**KERNEL_OPTIONS)
-def vehicle_rates_kernel(c, slices, x, tau, current, out, status, info):
+def vehicle_rates_kernel(c, slices, x, tau, current, plane, out, status, info):
     """d/dt [eta, nu] into ``out[0:12]`` (Eqs. 7-9 and 50); ``x[0:12]`` the vehicle state.
+
+    ``plane``: sin^2 of the flapping plane's angle gamma; 0 (sideways) takes the packed
+    Table A2-A4 plant as it is, anything else the blended lateral terms
+    (:func:`_plane_correction`; docs/model.md, "Dorsoventral physics").
 
     ``tau``: the input wrench (6,) about the CB; ``current``: :data:`CURRENT_SIZE` values
     (:func:`pack_current`). The state's nu is the velocity relative to the water, nu_r
@@ -287,3 +341,5 @@ def vehicle_rates_kernel(c, slices, x, tau, current, out, status, info):
             c[row] * g0 + c[row + 1] * g1 + c[row + 2] * g2 + c[row + 3] * g3 + c[row + 4] * g4
             + c[row + 5] * g5
         )  # fmt: skip
+    if plane != 0.0:
+        _plane_correction(c, plane, out[6:12], x[6], x[7], x[8], x[9], x[10], x[11])

@@ -23,7 +23,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from bauv_cli.coefficients import compute_coefficients
+from bauv_cli.coefficients import blend_plane, compute_coefficients
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.nomenclature import VEHICLE_STATE_NAMES as VEHICLE_STATE_NAMES  # re-exported
 from bauv_cli.config.schema import Vehicle
@@ -76,6 +76,10 @@ HYDRO_ORDER: tuple[str, ...] = (
 )
 
 
+#: The rows/columns of the mass matrix that the flapping plane changes (v and r; Eq. 39).
+LATERAL_AXES = (1, 5)
+
+
 @dataclass(frozen=True)
 class PlantModel:
     """Everything the plant needs, precomputed once per run (read-only).
@@ -103,6 +107,9 @@ class PlantModel:
         omega_r [rad/s], the heave natural frequency of the floating hull.
     coefficients
         All coefficients by name (for reports; not used in the hot path).
+    dorsoventral
+        The same at gamma = 90 deg: the caudal fin section's lateral added mass by Eq. 36
+        (docs/model.md, "Dorsoventral physics"); an empty mapping: no change with the plane.
     packed
         The constants as the compiled kernel reads them (:func:`~bauv_cli.dynamics.kernels.pack_plant`).
     """
@@ -118,16 +125,39 @@ class PlantModel:
     radiation_coefficient: float
     radiation_frequency: float
     coefficients: Mapping[str, float]
+    dorsoventral: Mapping[str, float] = field(default_factory=dict)
     packed: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        hydro_delta = mass_delta = None
+        if self.dorsoventral:
+            hydro_delta = tuple(self.dorsoventral[n] - self.coefficients[n] for n in HYDRO_ORDER)
+            mass_delta = (
+                self.plane_mass_matrix(1.0)[np.ix_(LATERAL_AXES, LATERAL_AXES)]
+                - self.mass_matrix[np.ix_(LATERAL_AXES, LATERAL_AXES)]
+            )
         packed = pack_plant(
             self.rigid, self.hydro, self.weight, self.buoyancy, self.mass_inverse,
             rigid_body_mass_matrix(self.rigid[0], self.rigid[1:4], self.rigid[4:7]), self.slices,
             self.buoyancy_per_volume,
             self.radiation_coefficient,
+            hydro_delta, mass_delta,
         )  # fmt: skip
         object.__setattr__(self, "packed", packed)
+
+    def plane_coefficients(self, plane_angle: float) -> dict[str, float]:
+        """The coefficients with the flapping plane at ``plane_angle`` = gamma [rad] (blended)."""
+        if not self.dorsoventral:
+            return dict(self.coefficients)
+        return blend_plane(self.coefficients, self.dorsoventral, plane_angle)
+
+    def plane_mass_matrix(self, plane: float) -> np.ndarray:
+        """M = M_RB + M_A at sin^2(gamma) = ``plane`` (6 x 6): M_0 + plane (M_90 - M_0)."""
+        if plane == 0.0 or not self.dorsoventral:
+            return self.mass_matrix
+        rigid = rigid_body_mass_matrix(self.rigid[0], self.rigid[1:4], self.rigid[4:7])
+        dorsoventral = rigid + added_mass_matrix(self.dorsoventral)
+        return self.mass_matrix + plane * (dorsoventral - self.mass_matrix)
 
     @property
     def mass(self) -> float:
@@ -186,18 +216,13 @@ def build_plant(
         error names the field but not the file, which the caller adds.
     """
     coefficients = dict(compute_coefficients(vehicle).values)
+    dorsoventral = dict(compute_coefficients(vehicle, 0.5 * math.pi).values)
     props = mass_properties(vehicle)
     m = props.mass
-    mass_matrix = rigid_body_mass_matrix(m, props.r_g, props.inertia) + added_mass_matrix(coefficients)
-    symmetric = 0.5 * (mass_matrix + mass_matrix.T)
-    smallest = float(np.min(np.linalg.eigvalsh(symmetric)))
-    if smallest <= 0.0:
-        raise InputError(
-            None,
-            "hydrodynamics.overrides" if vehicle.hydrodynamics.overrides else "mass.inertia",
-            "mass matrix M = M_RB + M_A (Eq. 39) is not positive definite (smallest eigenvalue "
-            f"{smallest:.4g}); check the added-mass overrides and the inertia",
-        )
+    rigid = rigid_body_mass_matrix(m, props.r_g, props.inertia)
+    mass_matrix = rigid + added_mass_matrix(coefficients)
+    for matrix in (mass_matrix, rigid + added_mass_matrix(dorsoventral)):
+        _check_positive_definite(vehicle, matrix)
     mass_inverse = np.linalg.inv(mass_matrix)
     mass_matrix.flags.writeable = False
     mass_inverse.flags.writeable = False
@@ -219,7 +244,21 @@ def build_plant(
         radiation_coefficient=radiation,
         radiation_frequency=omega,
         coefficients=MappingProxyType(coefficients),
+        dorsoventral=MappingProxyType(dorsoventral),
     )
+
+
+def _check_positive_definite(vehicle: Vehicle, mass_matrix: np.ndarray) -> None:
+    """Raise InputError unless M (either swimming plane's) is positive definite."""
+    symmetric = 0.5 * (mass_matrix + mass_matrix.T)
+    smallest = float(np.min(np.linalg.eigvalsh(symmetric)))
+    if smallest <= 0.0:
+        raise InputError(
+            None,
+            "hydrodynamics.overrides" if vehicle.hydrodynamics.overrides else "mass.inertia",
+            "mass matrix M = M_RB + M_A (Eq. 39) is not positive definite (smallest eigenvalue "
+            f"{smallest:.4g}); check the added-mass overrides and the inertia",
+        )
 
 
 def _kernel_state(eta: Sequence[float] | np.ndarray, nu: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -263,6 +302,7 @@ def vehicle_derivatives(
     nu: Sequence[float] | np.ndarray,
     tau: Sequence[float] | np.ndarray,
     current: np.ndarray | None = None,
+    plane_angle: float = 0.0,
 ) -> np.ndarray:
     """d/dt [eta, nu] of the vehicle, Eqs. 7-9 and 50 (12,), from the compiled kernel.
 
@@ -281,6 +321,9 @@ def vehicle_derivatives(
     current
         The water's motion (:func:`~bauv_cli.dynamics.kernels.pack_current`); ``None``: still.
         ``nu`` is then the velocity relative to the water, nu_r (docs/model.md, "Currents").
+    plane_angle
+        The flapping plane's gamma [rad] (0 sideways, pi/2 dorsoventral): the lateral added
+        mass and its cross terms turn with it (docs/model.md, "Dorsoventral physics").
 
     Raises
     ------
@@ -291,7 +334,8 @@ def vehicle_derivatives(
     plant, slices = model.packed
     wrench = np.asarray(tau, dtype=float)
     water = STILL_WATER if current is None else np.asarray(current, dtype=float)
-    vehicle_rates_kernel(plant, slices, _kernel_state(eta, nu), wrench, water, out, status, info)
+    plane = math.sin(plane_angle) ** 2
+    vehicle_rates_kernel(plant, slices, _kernel_state(eta, nu), wrench, water, plane, out, status, info)
     _raise_pitch(status, info)
     return out
 

@@ -126,8 +126,14 @@ def reference_vehicle_derivatives(
     nu: Sequence[float],
     tau: Sequence[float],
     current: Sequence[float] | None = None,
+    plane_angle: float = 0.0,
 ) -> np.ndarray:
     """d/dt [eta, nu] of Eqs. 7-9 and 50 in matrix form (12,).
+
+    ``plane_angle``: the flapping plane's gamma [rad]; the coefficients and M are those of
+    :meth:`~bauv_cli.dynamics.plant.PlantModel.plane_coefficients` and
+    :meth:`~bauv_cli.dynamics.plant.PlantModel.plane_mass_matrix` (docs/model.md,
+    "Dorsoventral physics").
 
     In a current ``nu`` is the velocity relative to the water, nu_r (docs/model.md,
     "Currents"). Fossen's M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot = tau_hydro(nu_r) + g + tau,
@@ -151,10 +157,11 @@ def reference_vehicle_derivatives(
     rigid_mass = rigid_body_mass_matrix(model.mass, model.r_g, model.inertia)
     forces = (
         rigid_body_coriolis_force(model.mass, model.r_g, model.inertia, nu)
-        + hydrodynamic_force(model.coefficients, nu)
+        + hydrodynamic_force(model.plane_coefficients(plane_angle), nu)
         + reference_restoring_force(model, eta)
         + reference_radiation_force(model, eta, nu)
         + np.asarray(tau, dtype=float)
         - rigid_mass @ shear_acceleration(eta, nu, current)
     )
-    return np.concatenate((eta_dot, np.linalg.solve(model.mass_matrix, forces)))
+    mass_matrix = model.plane_mass_matrix(math.sin(plane_angle) ** 2)
+    return np.concatenate((eta_dot, np.linalg.solve(mass_matrix, forces)))

@@ -25,7 +25,7 @@ OPENLOOP_SCHEMA = SCHEMA_OPENLOOP
 #: Contract columns of trajectory.csv, then extras.
 CONTRACT_OUTPUTS = ("beta", *WRENCH_NAMES)
 EXTRA_OUTPUTS = ("beta_desired", "d_1", "d_2", "d_3", "d_dot_1", "d_dot_2", "d_dot_3",
-                 "F_1", "F_2", "F_3", "fin_axial_flow")  # fmt: skip
+                 "F_1", "F_2", "F_3", "fin_axial_flow", "gamma")  # fmt: skip
 #: The units block of a summary: the states' and the fin flow's (nomenclature.SAMPLE_UNITS).
 UNITS = {name: SAMPLE_UNITS[name] for name in (*VEHICLE_STATE_NAMES, "fin_axial_flow")}
 

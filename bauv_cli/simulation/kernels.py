@@ -39,6 +39,7 @@ from bauv_cli.propulsion.kernels import (
     R_BETA_D,
     R_FIN_AXIS,
     R_FORCES,
+    R_GAMMA,
     R_LENGTHS,
     R_LENGTHS_D,
     R_SPEEDS,
@@ -61,13 +62,17 @@ def swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, t, x, out
     ``current``: the water's motion (the state's nu is relative to the water, as the fin load
     needs it); ``n_p``: propulsion states after the vehicle's 12 (4 pd, 0 ideal); ``path``: a
     path-length state follows them. ``scratch``: the propulsion's result and work buffers and
-    six zeros (the fin load's vehicle acceleration, left out).
+    six zeros (the fin load's vehicle acceleration, left out). The plant's lateral added mass
+    and its cross terms follow the step's platform angle gamma (``res[R_GAMMA]``): exactly
+    Table A2-A4's when sin(gamma) = 0 (docs/model.md, "Dorsoventral physics").
     """
     res, work, still = scratch
     propulsion_kernel(mech, fin, gen, t, x[12 : 12 + n_p], x[6:12], still, res, work, status, info)
     if status[0] != 0:
         return
-    vehicle_rates_kernel(plant, slices, x, res[R_WRENCH : R_WRENCH + 6], current, out, status, info)
+    sin_gamma = math.sin(res[R_GAMMA])  # the flapping plane turns the lateral terms
+    plane = sin_gamma * sin_gamma
+    vehicle_rates_kernel(plant, slices, x, res[R_WRENCH : R_WRENCH + 6], current, plane, out, status, info)
     for i in range(n_p):
         out[12 + i] = res[i]
     if path:
@@ -76,7 +81,7 @@ def swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, t, x, out
 
 @njit(**KERNEL_OPTIONS)
 def swim_outputs_kernel(mech, fin, gen, n_p, t, x, row, scratch, status, info):
-    """The 21 sampled outputs at (t, x) into ``row`` (SWIM_OUTPUT_NAMES order)."""
+    """The 22 sampled outputs at (t, x) into ``row`` (SWIM_OUTPUT_NAMES order)."""
     res, work, still = scratch
     propulsion_kernel(mech, fin, gen, t, x[12 : 12 + n_p], x[6:12], still, res, work, status, info)
     if status[0] != 0:
@@ -94,6 +99,7 @@ def swim_outputs_kernel(mech, fin, gen, n_p, t, x, row, scratch, status, info):
     vx, vy, vz, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
     ex, ey, ez = res[R_FIN_AXIS], res[R_FIN_AXIS + 1], res[R_FIN_AXIS + 2]
     row[20] = -((vx + q * pz - r * py) * ex + (vy + r * px - p * pz) * ey + (vz + p * py - q * px) * ez)
+    row[21] = res[R_GAMMA]
 
 
 @njit(**KERNEL_OPTIONS)

@@ -197,7 +197,9 @@ def swim_rhs(
     def rhs(t: float, x: np.ndarray, generator: FlappingGenerator) -> np.ndarray:
         step = reference_step(propulsion, t, x[12:], x[6:12], generator)
         x_dot = np.empty(12 + n_p)
-        x_dot[:12] = reference_vehicle_derivatives(plant, x[:6], x[6:12], step["wrench"], current)
+        x_dot[:12] = reference_vehicle_derivatives(
+            plant, x[:6], x[6:12], step["wrench"], current, plane_angle=step["gamma"]
+        )
         x_dot[12:] = step["state_derivative"]
         return x_dot
 
@@ -209,7 +211,7 @@ def output_row(propulsion: PropulsionModel, output: PropulsionOutput, nu: Sequen
     return [
         output.beta, output.beta_desired, *output.wrench.tolist(), *output.limb_lengths.tolist(),
         *output.limb_speeds.tolist(), *output.limb_forces.tolist(),
-        *output.limb_lengths_desired.tolist(), fin_axial_flow(propulsion, output, nu),
+        *output.limb_lengths_desired.tolist(), fin_axial_flow(propulsion, output, nu), output.gamma,
     ]  # fmt: skip
 
 
