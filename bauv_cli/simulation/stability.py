@@ -95,3 +95,164 @@ def sway_yaw_stability(
         speed=speed, hull=hull, fin=tuple(float(f) for f in fin),
         C_hull=criterion(m, x_g, speed, hull), C=criterion(m, x_g, speed, total),
     )  # fmt: skip
+
+
+# -- issue 19, item 4: both planes' criteria per swimming mode, with the growth rate ----------
+
+#: The swimming modes :func:`mode_stability` linearises.
+MODES = ("sideways", "dorsoventral")
+
+
+@dataclass(frozen=True)
+class PlaneStability:
+    """One plane's linearisation at cruise speed U: derivatives, criterion and growth rate.
+
+    ``hull`` and ``fin``: the four damping derivatives in the order of ``names``;
+    ``mass``: the plane's 2 x 2 mass block (row-major) [kg, kg m, kg m^2];
+    ``stiffness``: the pitch stiffness M_theta = -W z_g [N m/rad] (heave-pitch) or 0;
+    ``C_hull``/``C``: the criterion of the hull alone / hull plus fin (> 0 stable);
+    ``growth_hull``/``growth``: the largest real part of the linear system's eigenvalues
+    [1/s] (> 0: an unstable mode that grows as exp(growth t)).
+    """
+
+    plane: str
+    names: tuple[str, str, str, str]
+    hull: tuple[float, float, float, float]
+    fin: tuple[float, float, float, float]
+    mass: tuple[float, float, float, float]
+    stiffness: float
+    C_hull: float
+    C: float
+    growth_hull: float
+    growth: float
+
+
+@dataclass(frozen=True)
+class ModeStability:
+    """Sway-yaw and heave-pitch stability of straight cruise in one swimming mode."""
+
+    mode: str
+    speed: float
+    sway_yaw: PlaneStability
+    heave_pitch: PlaneStability
+
+    def as_dict(self) -> dict[str, object]:
+        """Plain mapping for result files."""
+        return asdict(self)
+
+
+def _fin_derivatives(
+    model: PropulsionModel, mode: str, speed: float, frequency: float, axes: tuple[int, int]
+) -> tuple[float, float, float, float]:
+    """d(force_a, moment_b)/d(velocity_a, rate_b) of the fin's cycle-mean wrench (central differences).
+
+    ``axes`` (1, 5): sway-yaw (Y_v, Y_r, N_v, N_r); (2, 4): heave-pitch (Z_w, Z_q, M_w, M_q).
+    """
+    force, moment = axes
+    params = flapping_case(mode, "full", frequency)
+    generator = FlappingGenerator.start(params)
+    times = np.arange(SAMPLES_PER_PERIOD) / (SAMPLES_PER_PERIOD * params.frequency)
+
+    def mean(index: int, step: float) -> np.ndarray:
+        nu = np.array([speed, 0.0, 0.0, 0.0, 0.0, 0.0])
+        nu[index] = step
+        return np.mean([propulsion_step(model, t, np.zeros(0), nu, generator).wrench for t in times], 0)
+
+    d_lin = (mean(force, STEP) - mean(force, -STEP)) / (2 * STEP)
+    d_ang = (mean(moment, STEP) - mean(moment, -STEP)) / (2 * STEP)
+    return float(d_lin[force]), float(d_ang[force]), float(d_lin[moment]), float(d_ang[moment])
+
+
+def growth_rate(mass: np.ndarray, damping: np.ndarray, stiffness: float = 0.0) -> float:
+    """Largest real part of the eigenvalues of the linear system [1/s].
+
+    M x_dot = D x (2 states) when ``stiffness`` is 0, else the heave-pitch system with theta:
+    M (w, q)_dot = D (w, q) + (0, M_theta) theta, theta_dot = q.
+    """
+    a = np.linalg.solve(mass, damping)
+    if stiffness == 0.0:
+        return float(np.max(np.linalg.eigvals(a).real))
+    k = np.linalg.solve(mass, np.array([0.0, stiffness]))
+    system = np.array([[a[0, 0], a[0, 1], k[0]], [a[1, 0], a[1, 1], k[1]], [0.0, 1.0, 0.0]])
+    return float(np.max(np.linalg.eigvals(system).real))
+
+
+def _plane(
+    plane: str, hull: tuple, fin: tuple, mass: np.ndarray, rigid: tuple[float, float], stiffness: float
+) -> PlaneStability:
+    """Assemble one plane's derivatives, criterion and growth rates.
+
+    ``rigid``: the rigid body's Coriolis terms, added to the rate columns of the damping matrix
+    D = [[Y_v, Y_r - m U], [N_v, N_r - m x_g U]] (sway-yaw) or
+    [[Z_w, Z_q + m U], [M_w, M_q - m x_g U]] (heave-pitch).
+    """
+    mu, mxu = rigid
+
+    def damping(d: tuple) -> np.ndarray:
+        return np.array([[d[0], d[1] + mu], [d[2], d[3] + mxu]])
+
+    total = tuple(h + f for h, f in zip(hull, fin, strict=True))
+    names = ("Y_v", "Y_r", "N_v", "N_r") if plane == "sway_yaw" else ("Z_w", "Z_q", "M_w", "M_q")
+
+    def criterion_of(d: tuple) -> float:  # the characteristic polynomial's constant term x det M
+        dm = damping(d)
+        return float(np.linalg.det(dm)) if stiffness == 0.0 else float(stiffness * dm[0, 0])
+
+    return PlaneStability(
+        plane=plane, names=names, hull=tuple(float(h) for h in hull), fin=fin,
+        mass=tuple(float(x) for x in mass.ravel()), stiffness=stiffness,
+        C_hull=criterion_of(hull), C=criterion_of(total),
+        growth_hull=growth_rate(mass, damping(hull), stiffness),
+        growth=growth_rate(mass, damping(total), stiffness),
+    )  # fmt: skip
+
+
+def mode_stability(
+    vehicle: Vehicle, mode: str, speed: float, *, plant: PlantModel | None = None, frequency: float = 2.0,
+    propulsion: PropulsionModel | None = None,
+) -> ModeStability:  # fmt: skip
+    """Both planes' linear stability of straight, fully submerged cruise at ``speed`` in ``mode``.
+
+    Sway-yaw (v, r): the hull's derivatives are Table A3's at the mode's plane (Eq. 41 with the
+    lateral added mass of Eq. 37 sideways, Eq. 36 dorsoventrally: ``compute_coefficients``'s
+    ``plane_angle``): Y_v = Y_uv U, Y_r = Y_ur U, N_v = N_uv U, N_r = N_ur U; the mass block
+    [[m - Y_vdot, m x_g - Y_rdot], [m x_g - N_vdot, I_zz - N_rdot]] (Eqs. 38-39). Heave-pitch
+    (w, q, theta): Z_w = Z_uw U, Z_q = Z_uq U, M_w = M_uw U, M_q = M_uq U (Table A3; Eq. 41,
+    42), the block [[m - Z_wdot, -m x_g - Z_qdot], [-m x_g - M_wdot, I_yy - M_qdot]] and the
+    hydrostatic stiffness M_theta = -W z_g (the weight at r_g, Eq. 49; the buoyancy of a
+    submerged hull acts at the CB). The fin's derivatives are the central differences of its
+    cycle-mean wrench under the mode's full-range flapping at ``frequency`` (exact tracking).
+    The quadratic crossflow drag (Eq. 48) adds nothing at v = w = q = r = 0. The rigid body
+    gives -m U r in sway, -m x_g U r in yaw, +m U q in heave and -m x_g U q in pitch (Eq. 33).
+
+    ``C`` is the constant term of each characteristic polynomial times det M: sway-yaw
+    C = Y_v (N_r - m x_g U) - N_v (Y_r - m U) (stable needs C > 0; with the trace condition,
+    met here, it is the whole criterion), heave-pitch C = Z_w M_theta (needed, not sufficient:
+    an oscillatory pitch instability keeps C > 0). ``growth`` (the largest real eigenvalue)
+    decides both (docs/model.md, "Dorsoventral physics").
+    """
+    if mode not in MODES:
+        raise ValueError(f"mode {mode!r} is not one of {MODES}")
+    if plant is None:
+        plant = build_plant(vehicle)
+    c = plant.plane_coefficients(0.0 if mode == "sideways" else 0.5 * np.pi)
+    if propulsion is None:
+        propulsion = build_propulsion_model(vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=IDEAL)
+    m, (x_g, _, z_g), (_, i_yy, i_zz) = plant.mass, plant.r_g, plant.inertia
+    u = speed
+    lateral = np.array(
+        [[m - c["Y_vdot"], m * x_g - c["Y_rdot"]], [m * x_g - c["N_vdot"], i_zz - c["N_rdot"]]]
+    )
+    vertical = np.array(
+        [[m - c["Z_wdot"], -m * x_g - c["Z_qdot"]], [-m * x_g - c["M_wdot"], i_yy - c["M_qdot"]]]
+    )
+    sway_yaw = _plane(
+        "sway_yaw", (c["Y_uv"] * u, c["Y_ur"] * u, c["N_uv"] * u, c["N_ur"] * u),
+        _fin_derivatives(propulsion, mode, u, frequency, (1, 5)), lateral, (-m * u, -m * x_g * u), 0.0,
+    )  # fmt: skip
+    heave_pitch = _plane(
+        "heave_pitch", (c["Z_uw"] * u, c["Z_uq"] * u, c["M_uw"] * u, c["M_uq"] * u),
+        _fin_derivatives(propulsion, mode, u, frequency, (2, 4)), vertical, (m * u, -m * x_g * u),
+        -plant.weight * z_g,
+    )  # fmt: skip
+    return ModeStability(mode=mode, speed=speed, sway_yaw=sway_yaw, heave_pitch=heave_pitch)
