@@ -18,6 +18,7 @@ cycle-mean wrench (full-range 2 Hz flapping, exact tracking) in v and r at u = U
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -256,3 +257,39 @@ def mode_stability(
         -plant.weight * z_g,
     )  # fmt: skip
     return ModeStability(mode=mode, speed=speed, sway_yaw=sway_yaw, heave_pitch=heave_pitch)
+
+
+#: Heading change that marks the onset of a veer [rad] (10 deg, the issue's straightness bar).
+VEER_THRESHOLD = math.radians(10.0)
+
+
+def veer_onset(times: np.ndarray, psi: np.ndarray, threshold: float = VEER_THRESHOLD) -> float:
+    """First time at which |psi - psi(t_0)| exceeds ``threshold`` [s] (inf if never).
+
+    ``psi`` [rad] is unwrapped first, so a spin counts as one growing angle.
+    """
+    change = np.abs(np.unwrap(np.asarray(psi, dtype=float)) - float(psi[0]))
+    beyond = np.flatnonzero(change > threshold)
+    return float(times[beyond[0]]) if beyond.size else math.inf
+
+
+def predicted_onset(
+    times: np.ndarray, speeds: np.ndarray, yaw_rate_seed: float, t_seed: float,
+    growth_speeds: np.ndarray, growth_rates: np.ndarray, threshold: float = VEER_THRESHOLD,
+) -> float:  # fmt: skip
+    """The onset the linear sway-yaw mode predicts from a seed yaw rate [s] (inf if never).
+
+    The unstable mode grows as r(t) = r(t_s) exp(∫_{t_s}^t sigma(U(t')) dt') along the
+    measured speed history U(t) (``times``, ``speeds``), with sigma(U) the largest real
+    eigenvalue (:func:`mode_stability`, ``sway_yaw.growth``) interpolated in
+    (``growth_speeds``, ``growth_rates``); the heading change is ∫ r dt from ``t_seed``,
+    and the onset is where it reaches ``threshold``. ``yaw_rate_seed``: r(t_s) [rad/s].
+    """
+    keep = times >= t_seed
+    t, u = times[keep], speeds[keep]
+    sigma = np.interp(u, growth_speeds, growth_rates)
+    exponent = np.concatenate(([0.0], np.cumsum(0.5 * (sigma[1:] + sigma[:-1]) * np.diff(t))))
+    rate = abs(yaw_rate_seed) * np.exp(exponent)
+    heading = np.concatenate(([0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t))))
+    beyond = np.flatnonzero(heading > threshold)
+    return float(t[beyond[0]]) if beyond.size else math.inf
