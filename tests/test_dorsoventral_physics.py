@@ -211,3 +211,20 @@ def law_generator(law):
     from bauv_cli.propulsion.flapping import FlappingGenerator
 
     return FlappingGenerator.start(law)
+
+
+def test_a_mode_change_blends_the_lateral_terms_on_both_paths_alike(vehicle):
+    """Sideways to dorsoventral: gamma sweeps 0 -> 90 deg, the plant follows it on both paths."""
+    model = build_swim_model(vehicle, controller="pd")
+    schedule = [
+        (0.0, flapping_case("sideways", "full", 2.0)),
+        (0.1, flapping_case("dorsoventral", "top", 3.5)),
+    ]
+    args = ([0, 0, 0.3, 0.0, 0.0, 0.0], [0.4, 0.0, 0.0, 0.0, 0.0, 0.0], schedule)
+    settings = SimulationSettings(duration=1.2)
+    fast, slow = run_swim(model, *args, settings), run_swim(model, *args, settings, use_compiled=False)
+    np.testing.assert_allclose(fast.final_state, slow.final_state, rtol=1e-10, atol=1e-12)
+    gamma = fast.output("gamma")
+    assert gamma[0] == 0.0 and gamma[-1] == QUARTER
+    assert np.any((gamma > 0.1) & (gamma < 1.4))  # oblique planes on the way
+    assert np.all(np.diff(gamma) >= 0.0)
