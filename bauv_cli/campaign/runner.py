@@ -131,6 +131,8 @@ def leg_metric_columns(table: Any) -> dict[str, Any]:
         "leg_turn_limited_distance": [_number(leg.turn_limited_distance) for leg in legs],
         "leg_turn_limited_efficiency": [_number(leg.turn_limited_efficiency) for leg in legs],
         "leg_speed_made_good": [_number(leg.speed_made_good) for leg in legs],
+        "max_depth_error": _number(table.max_depth_error),
+        "leg_depth_error": [_number(leg.depth_error) for leg in legs],
     }
 
 

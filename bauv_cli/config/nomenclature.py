@@ -201,11 +201,12 @@ SAMPLE_UNITS: dict[str, str] = {
 LEG_METRIC_NAMES: tuple[str, ...] = (
     "cross_track_max", "cross_track_rms", "turn_limited_distance", "turn_limited_efficiency",
     "speed_made_good", "average_turn_limited_efficiency", "min_turn_limited_efficiency",
-    "max_cross_track_rms", "go_arounds",
+    "max_cross_track_rms", "go_arounds", "depth_error", "max_depth_error",
 )  # fmt: skip
 #: Their units.
 LEG_METRIC_UNITS: dict[str, str] = {
     "cross_track_max": "m", "cross_track_rms": "m", "turn_limited_distance": "m",
     "turn_limited_efficiency": "%", "speed_made_good": "m/s", "average_turn_limited_efficiency": "%",
     "min_turn_limited_efficiency": "%", "max_cross_track_rms": "m", "go_arounds": "-",
+    "depth_error": "m", "max_depth_error": "m",
 }  # fmt: skip

@@ -22,6 +22,7 @@ import os
 import tempfile
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
+from typing import Any, TypeVar
 
 from bauv_cli import __version__
 from bauv_cli.config.errors import SimulationError
@@ -48,6 +49,8 @@ VEHICLE_FIELDS = (
 LOOKAHEAD_RADII = 6.0
 #: Significant digits the derived defaults keep (they are written into the summary).
 DIGITS = 4
+#: A dataclass of floats kept in the cache directory.
+CachedT = TypeVar("CachedT")
 #: In-process cache: key -> characteristics (also what an unwritable directory falls back to).
 _MEMORY: dict[str, VehicleCharacteristics] = {}
 
@@ -130,22 +133,22 @@ def cache_directory() -> Path:
     return Path.home() / ".cache" / "bauv"
 
 
-def _read(path: Path) -> VehicleCharacteristics | None:
-    """The characteristics in ``path``, or None if it is missing or damaged."""
+def read_cached(path: Path, kind: type[CachedT], positive: bool = True) -> CachedT | None:
+    """The ``kind`` dataclass of finite (``positive``: > 0) floats in ``path``; None if missing or damaged."""
     try:
         lines = path.read_text(encoding="utf-8").splitlines()
         values = dict(line.split(" = ", 1) for line in lines if line and not line.startswith("#"))
-        numbers = {f.name: float(values[f.name]) for f in fields(VehicleCharacteristics)}
+        numbers = {f.name: float(values[f.name]) for f in fields(kind)}  # type: ignore[arg-type]
     except (OSError, ValueError, KeyError, UnicodeDecodeError):
         return None
-    if not all(math.isfinite(v) and v > 0.0 for v in numbers.values()):
+    if not all(math.isfinite(v) and (v > 0.0 or not positive) for v in numbers.values()):
         return None
-    return VehicleCharacteristics(**numbers)
+    return kind(**numbers)
 
 
-def _write(path: Path, found: VehicleCharacteristics) -> None:
-    """Write atomically (a temporary file renamed over ``path``); silent when not writable."""
-    text = "# bauv vehicle characteristics (turning-circle trial)\n" + "".join(
+def write_cached(path: Path, found: Any, title: str) -> None:
+    """Write a dataclass atomically (a temporary file renamed over ``path``); silent if unwritable."""
+    text = f"# bauv vehicle characteristics ({title})\n" + "".join(
         f"{name} = {value!r}\n" for name, value in asdict(found).items()
     )
     try:
@@ -164,10 +167,10 @@ def vehicle_characteristics(vehicle: Vehicle) -> VehicleCharacteristics:
     if key in _MEMORY:
         return _MEMORY[key]
     path = cache_directory() / f"characteristics-{key}.txt"
-    found = _read(path)
+    found = read_cached(path, VehicleCharacteristics)
     if found is None:
         found = measure_characteristics(vehicle)
-        _write(path, found)
+        write_cached(path, found, "turning-circle trial")
     _MEMORY[key] = found
     return found
 

@@ -72,14 +72,17 @@ ROW_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
     ("speed_made_good", _FLOAT), ("max_cross_track_rms", _FLOAT), ("go_arounds", pa.int64()),
     ("leg_cross_track_max", _LIST), ("leg_cross_track_rms", _LIST), ("leg_turn_limited_distance", _LIST),
     ("leg_turn_limited_efficiency", _LIST), ("leg_speed_made_good", _LIST),
+    ("max_depth_error", _FLOAT), ("leg_depth_error", _LIST),
     ("wall_time", _FLOAT), ("worker", pa.string()),
 )  # fmt: skip
-#: Row columns added after campaigns were first written (issue 18's leg metrics): rows stored
-#: without them read back with empty cells; any other missing column marks a damaged part.
+#: Row columns added after campaigns were first written (issue 18's leg metrics, issue 19's
+#: depth errors): rows stored without them read back with empty cells; any other missing column
+#: marks a damaged part.
 LATER_COLUMNS = frozenset({
     "mean_turn_limited_efficiency", "min_turn_limited_efficiency", "speed_made_good",
     "max_cross_track_rms", "go_arounds", "leg_cross_track_max", "leg_cross_track_rms",
     "leg_turn_limited_distance", "leg_turn_limited_efficiency", "leg_speed_made_good",
+    "max_depth_error", "leg_depth_error",
 })  # fmt: skip
 UNITS = {
     "mean_efficiency": "%", "leg_efficiency": "%", "mean_accuracy": "m", "final_accuracy": "m",
@@ -90,6 +93,7 @@ UNITS = {
     "mean_turn_limited_efficiency": "%", "min_turn_limited_efficiency": "%", "speed_made_good": "m/s",
     "max_cross_track_rms": "m", "go_arounds": "-", "leg_cross_track_max": "m", "leg_cross_track_rms": "m",
     "leg_turn_limited_distance": "m", "leg_turn_limited_efficiency": "%", "leg_speed_made_good": "m/s",
+    "max_depth_error": "m", "leg_depth_error": "m",
 }  # fmt: skip
 
 

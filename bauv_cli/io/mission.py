@@ -82,6 +82,7 @@ def mission_document(
         "speed_made_good": table.speed_made_good,
         "max_cross_track_rms": table.max_cross_track_rms,
         "go_arounds": table.go_arounds,
+        "max_depth_error": table.max_depth_error,
         "steady_radius": run.steady_radius,
         "final_accuracy": table.legs[-1].accuracy_after_coast if table.completed else None,
         "distance_travelled": float(run.path_length[-1]),
@@ -170,18 +171,24 @@ def leg_rich_table(document: dict[str, Any]) -> Table:
 LEG_METRIC_COLUMNS = (
     ("XTE max m", "cross_track_max", 3), ("XTE rms m", "cross_track_rms", 3),
     ("TL dist m", "turn_limited_distance", 3), ("TL eff %", "turn_limited_efficiency", 1),
-    ("SMG m/s", "speed_made_good", 3),
+    ("SMG m/s", "speed_made_good", 3), ("Δz m", "depth_error", 3),
 )  # fmt: skip
 #: Its caption.
 LEG_METRIC_CAPTION = (
     "XTE: 3-D distance to the straight leg from its start to its target (max, time-weighted RMS). "
     "TL: the turn-limited distance (arc on the steady turning circle, then a straight line to the "
-    "waypoint's circle; a lower bound) and 100 x TL / R_D. SMG: I_D / leg time."
+    "waypoint's circle; a lower bound) and 100 x TL / R_D. SMG: I_D / leg time. Δz: the depth "
+    "error, z at the closest approach minus the waypoint's z (+ below it)."
 )
 
 
 def _number(value: Any, digits: int) -> str:
     return "–" if value is None else f"{value:.{digits}f}"
+
+
+def _depth_cell(largest: Any) -> str:
+    """The mission's largest |depth error| (blank in summaries written before it existed)."""
+    return "" if largest is None else f"{_number(largest, 3)} (max |Δz|)"
 
 
 def leg_metrics_table(document: dict[str, Any]) -> Table | None:
@@ -201,11 +208,12 @@ def leg_metrics_table(document: dict[str, Any]) -> Table | None:
         "cross_track_rms": document.get("max_cross_track_rms"),
         "turn_limited_efficiency": document.get("average_turn_limited_efficiency"),
         "speed_made_good": document.get("speed_made_good"),
+        "depth_error": document.get("max_depth_error"),
     }
     table.add_row(
         "mission", "", f"{_number(mission['cross_track_rms'], 3)} (max)", "",
         _number(mission["turn_limited_efficiency"], 1), _number(mission["speed_made_good"], 3),
-        end_section=True,
+        _depth_cell(mission["depth_error"]), end_section=True,
     )  # fmt: skip
     return table
 

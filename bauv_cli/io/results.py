@@ -82,12 +82,13 @@ class LegRow:
     turn_limited_distance: float | None = None
     turn_limited_efficiency: float | None = None
     speed_made_good: float | None = None
+    depth_error: float | None = None
 
 
 #: The leg metrics beyond the paper a mission summary may hold (optional when read).
 LEG_METRIC_FIELDS = (
     "cross_track_max", "cross_track_rms", "turn_limited_distance", "turn_limited_efficiency",
-    "speed_made_good",
+    "speed_made_good", "depth_error",
 )  # fmt: skip
 
 

@@ -27,7 +27,11 @@ Beyond the paper (docs/model.md, "Leg metrics beyond the paper"):
 * ``turn_limited_distance``: the shortest arc-then-line path from the departure pose to the
   target's acceptance circle with the vehicle's steady turning radius
   (:mod:`bauv_cli.metrics.turn_limited`), ``turn_limited_efficiency`` = 100 x it / R_D;
-* ``speed_made_good`` = I_D / (arrival - departure time).
+* ``speed_made_good`` = I_D / (arrival - departure time);
+* ``depth_error`` = z of the vehicle at the leg's ``accuracy`` instant (the closest approach
+  of the arrival pass; the end of the run for a leg not reached) minus the waypoint's z [m],
+  signed: + below the waypoint (z down). The table's ``max_depth_error`` is the largest
+  |depth_error| over every leg listed.
 """
 
 from __future__ import annotations
@@ -41,6 +45,7 @@ import numpy as np
 
 from bauv_cli.config.nomenclature import VEHICLE_STATE_NAMES
 from bauv_cli.guidance.mission import MissionRun
+from bauv_cli.guidance.mission_log import Arrival
 from bauv_cli.metrics.turn_limited import turn_limited_distance
 
 #: Columns of x, y, z and psi in a state vector.
@@ -87,6 +92,7 @@ class Leg:
     turn_limited_distance: float | None = None
     turn_limited_efficiency: float | None = None
     speed_made_good: float | None = None
+    depth_error: float | None = None
 
 
 @dataclass(frozen=True)
@@ -106,6 +112,7 @@ class LegTable:
     speed_made_good: float | None = None
     max_cross_track_rms: float | None = None
     go_arounds: int | None = None
+    max_depth_error: float | None = None
 
     @property
     def completed(self) -> bool:
@@ -144,7 +151,25 @@ def _window(
     return times, points
 
 
-def _beyond_paper(run: MissionRun, leg: Leg, state0: np.ndarray, state1: np.ndarray, t1: float) -> Leg:
+def depth_at(run: MissionRun, t: float) -> float:
+    """The vehicle's z at time ``t`` [m], linear between the samples (the final z after them)."""
+    time, z = run.result.time, run.result.states[:, 2]
+    if t >= float(time[-1]):
+        return float(run.result.final_state[2])
+    return float(np.interp(t, time, z))
+
+
+def _closest_z(run: MissionRun, arrival: Arrival) -> float:
+    """The depth z at the arrival pass's closest approach: the switch's state, else the samples' z then."""
+    t = float(arrival.closest_time)
+    if not math.isfinite(t) or t <= float(arrival.time):
+        return float(arrival.state[2])
+    return depth_at(run, t)
+
+
+def _beyond_paper(
+    run: MissionRun, leg: Leg, state0: np.ndarray, state1: np.ndarray, t1: float, z_accuracy: float
+) -> Leg:
     """The leg with its metrics beyond the paper (module docstring)."""
     times, points = _window(run, leg.departure_time, state0, t1, state1)
     xte_max, xte_rms = cross_track(times, points, leg.start, leg.target)
@@ -160,6 +185,7 @@ def _beyond_paper(run: MissionRun, leg: Leg, state0: np.ndarray, state1: np.ndar
     return replace(
         leg, cross_track_max=xte_max, cross_track_rms=xte_rms, turn_limited_distance=tl,
         turn_limited_efficiency=tl_eff, speed_made_good=smg,
+        depth_error=z_accuracy - float(leg.target[2]),
     )  # fmt: skip
 
 
@@ -184,7 +210,7 @@ def leg_table(run: MissionRun) -> LegTable:
                 index + 1, tuple(start), tuple(target), ideal, from_departure,
                 path_end - depart_path, None, e_end, None, depart_time, None, False,
             )  # fmt: skip
-            legs.append(_beyond_paper(run, leg, depart_state, final, result.final_time))
+            legs.append(_beyond_paper(run, leg, depart_state, final, result.final_time, float(final[2])))
             break
         real = arrival.path_length - depart_path
         after = math.dist(target, final[:3]) if index == n - 1 else None
@@ -193,7 +219,11 @@ def leg_table(run: MissionRun) -> LegTable:
             100.0 * ideal / real, arrival.closest, after, depart_time, arrival.time, True,
             accuracy_at_switch=arrival.distance,
         )  # fmt: skip
-        legs.append(_beyond_paper(run, leg, depart_state, np.asarray(arrival.state), arrival.time))
+        legs.append(
+            _beyond_paper(
+                run, leg, depart_state, np.asarray(arrival.state), arrival.time, _closest_z(run, arrival)
+            )
+        )
         depart_time, depart_path = arrival.time, arrival.path_length
         depart_state = np.asarray(arrival.state, dtype=float)
     return _with_means(tuple(legs))
@@ -219,6 +249,9 @@ def _with_means(legs: tuple[Leg, ...]) -> LegTable:
             (leg.cross_track_rms for leg in legs if leg.cross_track_rms is not None), default=None
         ),
         go_arounds=go_arounds if bounded else None,
+        max_depth_error=max(
+            (abs(leg.depth_error) for leg in legs if leg.depth_error is not None), default=None
+        ),
     )
 
 

@@ -1,0 +1,211 @@
+"""A vehicle's vertical authority, and the missions whose depths it cannot reach (issue 19, item 1).
+
+The vertical authority is the largest net buoyancy B - W against which the vehicle still dives:
+the largest steady downward force its fin and its hull's lift make, over its trims. It is
+measured, not assumed, by a short trial on copies of the vehicle (docs/model.md, "Vertical
+authority and refused depths (issue 19, item 1)"):
+
+* a copy with B := W + F (everything else the vehicle's) starts level and at rest at a depth
+  of 8 hull lengths (well clear of the surface), flapping dorsoventrally at its turn frequency
+  (Froude-scaled 3.5 Hz) with the bias that dives (the one of ``bottom`` and ``top`` that ends
+  deeper when F = 0);
+* after 15 s (Froude-scaled; the dorsoventral yaw instability sets in after ~16 s from rest)
+  it "still dives" when its depth rate, fitted over the last two whole strokes, is positive;
+* a bisection on F gives the largest F for which it still dives: the authority [N].
+
+The figures are cached like the turning-circle trial's
+(:func:`~bauv_cli.guidance.characteristics.vehicle_characteristics`): by a hash of the vehicle
+and the package version, in the same cache directory. :func:`depth_feasibility` then compares a
+mission's net buoyancy with the authority.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from bauv_cli.config.mission import Mission
+from bauv_cli.config.nomenclature import DORSOVENTRAL
+from bauv_cli.config.overrides import replaced
+from bauv_cli.config.schema import Vehicle
+from bauv_cli.dynamics.hydrostatics import floating_depth, hull_slices
+from bauv_cli.guidance.characteristics import (
+    cache_directory,
+    cache_key,
+    read_cached,
+    trial_frequencies,
+    write_cached,
+)
+from bauv_cli.guidance.maneuver import PAPER_LENGTH
+from bauv_cli.propulsion.flapping import flapping_parameters
+from bauv_cli.simulation.integrator import SimulationSettings
+from bauv_cli.simulation.swim import build_swim_model, run_swim
+
+#: The trial's duration on the paper's hull [s] (Froude-scaled to others).
+TRIAL_DURATION = 15.0
+#: The trial's starting depth in hull lengths [-].
+TRIAL_DEPTH_LENGTHS = 8.0
+#: Whole strokes at the end of the trial over which the depth rate is fitted [-].
+RATE_STROKES = 2
+#: Bisection steps once the authority is bracketed (the bracket shrinks 2^-14) [-].
+BISECTION_STEPS = 14
+#: A mission is refused when its net buoyancy exceeds the authority by more than this
+#: fraction of it; within it, it is flown (and an unreached one says the buoyancy) [-].
+MARGIN = 0.25
+#: The dorsoventral biases the trial tries (Table 3's names).
+DIVE_CASES = ("bottom", "top")
+#: In-process cache: vehicle key -> authority.
+_MEMORY: dict[str, VerticalAuthority] = {}
+
+
+@dataclass(frozen=True)
+class VerticalAuthority:
+    """What the vertical-authority trial measured on one vehicle (SI; angles in degrees).
+
+    Attributes
+    ----------
+    authority
+        The largest net buoyancy B - W against which the vehicle still dives [N].
+    frequency
+        The trial's flapping frequency [Hz].
+    duration
+        The trial's duration [s].
+    start_depth
+        Its starting depth [m].
+    dive_case
+        Table 3's number of the dorsoventral bias that dives (2 bottom, 3 top).
+    pitch_deg
+        The nose-down pitch reached at the end of the trial at B - W = authority [deg] (> 0 down).
+    speed
+        The speed through the water then [m/s].
+    runs
+        How many swims the trial took.
+    """
+
+    authority: float
+    frequency: float
+    duration: float
+    start_depth: float
+    dive_case: float
+    pitch_deg: float
+    speed: float
+    runs: float
+
+
+def _swim(vehicle: Vehicle, net_buoyancy: float, case: str, frequency: float, duration: float) -> tuple:
+    """Depth rate [m/s] over the last strokes, nose-down pitch [deg] and speed [m/s] at the end."""
+    copy = replaced(vehicle, {"mass.B": vehicle.mass.W + net_buoyancy})
+    depth = TRIAL_DEPTH_LENGTHS * vehicle.hull.l
+    model = build_swim_model(copy)
+    eta0 = [0.0, 0.0, depth, 0.0, 0.0, 0.0]
+    schedule = [(0.0, flapping_parameters(DORSOVENTRAL, case, frequency))]
+    result = run_swim(model, eta0, [0.0] * 6, schedule, SimulationSettings(duration=duration))
+    time, states = result.time, result.states
+    window = time >= duration - RATE_STROKES / frequency
+    rate = float(np.polyfit(time[window], states[window, 2], 1)[0])
+    final = result.final_state
+    return rate, -math.degrees(float(final[4])), float(math.hypot(final[6], final[8]))
+
+
+def measure_authority(vehicle: Vehicle) -> VerticalAuthority:
+    """Fly the vertical-authority trial on ``vehicle`` (no cache; module docstring)."""
+    frequency = trial_frequencies(vehicle)[1]
+    duration = round(TRIAL_DURATION * math.sqrt(vehicle.hull.l / PAPER_LENGTH), 3)
+    neutral = {case: _swim(vehicle, 0.0, case, frequency, duration) for case in DIVE_CASES}
+    case = max(DIVE_CASES, key=lambda name: neutral[name][0])
+    runs = len(DIVE_CASES)
+    low, high, found = 0.0, 0.02 * vehicle.mass.W, neutral[case]
+    if found[0] <= 0.0:  # it does not dive even when neutrally buoyant
+        return VerticalAuthority(0.0, frequency, duration, TRIAL_DEPTH_LENGTHS * vehicle.hull.l,
+                                 float(2 + DIVE_CASES.index(case)), found[1], found[2], runs)  # fmt: skip
+    while high < vehicle.mass.W:  # bracket: double until it no longer dives
+        runs += 1
+        if _swim(vehicle, high, case, frequency, duration)[0] <= 0.0:
+            break
+        low, high = high, 2.0 * high
+    for _ in range(BISECTION_STEPS):
+        middle = 0.5 * (low + high)
+        outcome = _swim(vehicle, middle, case, frequency, duration)
+        runs += 1
+        if outcome[0] > 0.0:
+            low, found = middle, outcome
+        else:
+            high = middle
+    return VerticalAuthority(
+        low, frequency, duration, TRIAL_DEPTH_LENGTHS * vehicle.hull.l,
+        float(2 + DIVE_CASES.index(case)), found[1], found[2], float(runs),
+    )  # fmt: skip
+
+
+def vertical_authority(vehicle: Vehicle) -> VerticalAuthority:
+    """The vehicle's vertical authority: from memory, else the cache directory, else the trial."""
+    key = cache_key(vehicle)
+    if key in _MEMORY:
+        return _MEMORY[key]
+    path = cache_directory() / f"vertical-{key}.txt"
+    found = read_cached(path, VerticalAuthority, positive=False)
+    if found is None:
+        found = measure_authority(vehicle)
+        write_cached(path, found, "vertical-authority trial")
+    _MEMORY[key] = found
+    return found
+
+
+@dataclass(frozen=True)
+class DepthVerdict:
+    """What :func:`depth_feasibility` found.
+
+    ``status``: ``"surface"`` (no waypoint below the surface layer, or the vehicle is not
+    positively buoyant: nothing to check), ``"ok"`` (net buoyancy within the authority),
+    ``"marginal"`` (above it, within the margin: flown), ``"refused"``.
+    """
+
+    status: str
+    net_buoyancy: float
+    authority: float | None = None
+    waypoint: int | None = None
+    surface_layer: float = 0.0
+
+    def note(self) -> str:
+        """Why a waypoint below the surface layer may stay unreached (empty when it should not)."""
+        if self.status not in ("marginal", "refused") or self.authority is None:
+            return ""
+        return (
+            f"net buoyancy {self.net_buoyancy:.3g} N against the largest steady downward force "
+            f"{self.authority:.3g} N this vehicle makes (its vertical-authority trial)"
+        )
+
+
+def surface_layer(vehicle: Vehicle, radius: float) -> float:
+    """Depth [m] down to which a floating vehicle reaches a waypoint: its floating depth plus r."""
+    weight, buoyancy = vehicle.mass.W, vehicle.mass.B
+    if buoyancy <= weight:
+        return math.inf
+    return floating_depth(hull_slices(vehicle), weight / buoyancy) + radius
+
+
+def depth_feasibility(vehicle: Vehicle, mission: Mission) -> DepthVerdict:
+    """Whether ``vehicle`` can reach ``mission``'s depths (module docstring; :data:`MARGIN`)."""
+    net = vehicle.mass.B - vehicle.mass.W
+    layer = surface_layer(vehicle, mission.guidance.radius)
+    deep = [index for index, point in enumerate(mission.waypoints) if point[2] > layer]
+    if net <= 0.0 or not deep:
+        return DepthVerdict("surface", net, surface_layer=layer)
+    authority = vertical_authority(vehicle).authority
+    status = "ok"
+    if net > authority:
+        status = "refused" if net > (1.0 + MARGIN) * authority else "marginal"
+    return DepthVerdict(status, net, authority, deep[0], layer)
+
+
+def refusal_problem(verdict: DepthVerdict, mission: Mission) -> str:
+    """The one-line problem of a refused mission (the field is ``waypoints.<index>``)."""
+    index = verdict.waypoint if verdict.waypoint is not None else 0
+    depth = mission.waypoints[index][2]
+    return (
+        f"z = {depth:g} m cannot be reached: {verdict.note()}; more than {100 * MARGIN:g} % short "
+        f"(the vehicle floats at the surface, down to {verdict.surface_layer:.3g} m with the radius); "
+        "trim the vehicle nearer neutral, e.g. --vehicle bauv-trimmed"
+    )
