@@ -361,3 +361,20 @@ def mission_and_vehicle(file: Path, vehicle: Path | None) -> tuple[Mission, Any,
     from bauv_cli.config.loading import load_mission, missing_mission_error, resolve_mission_file
 
     return plan_and_vehicle(file, vehicle, resolve_mission_file, missing_mission_error, load_mission)
+
+
+def checked_depths(plan: Mission, vehicle: Any, mission_file: Path | str) -> Any:
+    """The mission's depth verdict (:func:`~bauv_cli.guidance.vertical.depth_feasibility`).
+
+    Raises
+    ------
+    InputError
+        When a waypoint lies deeper than the vehicle, too buoyant for its fin and hull lift,
+        can go (``waypoints.<index>``: net buoyancy against the vertical authority).
+    """
+    from bauv_cli.guidance.vertical import depth_feasibility, refusal_problem
+
+    verdict = depth_feasibility(vehicle, plan)
+    if verdict.status == "refused":
+        raise InputError(str(mission_file), f"waypoints.{verdict.waypoint}", refusal_problem(verdict, plan))
+    return verdict

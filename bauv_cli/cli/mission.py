@@ -49,6 +49,16 @@ def _with_law(plan: Any, law: str | None, mission_file: Path) -> Any:
     return replaced(plan, {"guidance.law": law}, str(mission_file))
 
 
+def _with_buoyancy_reason(run: Any, verdict: Any) -> Any:
+    """An unreached run of a mission the vehicle is marginally too buoyant for says so in its reason."""
+    from dataclasses import replace
+
+    note = verdict.note()
+    if run.reached or not note:
+        return run
+    return replace(run, reason=f"{run.reason}; waypoint {verdict.waypoint + 1} lies deep, {note}")
+
+
 def mission(
     ctx: typer.Context,
     mission_file: Annotated[
@@ -69,7 +79,9 @@ def mission(
     cross-track error, turn-limited distance and efficiency and speed made good, the means,
     limb demand and tracking error) and trajectory.csv (with waypoint, psi_d,
     heading_error, E_d). Exits 1, with the results written, when max_time runs out before
-    every waypoint is reached.
+    every waypoint is reached. Refuses (exit 2, nothing written) a mission with a waypoint
+    below the surface layer when the vehicle's net buoyancy exceeds, by more than 25 %, the
+    largest steady downward force its fin and hull lift make (its vertical-authority trial).
 
     Example: bauv mission missions/square.yaml
 
@@ -88,10 +100,12 @@ def mission(
         target = common.output_dir(out or default, (mission_file, vehicle), plot)
         plan, model, vehicle_path, plant = common.mission_and_vehicle(mission_file, vehicle)
         plan = _with_law(plan, law, mission_file)
+        verdict = common.checked_depths(plan, model, mission_file)
         start = time.perf_counter()
         with common.progress(plan.simulation.run_duration, plan.name) as advance, common.about(vehicle_path):
             run = run_mission(model, plan, progress=advance, plant=plant)
-        document = mission_document(run, time.perf_counter() - start, model.name)
+        run = _with_buoyancy_reason(run, verdict)
+        document = mission_document(run, time.perf_counter() - start, model.name, depth=verdict)
         paths = write_mission(target, run, document)
         print_mission(document)
         common.print_warning(run.fin_flow.warning())

@@ -87,6 +87,7 @@ def validate(
             return
         if kind == "mission":
             plan, model, _, _ = common.mission_and_vehicle(path, None)
+            common.checked_depths(plan, model, file)  # depths the vehicle cannot reach: refused
             count = len(plan.waypoints)
             common.say(
                 f"{file}: valid mission file ({plan.name}, {count} waypoint"

@@ -204,8 +204,9 @@ def refusal_problem(verdict: DepthVerdict, mission: Mission) -> str:
     """The one-line problem of a refused mission (the field is ``waypoints.<index>``)."""
     index = verdict.waypoint if verdict.waypoint is not None else 0
     depth = mission.waypoints[index][2]
+    ratio = verdict.net_buoyancy / verdict.authority if verdict.authority else math.inf
     return (
-        f"z = {depth:g} m cannot be reached: {verdict.note()}; more than {100 * MARGIN:g} % short "
-        f"(the vehicle floats at the surface, down to {verdict.surface_layer:.3g} m with the radius); "
-        "trim the vehicle nearer neutral, e.g. --vehicle bauv-trimmed"
+        f"z = {depth:g} m cannot be reached: {verdict.note()}, {ratio:.3g} times it (refused above "
+        f"{1.0 + MARGIN:g}); floating, it reaches waypoints down to {verdict.surface_layer:.3g} m "
+        "only; trim it nearer neutral, e.g. --vehicle bauv-trimmed"
     )

@@ -24,6 +24,7 @@ MISSION_UNITS = {
     "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",
     "accuracy_at_switch": "m", "accuracy_after_coast": "m", "arrival_time": "s",
     "sim_time": "s", "wall_time": "s", "steady_radius": "m", **LEG_METRIC_UNITS,
+    "net_buoyancy": "N", "authority": "N", "surface_layer": "m",
 }  # fmt: skip
 
 
@@ -59,11 +60,31 @@ def current_used(settings: GuidanceSettings) -> str:
     return "estimated from the velocity over ground (as a DVL or GNSS gives it)"
 
 
+def depth_block(verdict: Any) -> dict[str, Any] | None:
+    """The summary's ``depth_check``: net buoyancy, vertical authority, verdict (None if unchecked)."""
+    if verdict is None:
+        return None
+    return {
+        "status": verdict.status, "net_buoyancy": verdict.net_buoyancy, "authority": verdict.authority,
+        "surface_layer": None if math.isinf(verdict.surface_layer) else verdict.surface_layer,
+        "waypoint": None if verdict.waypoint is None else verdict.waypoint + 1,
+    }  # fmt: skip
+
+
 def mission_document(
-    run: MissionRun, wall_time: float, vehicle_name: str, table: LegTable | None = None
+    run: MissionRun,
+    wall_time: float,
+    vehicle_name: str,
+    table: LegTable | None = None,
+    depth: Any = None,
 ) -> dict[str, Any]:
-    """The ``summary.json`` document of a mission (interface contract, then extras)."""
+    """The ``summary.json`` document of a mission (interface contract, then extras).
+
+    ``depth``: the :class:`~bauv_cli.guidance.vertical.DepthVerdict` the command checked, written
+    as ``depth_check`` (absent when not checked).
+    """
     table = table or leg_table(run)
+    extra = {} if depth is None else {"depth_check": depth_block(depth)}
     return {
         "schema": MISSION_SCHEMA,
         "name": run.name,
@@ -94,6 +115,7 @@ def mission_document(
         "paper": paper_legs(run.start, run.waypoints),
         **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
         "environment": {"current": run.current.model_dump()},
+        **extra,
         "units": MISSION_UNITS,
     }
 
@@ -178,7 +200,8 @@ LEG_METRIC_CAPTION = (
     "XTE: 3-D distance to the straight leg from its start to its target (max, time-weighted RMS). "
     "TL: the turn-limited distance (arc on the steady turning circle, then a straight line to the "
     "waypoint's circle; a lower bound) and 100 x TL / R_D. SMG: I_D / leg time. Δz: the depth "
-    "error, z at the closest approach minus the waypoint's z (+ below it)."
+    "error, z at the closest approach minus the waypoint's z (+ below it); the mission's: the "
+    "largest |Δz|."
 )
 
 
@@ -188,7 +211,7 @@ def _number(value: Any, digits: int) -> str:
 
 def _depth_cell(largest: Any) -> str:
     """The mission's largest |depth error| (blank in summaries written before it existed)."""
-    return "" if largest is None else f"{_number(largest, 3)} (max |Δz|)"
+    return "" if largest is None else f"{_number(largest, 3)} (max)"
 
 
 def leg_metrics_table(document: dict[str, Any]) -> Table | None:
