@@ -135,15 +135,30 @@ def check_tours(file: Path, campaign: Campaign, base: BaseCase, design: Design) 
     """Refuse a tours design whose tours the base mission's schema refuses (the first one)."""
     if campaign.tours is None:
         return
+    deepest = None
     for tour in design.tours:
         changes = {
             path.removeprefix("mission."): value for path, value in tour_overrides(campaign.tours, tour)
         }
         try:
-            replaced(base.plan, changes, base.plan_file)
+            plan = replaced(base.plan, changes, base.plan_file)
         except InputError as exc:
             where = f"mission.{exc.field}" if exc.field else "mission"
             raise InputError(file, "tours", f"tour {tour.index} is refused: {where}: {exc.message}") from None
+        if deepest is None or max(z for *_, z in plan.waypoints) > max(z for *_, z in deepest[1].waypoints):
+            deepest = (tour.index, plan)
+    if deepest is not None and campaign.tours.depth[1] > 0.0:
+        _check_tour_depths(file, base, *deepest)
+
+
+def _check_tour_depths(file: Path, base: BaseCase, index: int, plan: Any) -> None:
+    """Refuse tours deeper than the base vehicle can go (its vertical authority, issue 19)."""
+    from bauv_cli.guidance.vertical import depth_feasibility, refusal_problem
+
+    verdict = depth_feasibility(base.vehicle, plan)
+    if verdict.status == "refused":
+        problem = refusal_problem(verdict, plan)
+        raise InputError(file, "tours.depth", f"tour {index}, waypoint {verdict.waypoint}: {problem}")
 
 
 def _design(file: Path, campaign: Campaign) -> Design:

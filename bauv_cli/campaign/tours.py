@@ -1,4 +1,4 @@
-"""Random planar tours for a tours campaign (``design: tours``; docs/campaigns.md, "Tours").
+"""Random tours for a tours campaign (``design: tours``; docs/campaigns.md, "Tours").
 
 Tour ``k`` is a pure function of (the ``tours`` block, ``k``): its draws come from
 ``numpy.random.SeedSequence(seed, spawn_key=(k,))``, so it is the same on every machine and
@@ -14,7 +14,11 @@ whatever the number of tours. A tour is drawn as a vehicle would fly it:
    drawn again (its angle within the same class, its side and its length) up to
    :data:`LEG_ATTEMPTS` times, so the share of sharp turns is exactly a coin of
    ``sharp_turn_fraction`` per turn; a leg that cannot be placed starts the tour again from a
-   new start, up to :data:`TOUR_ATTEMPTS` times.
+   new start, up to :data:`TOUR_ATTEMPTS` times;
+4. with ``depth = [min, max]`` (default [0, 0]: planar), each waypoint's z uniform in it, drawn
+   from a stream of its own (``SeedSequence(seed, spawn_key=(k, 1))``): the horizontal tour is
+   the same whatever the depth range, and a planar tour is bit-identical to one drawn before
+   depths existed (no draw is taken for [0, 0]). ``leg_length`` and the box are horizontal.
 """
 
 from __future__ import annotations
@@ -98,6 +102,15 @@ def _legs(
     return points, turns
 
 
+def tour_depths(spec: Tours, index: int, count: int) -> tuple[float, ...]:
+    """The z of the ``count`` waypoints of tour ``index`` [m] (0.0 each for planar tours)."""
+    shallow, deep = spec.depth
+    if deep == 0.0:
+        return (0.0,) * count
+    rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(index, 1)))
+    return tuple(float(shallow + (deep - shallow) * rng.random()) for _ in range(count))
+
+
 def draw_tour(spec: Tours, index: int) -> Tour:
     """Tour ``index`` of ``spec`` (module docstring); raises :class:`TourError` if it cannot be drawn."""
     rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(index,)))
@@ -114,7 +127,9 @@ def draw_tour(spec: Tours, index: int) -> Tour:
                 index=index,
                 start=(start[0], start[1], 0.0),
                 heading_deg=heading,
-                waypoints=tuple((x, y, 0.0) for x, y in points),
+                waypoints=tuple(
+                    (x, y, z) for (x, y), z in zip(points, tour_depths(spec, index, count), strict=True)
+                ),
                 turns_deg=tuple(turns),
             )
     raise TourError(

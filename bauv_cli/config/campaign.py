@@ -214,7 +214,10 @@ def _same(a: object, b: object) -> bool:
 
 
 class Tours(FileModel):
-    """Random planar tours (design: tours): ``count`` tours drawn from ``seed`` in a square box.
+    """Random tours (design: tours): ``count`` tours drawn from ``seed`` in a square box.
+
+    Planar by default (``depth: [0, 0]``); with a depth range each waypoint's z is drawn
+    uniform in it, from a stream of its own, so the tours seen from above are the same.
 
     The drawing itself is :mod:`bauv_cli.campaign.tours`; docs/campaigns.md, "Tours".
     """
@@ -242,6 +245,11 @@ class Tours(FileModel):
     time_margin: Real = Field(
         60.0, ge=0.0, le=1e4, description="max_time of a tour: this + time_per_metre x length [s]."
     )
+    depth: tuple[Real, Real] = Field(
+        (0.0, 0.0),
+        description="[min, max] depth z of the waypoints [m] (uniform; the start stays at the "
+        "surface; [0, 0]: planar tours). leg_length is then the horizontal length of a leg.",
+    )
 
     @model_validator(mode="after")
     def _consistent(self) -> Tours:
@@ -258,6 +266,12 @@ class Tours(FileModel):
         if longest > self.box:
             raise ValueError(
                 f"leg_length: the longest leg, {longest:g} m, exceeds the box's side, box = {self.box:g} m"
+            )
+        shallow, deep = self.depth
+        if not 0.0 <= shallow <= deep <= MAX_BOX:
+            raise ValueError(
+                f"depth: [{shallow:g}, {deep:g}] must be [min, max] with 0 <= min <= max <= {MAX_BOX:g} m "
+                "(z is down)"
             )
         return self
 

@@ -127,10 +127,21 @@ def row_schema(prepared: PreparedCampaign, fingerprint: str) -> pa.Schema:
     return pa.schema(fields, metadata={FINGERPRINT_KEY: fingerprint.encode()})
 
 
+def _definition(dumped: dict[str, Any]) -> dict[str, Any]:
+    """The campaign's dump as fingerprinted: a planar tours block without its ``depth``.
+
+    Campaigns written before depths existed (issue 19) then resume.
+    """
+    tours = dumped.get("tours")
+    if isinstance(tours, dict) and list(tours.get("depth", ())) == [0.0, 0.0]:
+        dumped = {**dumped, "tours": {k: v for k, v in tours.items() if k != "depth"}}
+    return dumped
+
+
 def fingerprint(prepared: PreparedCampaign) -> str:
     """A hash of what the rows depend on: the definition, the base plan and the vehicle."""
     content = {
-        "schema": CAMPAIGN_SCHEMA, "campaign": prepared.campaign.model_dump(mode="json"),
+        "schema": CAMPAIGN_SCHEMA, "campaign": _definition(prepared.campaign.model_dump(mode="json")),
         "plan": prepared.base.plan.model_dump(mode="json"),
         "vehicle": prepared.base.vehicle.model_dump(mode="json"),
     }  # fmt: skip
