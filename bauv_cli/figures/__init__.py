@@ -38,6 +38,8 @@ def draw_result(result: ResultSet, fmt: str = "png") -> dict[str, bytes]:
         builders = campaign.figures_of(result)
     elif result.kind == "maneuver":
         builders = maneuver.figures_of(result)
+    elif result.kind == "mission":
+        builders = mission.figures_of(result)
     else:
         builders = FIGURES[result.kind]
     return {

@@ -1,17 +1,31 @@
 """The mission figures (the paper's Figures 18-20, and 19 for the wrench).
 
 Every builder takes the :class:`~bauv_cli.io.results.ResultSet` of a mission directory and
-returns a figure; the time series carry dotted lines at each waypoint's arrival.
+returns a figure; the time series carry dotted lines at each waypoint's arrival. A mission that
+leaves the surface (a waypoint below z = 0, or a trajectory whose depth spans more than
+:data:`DEPTH_SPAN`) also gets the depth figures (issue 19, item 5): depth against time with the
+active waypoint's depth, a side view, and the 3-D view with the arrival spheres
+(:func:`figures_of`); planar missions keep their figure set.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
-from bauv_cli.figures.panels import LABELS, horizontal_path, path_3d, stacked, wrench_grid
+from bauv_cli.figures.panels import (
+    LABELS,
+    horizontal_path,
+    horizontal_track_distance,
+    path_3d,
+    stacked,
+    wire_sphere,
+    wrench_grid,
+)
 from bauv_cli.figures.style import (
     DESIRED,
     MARK,
@@ -177,3 +191,99 @@ FIGURES = {
     "mission_position": position,
     "mission_wrench": wrench,
 }
+
+
+# -- depth (issue 19, item 5) -----------------------------------------------------------------------
+#: A trajectory whose depth spans more than this leaves the surface, even to planar waypoints [m].
+DEPTH_SPAN = 0.1
+
+
+def leaves_surface(result: ResultSet) -> bool:
+    """Whether a mission has a waypoint below the surface or a trajectory that dives."""
+    fields = _fields(result)
+    z = result.series["z"]
+    return any(w[2] > 0.0 for w in fields.waypoints) or float(np.ptp(z)) > DEPTH_SPAN
+
+
+def _active_waypoint(result: ResultSet) -> np.ndarray:
+    """The index (0-based) of the waypoint in force at every sample."""
+    count = len(_fields(result).waypoints)
+    return np.clip(np.rint(result.series["waypoint"]).astype(int) - 1, 0, count - 1)
+
+
+def depth(result: ResultSet) -> Figure:
+    """Depth z(t), the active waypoint's depth as a level, its radius band and the arrivals."""
+    fields = _fields(result)
+    series = result.series
+    figure = new_figure()
+    axes = figure.subplots()
+    t = series["t"]
+    plot_series(axes, t, series["z"], color=PATH, label="vehicle $z$")
+    target = np.array([w[2] for w in fields.waypoints])[_active_waypoint(result)]
+    axes.plot(t, target, color=WAYPOINT, drawstyle="steps-post", label="active waypoint's $z$")
+    axes.fill_between(t, target - fields.radius, target + fields.radius, color=WAYPOINT, alpha=0.12,
+                      step="post", linewidth=0.0, label=f"± radius {fields.radius:g} m")  # fmt: skip
+    time_marks(axes, _arrivals(fields), "waypoint reached")
+    axes.invert_yaxis()  # depth grows downwards
+    axes.set_xlabel(LABELS["t"])
+    axes.set_ylabel(LABELS["z"])
+    axes.legend(loc="best")
+    set_title(figure, result.name, f"depth z(t) and the waypoints' depths ({_means(fields)})")
+    return figure
+
+
+def side_view(result: ResultSet) -> Figure:
+    """Depth against the distance travelled seen from above; each waypoint where it was nearest."""
+    fields = _fields(result)
+    series = result.series
+    figure = new_figure()
+    axes = figure.subplots()
+    along = horizontal_track_distance(series)
+    index = stride(len(along))
+    axes.plot(along[index], series["z"][index], color=PATH, label="path")
+    active = _active_waypoint(result)
+    for k, (x, y, z) in enumerate(fields.waypoints):
+        mine = np.flatnonzero(active == k)
+        if not len(mine):
+            continue
+        gap = np.sqrt(
+            (series["x"][mine] - x) ** 2 + (series["y"][mine] - y) ** 2 + (series["z"][mine] - z) ** 2
+        )
+        at = along[mine[int(np.argmin(gap))]]
+        axes.errorbar([at], [z], yerr=[fields.radius], fmt="x", color=WAYPOINT, capsize=4, markersize=8,
+                      label="waypoint ± radius (where nearest)" if k == 0 else None)  # fmt: skip
+        axes.annotate(f"W{k + 1}", (at, z), textcoords="offset points", xytext=(6, 6), color=WAYPOINT)
+    axes.invert_yaxis()
+    axes.set_xlabel("distance travelled seen from above [m]")
+    axes.set_ylabel(LABELS["z"])
+    axes.legend(loc="best")
+    set_title(figure, result.name, "side view: depth along the path")
+    return figure
+
+
+def view_3d_spheres(result: ResultSet) -> Figure:
+    """The 3-D view with each waypoint's arrival sphere (radius r, wireframe)."""
+    fields = _fields(result)
+    figure = new_figure()
+    points = np.array(fields.waypoints)
+    reach = np.vstack([points + fields.radius, points - fields.radius])
+    axes = path_3d(figure, result.series, np.vstack([points, np.clip(reach, [-np.inf, -np.inf, 0.0], None)]))
+    for k, centre in enumerate(fields.waypoints):
+        wire_sphere(axes, centre, fields.radius, WAYPOINT, "arrival sphere (radius r)" if k == 0 else None)
+        axes.text(centre[1], centre[0], centre[2], f" W{k + 1}", color=WAYPOINT)
+    axes.legend(loc="upper left")
+    set_title(figure, result.name, "trajectory and arrival spheres (depth scaled on its own)")
+    return figure
+
+
+#: The figures a mission that leaves the surface adds to :data:`FIGURES`.
+DEPTH_FIGURES = {
+    "mission_depth": depth,
+    "mission_side_view": side_view,
+    "mission_3d_spheres": view_3d_spheres,
+}
+
+
+def figures_of(result: ResultSet) -> dict[str, Callable[[ResultSet], Figure]]:
+    """The figures of a mission directory: :data:`FIGURES`, and the depth figures if it dives."""
+    return {**FIGURES, **DEPTH_FIGURES} if leaves_surface(result) else dict(FIGURES)

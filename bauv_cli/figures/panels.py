@@ -112,3 +112,18 @@ def wrench_grid(
     for ax in grid[1]:
         ax.set_xlabel(LABELS["t"])
     return list(grid.flat)
+
+
+def horizontal_track_distance(series: dict[str, np.ndarray]) -> np.ndarray:
+    """The distance travelled seen from above, along the path, at every sample [m]."""
+    steps = np.hypot(np.diff(series["x"]), np.diff(series["y"]))
+    return np.concatenate(([0.0], np.cumsum(steps)))
+
+
+def wire_sphere(axes: Axes3D, centre: Sequence[float], radius: float, color: str, label: str | None) -> None:
+    """A wireframe sphere of ``radius`` about ``centre`` (x, y, z) in a :func:`path_3d` view."""
+    polar, azimuth = np.mgrid[0.0 : np.pi : 9j, 0.0 : 2.0 * np.pi : 17j]
+    x = centre[0] + radius * np.sin(polar) * np.cos(azimuth)
+    y = centre[1] + radius * np.sin(polar) * np.sin(azimuth)
+    z = centre[2] + radius * np.cos(polar)
+    axes.plot_wireframe(y, x, z, color=color, linewidth=0.5, alpha=0.6, label=label)
