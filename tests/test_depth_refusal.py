@@ -171,3 +171,12 @@ def test_a_marginal_vehicle_is_flown_and_its_reason_says_the_buoyancy(tmp_path, 
     assert done.returncode == 1 and not document["completed"]
     assert "net buoyancy" in document["reason"] and "largest steady downward force" in document["reason"]
     assert "net buoyancy" in done.stdout
+
+
+def test_the_trial_keeps_to_the_frequencies_the_guidance_flies():
+    paper = load_vehicle()
+    assert vertical.trial_frequency_grid(paper) == (2.5, 2.75, 3.0, 3.25, 3.5)  # up to its 3.5 Hz turn
+    from bauv_cli.config.scaling import scale_vehicle
+
+    grid = vertical.trial_frequency_grid(scale_vehicle(paper, 2.0))  # twice as long: 1/sqrt(2) slower
+    assert max(grid) == pytest.approx(3.5 / math.sqrt(2.0), rel=1e-3) and min(grid) < 2.5

@@ -6,9 +6,11 @@ measured, not assumed, by a short trial on copies of the vehicle (docs/model.md,
 authority and refused depths (issue 19, item 1)"):
 
 * a copy with B := W + F (everything else the vehicle's) starts level and at rest at a depth
-  of 8 hull lengths (well clear of the surface), flapping dorsoventrally at its turn frequency
-  (Froude-scaled 3.5 Hz) with the bias that dives (the one of ``bottom`` and ``top`` that ends
-  deeper when F = 0);
+  of 8 hull lengths (well clear of the surface), flapping dorsoventrally with the bias that
+  dives (of ``bottom`` and ``top``, the one with the larger depth rate when F = 0, at the turn
+  frequency) at the frequency that dives best (of :data:`PAPER_FREQUENCIES`, Froude-scaled
+  and up to the turn frequency, those that dive when F = 0, the one with the largest depth
+  rate at the probe buoyancy F = 2 % of W);
 * after 15 s (Froude-scaled; the dorsoventral yaw instability sets in after ~16 s from rest)
   it "still dives" when its depth rate, fitted over the last two whole strokes, is positive;
 * a bisection on F gives the largest F for which it still dives: the authority [N].
@@ -27,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bauv_cli.config.mission import Mission
-from bauv_cli.config.nomenclature import DORSOVENTRAL
+from bauv_cli.config.nomenclature import DORSOVENTRAL, MIN_FREQUENCY
 from bauv_cli.config.overrides import replaced
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.dynamics.hydrostatics import floating_depth, hull_slices
@@ -54,6 +56,14 @@ BISECTION_STEPS = 14
 #: A mission is refused when its net buoyancy exceeds the authority by more than this
 #: fraction of it; within it, it is flown (and an unreached one says the buoyancy) [-].
 MARGIN = 0.25
+#: The flapping frequencies the trial scans on the paper's hull [Hz] (Froude-scaled to others,
+#: and no higher than the vehicle's turn frequency, the fastest its guidance flaps): 2.5 to
+#: 3.5 Hz by 0.25 Hz. Faster strokes dive harder at first and then pitch back up within the
+#: trial's window: no steady force (docs/model.md, "Vertical authority and refused depths").
+PAPER_FREQUENCIES = tuple(2.5 + 0.25 * k for k in range(5))
+#: The probe buoyancy that ranks the frequencies, as a fraction of W [-] (0.78 N on the paper's
+#: vehicle: near the authority, where the ranking matters, rather than at F = 0).
+PROBE_FRACTION = 0.02
 #: The dorsoventral biases the trial tries (Table 3's names).
 DIVE_CASES = ("bottom", "top")
 #: In-process cache: vehicle key -> authority.
@@ -69,7 +79,7 @@ class VerticalAuthority:
     authority
         The largest net buoyancy B - W against which the vehicle still dives [N].
     frequency
-        The trial's flapping frequency [Hz].
+        The flapping frequency that dives best [Hz].
     duration
         The trial's duration [s].
     start_depth
@@ -109,30 +119,53 @@ def _swim(vehicle: Vehicle, net_buoyancy: float, case: str, frequency: float, du
     return rate, -math.degrees(float(final[4])), float(math.hypot(final[6], final[8]))
 
 
+def trial_frequency_grid(vehicle: Vehicle) -> tuple[float, ...]:
+    """The frequencies the trial scans [Hz]: :data:`PAPER_FREQUENCIES` scaled, up to the turn frequency."""
+    scale = math.sqrt(PAPER_LENGTH / vehicle.hull.l)
+    turn = trial_frequencies(vehicle)[1]
+    scaled = {min(turn, max(MIN_FREQUENCY, round(f * scale, 6))) for f in PAPER_FREQUENCIES}
+    return tuple(sorted(scaled))
+
+
+def _dive_setting(vehicle: Vehicle, duration: float) -> tuple[str, float, int]:
+    """The bias and frequency that dive best against a probe buoyancy, and the swims it took."""
+    turn = trial_frequencies(vehicle)[1]
+    case = max(DIVE_CASES, key=lambda name: _swim(vehicle, 0.0, name, turn, duration)[0])
+    probe = PROBE_FRACTION * vehicle.mass.W
+    best, frequency, swims = -math.inf, turn, len(DIVE_CASES)
+    for candidate in trial_frequency_grid(vehicle):
+        swims += 1
+        if _swim(vehicle, 0.0, case, candidate, duration)[0] <= 0.0:
+            continue  # does not dive even when neutrally buoyant
+        swims += 1
+        rate = _swim(vehicle, probe, case, candidate, duration)[0]
+        if rate > best:
+            best, frequency = rate, candidate
+    return case, frequency, swims
+
+
 def measure_authority(vehicle: Vehicle) -> VerticalAuthority:
     """Fly the vertical-authority trial on ``vehicle`` (no cache; module docstring)."""
-    frequency = trial_frequencies(vehicle)[1]
     duration = round(TRIAL_DURATION * math.sqrt(vehicle.hull.l / PAPER_LENGTH), 3)
-    neutral = {case: _swim(vehicle, 0.0, case, frequency, duration) for case in DIVE_CASES}
-    case = max(DIVE_CASES, key=lambda name: neutral[name][0])
-    runs = len(DIVE_CASES)
-    low, high, found = 0.0, 0.02 * vehicle.mass.W, neutral[case]
-    if found[0] <= 0.0:  # it does not dive even when neutrally buoyant
-        return VerticalAuthority(0.0, frequency, duration, TRIAL_DEPTH_LENGTHS * vehicle.hull.l,
-                                 float(2 + DIVE_CASES.index(case)), found[1], found[2], runs)  # fmt: skip
-    while high < vehicle.mass.W:  # bracket: double until it no longer dives
-        runs += 1
-        if _swim(vehicle, high, case, frequency, duration)[0] <= 0.0:
-            break
-        low, high = high, 2.0 * high
-    for _ in range(BISECTION_STEPS):
-        middle = 0.5 * (low + high)
-        outcome = _swim(vehicle, middle, case, frequency, duration)
-        runs += 1
-        if outcome[0] > 0.0:
-            low, found = middle, outcome
-        else:
-            high = middle
+    case, frequency, runs = _dive_setting(vehicle, duration)
+    runs += 1
+    found = _swim(vehicle, 0.0, case, frequency, duration)
+    low, high = 0.0, PROBE_FRACTION * vehicle.mass.W
+    if found[0] > 0.0:
+        while high < vehicle.mass.W:  # bracket: double until it no longer dives
+            runs += 1
+            outcome = _swim(vehicle, high, case, frequency, duration)
+            if outcome[0] <= 0.0:
+                break
+            low, high, found = high, 2.0 * high, outcome
+        for _ in range(BISECTION_STEPS):
+            middle = 0.5 * (low + high)
+            outcome = _swim(vehicle, middle, case, frequency, duration)
+            runs += 1
+            if outcome[0] > 0.0:
+                low, found = middle, outcome
+            else:
+                high = middle
     return VerticalAuthority(
         low, frequency, duration, TRIAL_DEPTH_LENGTHS * vehicle.hull.l,
         float(2 + DIVE_CASES.index(case)), found[1], found[2], float(runs),
