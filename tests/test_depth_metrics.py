@@ -108,7 +108,7 @@ def surface_flight(tmp_path_factory):
 def _trajectory(out) -> dict[str, np.ndarray]:
     with (out / "trajectory.csv").open() as stream:
         rows = list(csv.DictReader(stream))
-    return {name: np.array([float(row[name]) for row in rows]) for name in ("t", "x", "y", "z")}
+    return {name: np.array([float(row[name]) for row in rows]) for name in ("t", "x", "y", "z", "E_d")}
 
 
 def test_a_waypoint_3m_deep_is_not_reached_from_the_surface(surface_flight):
@@ -121,6 +121,8 @@ def test_a_waypoint_3m_deep_is_not_reached_from_the_surface(surface_flight):
     assert document["completed"] is False and document["reached"] is False
     assert [leg["reached"] for leg in document["legs"]] == [False]
     assert "all waypoints reached" not in json.dumps(document)
+    assert np.allclose(track["E_d"], distance, rtol=1e-6, atol=1e-9)  # E_d is 3-D
+    assert document["legs"][0]["accuracy"] == pytest.approx(distance[-1], rel=1e-6)
 
 
 def test_the_depth_error_agrees_with_the_trajectory(surface_flight):

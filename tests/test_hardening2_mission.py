@@ -47,24 +47,17 @@ def _trajectory(directory: Path) -> dict[str, np.ndarray]:
 
 
 def test_a_deep_waypoint_is_honestly_unreached_and_e_d_is_3d(tmp_path):
-    """A waypoint 3 m deep straight ahead: without depth control it is not reached (exit 1)."""
+    """A waypoint 3 m deep straight ahead: the paper's 5.3 N buoyant vehicle cannot dive, and
+    since issue 19 the command refuses it before flying (exit 2, one line, nothing written).
+    Flown in-process it is honestly unreached, with E_d in 3-D: tests/test_depth_metrics.py."""
     target = (6.0, 0.0, 3.0)
     file = _mission(tmp_path / "deep.yaml", (1.0, 0.0, 0.0), [target], max_time=40.0)
     out = tmp_path / "out"
     done = run_bauv(["mission", str(file), "--out", str(out)], cwd=tmp_path)
-    assert done.returncode == 1, done.stdout + done.stderr
+    assert done.returncode == 2, done.stdout + done.stderr
     assert "all waypoints reached" not in done.stdout
-    assert "max_time" in done.stdout + done.stderr
-    summary = json.loads((out / "summary.json").read_text())
-    assert [leg["reached"] for leg in summary["legs"]] == [False]
-    series = _trajectory(out)
-    expected = np.sqrt(
-        (target[0] - series["x"]) ** 2 + (target[1] - series["y"]) ** 2 + (target[2] - series["z"]) ** 2
-    )
-    assert np.allclose(series["E_d"], expected, rtol=1e-6, atol=1e-9)
-    assert np.min(expected) > 2.5  # it stays at the surface, about 3 m above the waypoint
-    # the unreached leg's E_d at the end is the 3-D distance too
-    assert summary["legs"][0]["accuracy"] == pytest.approx(expected[-1], rel=1e-6)
+    assert len(done.stderr.strip().splitlines()) == 1 and "net buoyancy" in done.stderr
+    assert not out.exists()
 
 
 def test_accuracy_is_the_closest_approach_on_the_arrival_pass(tmp_path):
