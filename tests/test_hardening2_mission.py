@@ -100,8 +100,15 @@ def test_the_closest_approach_agrees_between_the_kernel_and_the_reference(vehicl
 
 @pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_waypoint_spacing_is_3d(tmp_path):
-    """Above one another but far apart in depth: not within the radius (was refused in 2-D)."""
-    file = _mission(tmp_path / "spaced.yaml", (0.0, 0.0, 0.0), [(0.1, 0.0, 2.0), (0.1, 0.1, 3.0)])
+    """Above one another but far apart in depth: not within the radius (was refused in 2-D).
+    On the trimmed vehicle: the paper's cannot dive, and validate refuses its depths (issue 19)."""
+    trimmed = Path(__file__).resolve().parent.parent / "configs" / "bauv-trimmed.yaml"
+    file = _mission(
+        tmp_path / "spaced.yaml",
+        (0.0, 0.0, 0.0),
+        [(0.1, 0.0, 2.0), (0.1, 0.1, 3.0)],
+        extra=f"vehicle: {trimmed}\n",
+    )
     done = run_bauv(["validate", str(file)], cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     close = _mission(tmp_path / "close.yaml", (0.0, 0.0, 0.0), [(3.0, 0.0, 1.0), (3.0, 0.0, 1.3)])
