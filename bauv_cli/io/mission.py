@@ -262,6 +262,12 @@ def mission_notes(document: dict[str, Any]) -> list[str]:
     if missed:
         legs = ", ".join(f"waypoint {leg}: {count}" for leg, count in missed.items())
         notes.append(f"missed passes, each flown round again ({legs})")
+    check = document.get("depth_check") or {}
+    if check.get("status") == "marginal":
+        notes.append(
+            f"depth: net buoyancy {check['net_buoyancy']:.3g} N exceeds the largest steady downward "
+            f"force {check['authority']:.3g} N this vehicle makes (within the margin: flown)"
+        )
     if not document["completed"]:
         notes.append(f"not completed: {document['reason']}")
     return notes
