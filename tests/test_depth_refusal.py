@@ -170,7 +170,7 @@ def test_a_marginal_vehicle_is_flown_and_its_reason_says_the_buoyancy(tmp_path, 
     assert document["depth_check"]["status"] == "marginal", document["depth_check"]
     assert done.returncode == 1 and not document["completed"]
     assert "net buoyancy" in document["reason"] and "largest steady downward force" in document["reason"]
-    assert "net buoyancy" in done.stdout
+    assert "net buoyancy" in done.stdout and "within the margin: flown" in done.stdout
 
 
 def test_the_trial_keeps_to_the_frequencies_the_guidance_flies():
