@@ -24,6 +24,7 @@ MISSION_UNITS = {
     "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",
     "accuracy_at_switch": "m", "accuracy_after_coast": "m", "arrival_time": "s",
     "sim_time": "s", "wall_time": "s", "steady_radius": "m", **LEG_METRIC_UNITS,
+    "net_buoyancy": "N", "authority": "N", "surface_layer": "m",
 }  # fmt: skip
 
 
@@ -59,11 +60,31 @@ def current_used(settings: GuidanceSettings) -> str:
     return "estimated from the velocity over ground (as a DVL or GNSS gives it)"
 
 
+def depth_block(verdict: Any) -> dict[str, Any] | None:
+    """The summary's ``depth_check``: net buoyancy, vertical authority, verdict (None if unchecked)."""
+    if verdict is None:
+        return None
+    return {
+        "status": verdict.status, "net_buoyancy": verdict.net_buoyancy, "authority": verdict.authority,
+        "surface_layer": None if math.isinf(verdict.surface_layer) else verdict.surface_layer,
+        "waypoint": None if verdict.waypoint is None else verdict.waypoint + 1,
+    }  # fmt: skip
+
+
 def mission_document(
-    run: MissionRun, wall_time: float, vehicle_name: str, table: LegTable | None = None
+    run: MissionRun,
+    wall_time: float,
+    vehicle_name: str,
+    table: LegTable | None = None,
+    depth: Any = None,
 ) -> dict[str, Any]:
-    """The ``summary.json`` document of a mission (interface contract, then extras)."""
+    """The ``summary.json`` document of a mission (interface contract, then extras).
+
+    ``depth``: the :class:`~bauv_cli.guidance.vertical.DepthVerdict` the command checked, written
+    as ``depth_check`` (absent when not checked).
+    """
     table = table or leg_table(run)
+    extra = {} if depth is None else {"depth_check": depth_block(depth)}
     return {
         "schema": MISSION_SCHEMA,
         "name": run.name,
@@ -82,6 +103,7 @@ def mission_document(
         "speed_made_good": table.speed_made_good,
         "max_cross_track_rms": table.max_cross_track_rms,
         "go_arounds": table.go_arounds,
+        "max_depth_error": table.max_depth_error,
         "steady_radius": run.steady_radius,
         "final_accuracy": table.legs[-1].accuracy_after_coast if table.completed else None,
         "distance_travelled": float(run.path_length[-1]),
@@ -93,6 +115,7 @@ def mission_document(
         "paper": paper_legs(run.start, run.waypoints),
         **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
         "environment": {"current": run.current.model_dump()},
+        **extra,
         "units": MISSION_UNITS,
     }
 
@@ -170,18 +193,25 @@ def leg_rich_table(document: dict[str, Any]) -> Table:
 LEG_METRIC_COLUMNS = (
     ("XTE max m", "cross_track_max", 3), ("XTE rms m", "cross_track_rms", 3),
     ("TL dist m", "turn_limited_distance", 3), ("TL eff %", "turn_limited_efficiency", 1),
-    ("SMG m/s", "speed_made_good", 3),
+    ("SMG m/s", "speed_made_good", 3), ("Δz m", "depth_error", 3),
 )  # fmt: skip
 #: Its caption.
 LEG_METRIC_CAPTION = (
     "XTE: 3-D distance to the straight leg from its start to its target (max, time-weighted RMS). "
     "TL: the turn-limited distance (arc on the steady turning circle, then a straight line to the "
-    "waypoint's circle; a lower bound) and 100 x TL / R_D. SMG: I_D / leg time."
+    "waypoint's circle; a lower bound) and 100 x TL / R_D. SMG: I_D / leg time. Δz: the depth "
+    "error, z at the closest approach minus the waypoint's z (+ below it); the mission's: the "
+    "largest |Δz|."
 )
 
 
 def _number(value: Any, digits: int) -> str:
     return "–" if value is None else f"{value:.{digits}f}"
+
+
+def _depth_cell(largest: Any) -> str:
+    """The mission's largest |depth error| (blank in summaries written before it existed)."""
+    return "" if largest is None else f"{_number(largest, 3)} (max)"
 
 
 def leg_metrics_table(document: dict[str, Any]) -> Table | None:
@@ -201,11 +231,12 @@ def leg_metrics_table(document: dict[str, Any]) -> Table | None:
         "cross_track_rms": document.get("max_cross_track_rms"),
         "turn_limited_efficiency": document.get("average_turn_limited_efficiency"),
         "speed_made_good": document.get("speed_made_good"),
+        "depth_error": document.get("max_depth_error"),
     }
     table.add_row(
         "mission", "", f"{_number(mission['cross_track_rms'], 3)} (max)", "",
         _number(mission["turn_limited_efficiency"], 1), _number(mission["speed_made_good"], 3),
-        end_section=True,
+        _depth_cell(mission["depth_error"]), end_section=True,
     )  # fmt: skip
     return table
 
@@ -231,6 +262,12 @@ def mission_notes(document: dict[str, Any]) -> list[str]:
     if missed:
         legs = ", ".join(f"waypoint {leg}: {count}" for leg, count in missed.items())
         notes.append(f"missed passes, each flown round again ({legs})")
+    check = document.get("depth_check") or {}
+    if check.get("status") == "marginal":
+        notes.append(
+            f"depth: net buoyancy {check['net_buoyancy']:.3g} N exceeds the largest steady downward "
+            f"force {check['authority']:.3g} N this vehicle makes (within the margin: flown)"
+        )
     if not document["completed"]:
         notes.append(f"not completed: {document['reason']}")
     return notes
