@@ -9,6 +9,7 @@ initial_state:
 waypoints:                         # x, y, z [m], earth frame; z >= 0 (at or below the surface)
   - [-5.0, 15.0, 0.0]
 guidance: {law: paper, radius: 0.2, update_period: 2.0}   # every key optional
+depth: {law: oblique, max_depth: 5.0, pitch_limit: 20.0, surface_at_end: false}  # 3-D missions
 simulation: {max_time: 300.0, coast_time: 5.0}             # dt, output_rate, limb_controller
 ```
 
@@ -26,6 +27,7 @@ from pydantic import Field, model_validator
 
 from bauv_cli.config.base import FileModel, Real
 from bauv_cli.config.nomenclature import (
+    DEPTH_LAWS,  # noqa: F401 - re-exported: the depth laws a mission may name
     GUIDANCE_LAWS,  # noqa: F401 - re-exported: the laws a mission may name
     MAX_FREQUENCY,
     MIN_FREQUENCY,
@@ -142,6 +144,94 @@ class Guidance(FileModel):
     )
 
 
+class Depth(FileModel):
+    """Depth control of a 3-D mission (docs/model.md, "Depth control (issue 19, item 3)").
+
+    A mission whose start and waypoints are all at z = 0 and that has no ``depth`` block is
+    planar and flies exactly as before; any other mission holds depth with these settings.
+    Angles in degrees.
+    """
+
+    law: Literal["paper", "switch", "oblique"] = Field(
+        "oblique",
+        description="paper: one swimming mode per leg (dorsoventral on a straight leg that "
+        "changes depth, sideways otherwise); switch: dorsoventral while the heading is on "
+        "course and the depth is off, sideways otherwise, within a leg; oblique: the plane "
+        "angle gamma and the bias chosen together so that the mean fin force points where "
+        "the yaw and pitch demands want it (the default).",
+    )
+    max_depth: Real = Field(
+        100.0, gt=0.0, le=1000.0, description="Deepest waypoint (and start) a mission may have [m]."
+    )
+    pitch_limit: Real = Field(20.0, gt=0.0, le=45.0, description="Largest commanded pitch |theta_d| [deg].")
+    surface_at_end: bool = Field(
+        False,
+        description="true: after the last waypoint the vehicle climbs to the surface "
+        "(z <= 0.1 m) under depth control before the fin stops and it coasts.",
+    )
+    vertical_lookahead: Real = Field(
+        2.0, gt=0.0, le=100.0,
+        description="Lookahead Delta_z of the vertical LOS law: theta_d = theta_leg + "
+        "atan((z - z_ref) / Delta_z) [m].",
+    )  # fmt: skip
+    pitch_gain: Real = Field(
+        1.5, gt=0.0, le=20.0, description="Bias per pitch error [deg/deg]."
+    )  # fmt: skip
+    pitch_lead_time: Real = Field(
+        0.5, ge=0.0, le=10.0,
+        description="The pitch error is predicted this far ahead from the mean pitch rate [s].",
+    )  # fmt: skip
+    depth_integral_gain: Real = Field(
+        0.05, ge=0.0, le=10.0,
+        description="Pitch per integrated depth error [deg per m s] (the net buoyancy's trim).",
+    )  # fmt: skip
+    switch_heading_in: Real = Field(
+        3.0, gt=0.0, le=45.0,
+        description="switch law: dorsoventral only while |heading error| is below this [deg].",
+    )  # fmt: skip
+    switch_heading_out: Real = Field(
+        6.0, gt=0.0, le=45.0,
+        description="switch law: back to sideways once |heading error| exceeds this [deg].",
+    )  # fmt: skip
+    switch_depth_in: Real = Field(
+        0.15, gt=0.0, le=100.0,
+        description="switch law: dorsoventral only while |depth error| exceeds this [m].",
+    )  # fmt: skip
+    switch_depth_out: Real = Field(
+        0.05, ge=0.0, le=100.0,
+        description="switch law: back to sideways once |depth error| is below this [m].",
+    )  # fmt: skip
+    switch_dwell: Real = Field(
+        1.0, ge=0.0, le=60.0,
+        description="switch law: least time in sideways mode before going dorsoventral [s].",
+    )  # fmt: skip
+    oblique_max_tilt: Real = Field(
+        90.0, gt=0.0, le=90.0,
+        description="oblique law: largest tilt of the fin's deflection line from the "
+        "horizontal [deg] (90: any plane; less keeps part of the lateral authority that holds "
+        "the heading in every plane).",
+    )  # fmt: skip
+    oblique_step: Real = Field(
+        10.0, gt=0.0, le=90.0,
+        description="oblique law: gamma is chosen on a grid of this step and changed only "
+        "when the wanted plane is a step or more away (each change stops the fin) [deg].",
+    )  # fmt: skip
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Depth:
+        if self.switch_heading_in >= self.switch_heading_out:
+            raise ValueError(
+                f"switch_heading_in: {self.switch_heading_in:g} deg must be less than "
+                f"switch_heading_out = {self.switch_heading_out:g} deg (hysteresis)"
+            )
+        if self.switch_depth_out >= self.switch_depth_in:
+            raise ValueError(
+                f"switch_depth_out: {self.switch_depth_out:g} m must be less than "
+                f"switch_depth_in = {self.switch_depth_in:g} m (hysteresis)"
+            )
+        return self
+
+
 class MissionSimulation(RunSettings):
     """Run settings of a mission."""
 
@@ -185,6 +275,9 @@ class Mission(FileModel):
         min_length=1, max_length=MAX_WAYPOINTS, description="Targets x, y, z [m], earth frame."
     )
     guidance: Guidance = Field(default_factory=Guidance)
+    depth: Depth | None = Field(
+        None, description="Depth control (default: on with its defaults when any depth is not 0)."
+    )
     simulation: MissionSimulation = Field(default_factory=MissionSimulation)
     environment: RunEnvironment = Field(default_factory=RunEnvironment, description="Currents.")
 
@@ -216,7 +309,34 @@ class Mission(FileModel):
                 )
             previous = point
         deepest = max(start[2], *(point[2] for point in self.waypoints))
+        self._within_max_depth()
         problem = self.environment.current.reach_problem(deepest)
         if problem is not None:
             raise ValueError(problem)
         return self
+
+    @property
+    def is_planar(self) -> bool:
+        """Whether the mission is planar: every depth 0 and no ``depth`` block (flown as before)."""
+        depths = (self.initial_state.position[2], *(point[2] for point in self.waypoints))
+        return self.depth is None and all(z == 0.0 for z in depths)
+
+    @property
+    def depth_control(self) -> Depth | None:
+        """The depth settings the mission flies with (None: planar, no depth control)."""
+        if self.is_planar:
+            return None
+        return self.depth if self.depth is not None else Depth()
+
+    def _within_max_depth(self) -> None:
+        limit = (self.depth or Depth()).max_depth
+        if self.initial_state.position[2] > limit:
+            raise ValueError(
+                f"initial_state.position: z = {self.initial_state.position[2]:g} m is deeper than "
+                f"depth.max_depth = {limit:g} m"
+            )
+        for index, point in enumerate(self.waypoints):
+            if point[2] > limit:
+                raise ValueError(
+                    f"waypoints.{index}: z = {point[2]:g} m is deeper than depth.max_depth = {limit:g} m"
+                )

@@ -209,3 +209,10 @@ LEG_METRIC_UNITS: dict[str, str] = {
     "turn_limited_efficiency": "%", "speed_made_good": "m/s", "average_turn_limited_efficiency": "%",
     "min_turn_limited_efficiency": "%", "max_cross_track_rms": "m", "go_arounds": "-",
 }  # fmt: skip
+
+#: Depth-control laws of a 3-D mission (docs/model.md, "Depth control (issue 19, item 3)"):
+#: paper, one swimming mode per leg; switch, modes switched within a leg; oblique, the plane
+#: angle gamma as a control.
+DEPTH_LAWS = ("paper", "switch", "oblique")
+#: Depth at or above which a vehicle surfacing at the end of a mission counts as surfaced [m].
+SURFACED_DEPTH = 0.1

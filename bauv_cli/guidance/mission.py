@@ -33,6 +33,7 @@ import numpy as np
 
 from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.mission import Mission
+from bauv_cli.config.nomenclature import DORSOVENTRAL, SIDEWAYS, SURFACED_DEPTH
 
 #: Mission columns sampled after the swimming outputs (interface contract).
 from bauv_cli.config.nomenclature import MISSION_OUTPUT_NAMES as MISSION_OUTPUT_NAMES
@@ -47,7 +48,20 @@ from bauv_cli.guidance.characteristics import (
     guidance_defaults,
     vehicle_characteristics,
 )
-from bauv_cli.guidance.los import LegFrame, current_estimate, integral_step, is_straight
+from bauv_cli.guidance.depth import (
+    DepthSettings,
+    VerticalLeg,
+    biased_law,
+    commanded_pitch,
+    needs_vertical_control,
+    oblique_law,
+    paper_leg_mode,
+    pitch_sign,
+    switch_mode,
+    trim_step,
+    vertical_bias,
+)
+from bauv_cli.guidance.los import LegFrame, current_estimate, integral_step, is_straight, los_course
 from bauv_cli.guidance.mission_log import (
     MAX_RETRIES,
     Arrival,
@@ -92,6 +106,10 @@ from bauv_cli.simulation.waypoints import distance_from_state
 #: is still passing the waypoint, and a full bias held from there built yaw rates that
 #: overshot mild turns onto short legs (docs/model.md, "The los law").
 ANTICIPATION_BIAS_FRACTION = 0.7
+#: Vertical bias, in ``max_bias``, beyond which a depth law flaps at the turn frequency [-]:
+#: at the cruise frequency the fin's mean force cannot pitch the trimmed vehicle under
+#: (docs/model.md, "Depth control (issue 19, item 3)").
+VERTICAL_EFFORT = 0.2
 #: Time constant of the los law's current estimate [s] (docs/model.md, "The los law").
 CURRENT_TIME_CONSTANT = 5.0
 
@@ -155,6 +173,18 @@ class MissionState:
     turn_side: int = 0
     opening: bool = False
     retries: int = 0
+    #: Depth control (3-D missions only; planar missions leave these at their defaults):
+    #: pitch [rad] at the last decision and the mean pitch rate it used [rad/s], the vertical
+    #: loop's trim theta_trim [rad], the swimming mode of the paper and switch laws, the time it
+    #: started [s] and the leg it was chosen for, and whether the vehicle is surfacing after
+    #: the last waypoint.
+    pitch_at_update: float = 0.0
+    pitch_rate: float = 0.0
+    depth_trim: float = 0.0
+    swim_mode: str = SIDEWAYS
+    mode_since: float = 0.0
+    mode_leg: int = -1
+    surfacing: bool = False
 
 
 @dataclass(frozen=True)
@@ -185,6 +215,11 @@ class MissionRun:
     steady_radius: float | None = None
     #: (waypoint index, count) of the legs on which the los law missed a pass and went round.
     missed_passes: tuple[tuple[int, int], ...] = ()
+    #: The depth settings flown (None: a planar mission, no depth control).
+    depth: DepthSettings | None = None
+    #: Time the vehicle surfaced after the last waypoint [s] (``depth.surface_at_end``; None
+    #: when it did not surface or was not asked to).
+    surfaced_at: float | None = None
 
     @property
     def path_length(self) -> np.ndarray:
@@ -209,6 +244,14 @@ def guidance_settings(vehicle: Vehicle, mission: Mission) -> GuidanceSettings:
     return replace(unsigned, turn_sign=sign)
 
 
+def depth_settings(mission: Mission, settings: GuidanceSettings) -> DepthSettings | None:
+    """The SI depth settings of a 3-D mission (None when it is planar: no depth control)."""
+    depth = mission.depth_control
+    if depth is None:
+        return None
+    return DepthSettings.from_file(depth, pitch_sign(settings.turn_sign))
+
+
 def measured_steady_radius(vehicle: Vehicle) -> float | None:
     """The steady radius of the vehicle's turning-circle trial [m] (cached), None if it fails."""
     try:
@@ -228,7 +271,7 @@ class _Mission:
     def __init__(
         self, model: SwimModel, settings: GuidanceSettings, waypoints: np.ndarray,
         max_time: float, coast_time: float, dt: float, current: np.ndarray,
-        start: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        start: tuple[float, float, float] = (0.0, 0.0, 0.0), depth: DepthSettings | None = None,
     ) -> None:  # fmt: skip
         self.model = model
         self.settings = settings
@@ -236,6 +279,14 @@ class _Mission:
         corners = [(float(start[0]), float(start[1])), *((float(w[0]), float(w[1])) for w in waypoints)]
         self.legs = tuple(LegFrame.between(a, b) for a, b in itertools.pairwise(corners))
         self.n_waypoints = len(waypoints)
+        self.depth = depth
+        points = [tuple(float(v) for v in start), *(tuple(float(v) for v in w) for w in waypoints)]
+        self.vertical_legs = tuple(VerticalLeg(*a, *b) for a, b in itertools.pairwise(points))
+        last = self.legs[-1]
+        far = 1000.0  # the surfacing leg: the last leg continued, at the surface
+        ahead = (last.x1 + far * math.cos(last.direction), last.y1 + far * math.sin(last.direction))
+        self.surface_leg = LegFrame.between((last.x1, last.y1), ahead)
+        self.surface_vertical = VerticalLeg(last.x1, last.y1, 0.0, *ahead, 0.0)
         self.max_time = max_time
         self.coast_time = coast_time
         self.n_vehicle = model.n_states  # the path length comes after these
@@ -259,6 +310,12 @@ class _Mission:
 
     def target(self, state: MissionState) -> np.ndarray:
         return self.waypoints[min(state.leg, self.n_waypoints - 1)]
+
+    def active_leg(self, state: MissionState) -> LegFrame:
+        """The leg the planar law follows (the surfacing leg after the last waypoint)."""
+        if state.surfacing:
+            return self.surface_leg
+        return self.legs[min(state.leg, self.n_waypoints - 1)]
 
     # -- decisions ------------------------------------------------------------------------
     def mean_yaw_rate(self, t: float, x: np.ndarray, state: MissionState) -> float:
@@ -288,6 +345,10 @@ class _Mission:
             error = heading_error(desired_heading(x[0], x[1], x_d, y_d), x[5])
             distance = distance_to(x[0], x[1], x[2], x_d, y_d, z_d)
             decided = decide(self.settings, error, distance, rate)
+        pitch_rate = state.pitch_rate
+        if self.depth is not None:
+            pitch_rate = self.mean_pitch_rate(t, x, state)
+            decided, state = self.depth_decision(t, x, state, decided, pitch_rate)
         command = mirror_consistent(decided, state.command)
         generator = state.generator
         if command != state.command:
@@ -298,13 +359,65 @@ class _Mission:
             state, generator=generator, command=command, psi_at_update=float(x[5]),
             t_at_update=t, next_update=max(due, t + self.tolerance), decisions=state.decisions + 1,
             yaw_rate=rate, xy_at_update=(float(x[0]), float(x[1])), u_at_update=float(x[6]),
+            pitch_at_update=float(x[4]), pitch_rate=pitch_rate,
         )  # fmt: skip
+
+    def mean_pitch_rate(self, t: float, x: np.ndarray, state: MissionState) -> float:
+        """Mean pitch rate for a decision at ``t`` [rad/s] (as :meth:`mean_yaw_rate`)."""
+        elapsed = t - state.t_at_update
+        if elapsed < 0.5 * self.settings.update_period:
+            return state.pitch_rate
+        return (float(x[4]) - state.pitch_at_update) / elapsed
+
+    def depth_decision(
+        self, t: float, x: np.ndarray, state: MissionState, planar: FlappingParameters, pitch_rate: float
+    ) -> tuple[FlappingParameters, MissionState]:
+        """The depth law's command from the planar one (:mod:`bauv_cli.guidance.depth`)."""
+        depth, settings = self.depth, self.settings
+        index = min(state.leg, self.n_waypoints - 1)
+        vleg = self.surface_vertical if state.surfacing else self.vertical_legs[index]
+        x_v, y_v, z_v = float(x[0]), float(x[1]), float(x[2])
+        depth_error = z_v - vleg.reference_depth(x_v, y_v)
+        trim = state.depth_trim
+        if state.command.plane_angle != 0.0 and t > state.t_at_update:
+            trim = trim_step(depth, trim, depth_error, t - state.t_at_update)
+        theta_d = commanded_pitch(depth, vleg, x_v, y_v, z_v, trim)
+        b_z = vertical_bias(depth, theta_d, float(x[4]), pitch_rate, settings.max_bias)
+        frequency = planar.frequency if planar.frequency > 0.0 else settings.cruise_frequency
+        if abs(b_z) > VERTICAL_EFFORT * settings.max_bias:
+            frequency = settings.turn_frequency  # the mean fin force grows with f^2
+        state = replace(state, depth_trim=trim)
+        if depth.law == "oblique":
+            gamma_now = state.command.plane_angle
+            command = oblique_law(depth, planar.bias, b_z, gamma_now, frequency, settings.max_bias)
+            return command, state
+        mode = self.depth_mode(t, x, state, depth_error)
+        if mode != state.swim_mode:
+            state = replace(state, swim_mode=mode, mode_since=t)
+        if state.mode_leg != state.leg:
+            state = replace(state, mode_leg=state.leg)
+        if mode == DORSOVENTRAL:
+            return biased_law(DORSOVENTRAL, b_z, frequency), state
+        return planar, state
+
+    def depth_mode(self, t: float, x: np.ndarray, state: MissionState, depth_error: float) -> str:
+        """The swimming mode of the ``paper`` or ``switch`` depth law at a decision."""
+        depth, settings = self.depth, self.settings
+        leg = self.active_leg(state)
+        error = heading_error(los_course(leg, float(x[0]), float(x[1]), settings.lookahead), float(x[5]))
+        if depth.law == "switch":
+            return switch_mode(depth, state.swim_mode, error, depth_error, t - state.mode_since)
+        if state.mode_leg == state.leg and state.decisions > 0:
+            return state.swim_mode  # paper: one mode per leg, chosen when the leg starts
+        target_z = 0.0 if state.surfacing else float(self.target(state)[2])
+        needs = needs_vertical_control(float(x[2]), target_z, settings.radius)
+        return paper_leg_mode(settings.sharp_turn, error, needs)
 
     def los_decision(
         self, t: float, x: np.ndarray, state: MissionState, rate: float
     ) -> tuple[FlappingParameters, MissionState]:
         """The los law's command and its updated integral and current estimate."""
-        settings, leg = self.settings, self.legs[min(state.leg, self.n_waypoints - 1)]
+        settings, leg = self.settings, self.active_leg(state)
         elapsed = t - state.t_at_update
         speed = 0.5 * (float(x[6]) + state.u_at_update) if elapsed > 0.0 else float(x[6])
         integral, estimate = state.los_integral, state.current_estimate
@@ -330,7 +443,7 @@ class _Mission:
             speed, state.turn_side, state.opening,
         )  # fmt: skip
         steered = self.steering_leg(x, state, ground_speed, course)
-        if steered is not self.legs[min(state.leg, self.n_waypoints - 1)]:  # anticipating
+        if steered is not leg:  # anticipating
             settings = replace(settings, max_bias=ANTICIPATION_BIAS_FRACTION * settings.max_bias)
         command, side, opening = los_rule(settings, steered, seen)
         return command, replace(
@@ -350,8 +463,8 @@ class _Mission:
         meantime moves the pass by millimetres (docs/model.md, "The los law").
         """
         index = min(state.leg, self.n_waypoints - 1)
-        leg = self.legs[index]
-        if index + 1 >= self.n_waypoints:
+        leg = self.active_leg(state)
+        if index + 1 >= self.n_waypoints or state.surfacing:
             return leg
         x_v, y_v = float(x[0]), float(x[1])
         distance = math.hypot(leg.x1 - x_v, leg.y1 - y_v)
@@ -388,6 +501,8 @@ class _Mission:
         pass (logged with ``missed_pass``); after :data:`MAX_RETRIES` of them on one leg the
         mission ends (``gave_up``) rather than circle on.
         """
+        if state.surfacing and float(x[2]) <= SURFACED_DEPTH:
+            return self.finish(t, state, {"surfaced": t})
         new = self.apply(t, x, state, scheduled=True)
         info = _requested(state, new)
         if new.opening and not state.opening:
@@ -405,11 +520,18 @@ class _Mission:
         if leg < self.n_waypoints:
             new = self.apply(t, x, replace(state, leg=leg))
             return EventOutcome(params=new, info={**info, **_requested(state, new)})
+        if self.depth is not None and self.depth.surface_at_end and float(x[2]) > SURFACED_DEPTH:
+            new = self.apply(t, x, replace(state, leg=leg, surfacing=True))  # climb, then coast
+            return EventOutcome(params=new, info={**info, **_requested(state, new)})
+        return self.finish(t, replace(state, leg=leg), info)
+
+    def finish(self, t: float, state: MissionState, info: dict) -> EventOutcome:
+        """Every waypoint reached (and surfaced if asked): stop the fin, then coast."""
         off = flapping_off()
         coast_until = t + self.coast_time if self.coast_time > 0.0 else math.inf
         new = replace(
-            state, leg=leg, generator=state.generator.request(off, t), command=off,
-            next_update=math.inf, next_check=math.inf, coast_until=coast_until,
+            state, generator=state.generator.request(off, t), command=off,
+            next_update=math.inf, next_check=math.inf, coast_until=coast_until, surfacing=False,
         )  # fmt: skip
         info = {**info, **_requested(state, new)}
         return EventOutcome(params=new, terminal=self.coast_time <= 0.0, info=info)
@@ -455,7 +577,9 @@ class _Mission:
             StateEvent.closest("closest", self.passing_target, self.close_pass),
             StateEvent.within("arrival", self.arrival_target, self.arrive),
             StateEvent.clock("arrival_check", lambda p: p.next_check - tolerance, self.check),
-            StateEvent.clock("max_time", lambda p: self.max_time if p.leg < n else math.inf, terminal=True),
+            StateEvent.clock(
+                "max_time", lambda p: self.max_time if p.leg < n or p.surfacing else math.inf, terminal=True
+            ),
             StateEvent.clock("coast_end", lambda p: p.coast_until, terminal=True),
         ]
 
@@ -499,11 +623,12 @@ def run_mission(
     model = build_swim_model(vehicle, controller=sim.limb_controller, plant=plant)
     check_step(model.propulsion, sim.dt)
     settings = guidance_settings(vehicle, mission)
+    depth = depth_settings(mission, settings)
     waypoints = np.array(mission.waypoints, dtype=float)
     current = current_array(mission.environment.current)
     flight = _Mission(
         model, settings, waypoints, sim.max_time, sim.coast_time, sim.dt, current,
-        start=tuple(mission.initial_state.position),
+        start=tuple(mission.initial_state.position), depth=depth,
     )  # fmt: skip
     eta0, nu0 = mission.initial_state.eta, mission.initial_state.velocity  # nu: through the water
     probe_state = np.concatenate((np.asarray(eta0, float), np.asarray(nu0, float)))
@@ -534,5 +659,13 @@ def run_mission(
         fin_flow=fin_flow_report(result.output("fin_axial_flow")),
         schedule=tuple(flown_schedule(result, state0.command)),
         current=mission.environment.current, steady_radius=measured_steady_radius(vehicle),
-        missed_passes=missed_passes(result),
+        missed_passes=missed_passes(result), depth=depth, surfaced_at=_surfaced_at(result),
     )  # fmt: skip
+
+
+def _surfaced_at(result: SimulationResult) -> float | None:
+    """Time of the ``surfaced`` decision in the event log [s] (None when there is none)."""
+    for record in result.events:
+        if "surfaced" in record.info:
+            return float(record.info["surfaced"])
+    return None

@@ -28,7 +28,7 @@ import numpy as np
 from bauv_cli.config.errors import InputError
 from bauv_cli.config.nomenclature import (
     CASE_ALIASES,
-    DORSOVENTRAL,  # noqa: F401 - re-exported: the mode names live in config.nomenclature
+    DORSOVENTRAL,  # also re-exported: the mode names live in config.nomenclature
     MAX_FREQUENCY,
     MIN_FREQUENCY,
     SIDEWAYS,
@@ -41,6 +41,16 @@ MAX_BETA_DEG = 30.0
 #: Duration of a change of swimming mode (gamma rotates by 90 deg, beta held at 0) [s].
 #: The paper gives none; 0.5 s is a quarter of the guidance period (docs/model.md).
 MODE_SWITCH_DURATION = 0.5
+#: Shortest change of plane angle [s]: a small rotation of gamma still stops the fin at the
+#: neutral position and lasts at least this long (the quintic's peak gamma_ddot grows as
+#: 1 / duration for a duration proportional to |delta gamma|; docs/model.md, "Oblique plane").
+MIN_PLANE_CHANGE_DURATION = 0.1
+#: Largest |gamma| a law may ask for [rad]: one full turn of the platform, [-180, 180] deg
+#: (gamma and gamma + 180 deg are the same plane with beta reversed, so a law can rotate the
+#: plane continuously through the vertical). The mechanism is regular over the whole turn:
+#: the twist-locked limb Jacobian's condition number stays within 1.24-1.50 and the limbs
+#: within 182-216 mm (tests/test_oblique_plane.py measures both).
+MAX_PLANE_ANGLE = math.pi
 #: Time tolerance of the neutral-position search [s].
 NEUTRAL_TIME_TOLERANCE = 1e-9
 
@@ -56,6 +66,37 @@ def mode_gamma(mode: str) -> float:
     """Platform angle gamma of a swimming mode [rad]: 0 sideways, pi/2 dorsoventral."""
     _check_mode(mode)
     return 0.0 if mode == SIDEWAYS else 0.5 * math.pi
+
+
+def plane_beta_sign(gamma: float) -> float:
+    """Sign s of beta_M = s beta in the plane at angle ``gamma`` [rad] (oblique planes) [-].
+
+    A positive platform angle beta_M deflects the trailing edge along (0, -cos gamma,
+    sin gamma) in body axes (port at gamma = 0, bottom at 90 deg). Positive beta is named as
+    Table 3 names it at both ends and, in between, **toward the bottom** (+z_b): s = +1 for
+    sin gamma > 0 (0 < gamma < 90 deg: port and down; 90-180 deg: starboard and down), s = -1
+    for sin gamma <= 0 (gamma = 0: starboard; -90 < gamma < 0: starboard and down; -180 deg:
+    port). So in every plane with a vertical component a positive beta pushes the trailing
+    edge down, and in the horizontal one (gamma = 0) to starboard (docs/model.md, "Oblique
+    plane"; tests/test_oblique_plane.py).
+    """
+    return 1.0 if math.sin(gamma) > 0.0 else -1.0
+
+
+def nearest_mode(gamma: float) -> str:
+    """The swimming mode closer to the plane at ``gamma`` [rad] (labels, |gamma| < 45 deg sideways)."""
+    return SIDEWAYS if abs(math.sin(gamma)) < math.sqrt(0.5) else DORSOVENTRAL
+
+
+def transition_duration_for(gamma_from: float, gamma_to: float) -> float:
+    """Duration of a change of plane angle [s]: MODE_SWITCH_DURATION per 90 deg of rotation.
+
+    At least :data:`MIN_PLANE_CHANGE_DURATION` (0 when the angle does not change).
+    """
+    delta = abs(gamma_to - gamma_from)
+    if delta == 0.0:
+        return 0.0
+    return max(MIN_PLANE_CHANGE_DURATION, MODE_SWITCH_DURATION * delta / (0.5 * math.pi))
 
 
 def beta_sign(mode: str) -> float:
@@ -94,12 +135,17 @@ class FlappingParameters:
         b [rad].
     case
         The Table 3 case (1, 2, 3), or ``None`` for off or a custom law.
+    gamma
+        Plane angle [rad] overriding the mode's (0 sideways, pi/2 dorsoventral, oblique in
+        between; negative: the planes whose positive beta goes starboard and down), in
+        [-pi, pi]; ``None``: the mode's. Positive beta's direction: :func:`plane_beta_sign`.
 
     Raises
     ------
     ValueError
-        |beta| could exceed 30 deg, f is outside [0.5, 5] Hz, or beta(0) != 0 (every law must
-        start at the neutral position, so that changes never make beta jump).
+        |beta| could exceed 30 deg, f is outside [0.5, 5] Hz, beta(0) != 0 (every law must
+        start at the neutral position, so that changes never make beta jump), or gamma is
+        outside [-180, 180] deg.
     """
 
     mode: str | None
@@ -108,10 +154,19 @@ class FlappingParameters:
     phase: float = 0.0
     bias: float = 0.0
     case: int | None = None
+    gamma: float | None = None
 
     def __post_init__(self) -> None:
         if self.mode is not None:
             _check_mode(self.mode)
+        if self.gamma is not None:
+            if not math.isfinite(self.gamma):
+                raise ValueError(f"flapping plane angle gamma = {self.gamma!r} must be finite")
+            if abs(self.gamma) > MAX_PLANE_ANGLE * (1.0 + 1e-12):
+                raise ValueError(
+                    f"flapping plane angle gamma = {math.degrees(self.gamma):.4g} deg is outside "
+                    "[-180, 180] deg (one turn of the platform holds every plane twice)"
+                )
         for name in ("amplitude", "frequency", "phase", "bias"):
             if not math.isfinite(getattr(self, name)):
                 raise ValueError(f"flapping {name} = {getattr(self, name)!r} must be finite")
@@ -146,6 +201,20 @@ class FlappingParameters:
     def is_off(self) -> bool:
         """Whether beta is held at 0."""
         return self.amplitude == 0.0
+
+    @property
+    def plane_angle(self) -> float:
+        """The plane angle gamma this law flaps in [rad] (the mode's unless ``gamma`` is set)."""
+        if self.gamma is not None:
+            return self.gamma
+        return mode_gamma(self.mode or SIDEWAYS)
+
+    @property
+    def plane_sign(self) -> float:
+        """Sign s of beta_M = s beta in this law's plane [-] (the mode's unless ``gamma`` is set)."""
+        if self.gamma is not None:
+            return plane_beta_sign(self.gamma)
+        return beta_sign(self.mode or SIDEWAYS)
 
     @property
     def omega(self) -> float:
@@ -259,14 +328,24 @@ class FlappingLaw:
     _constants: tuple[float, float, float] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        mode = self.mode
-        constants = (mode_gamma(mode), beta_sign(mode), self.params.omega)
+        params = replace(self.params, mode=self.mode)
+        constants = (params.plane_angle, params.plane_sign, self.params.omega)
         object.__setattr__(self, "_constants", constants)
 
     @property
     def mode(self) -> str:
         """Swimming mode of this law."""
         return self.params.mode or SIDEWAYS
+
+    @property
+    def gamma(self) -> float:
+        """Plane angle of this law [rad]."""
+        return self._constants[0]
+
+    @property
+    def sign(self) -> float:
+        """Sign s of beta_M = s beta of this law [-]."""
+        return self._constants[1]
 
     def evaluate(self, t: float) -> FlappingReference:
         """Beta and its analytic derivatives at time ``t`` [s] (Eq. 10)."""
@@ -320,11 +399,30 @@ class ModeTransition:
     mode_to: str
     t0: float
     duration: float
+    #: Plane angles at the ends [rad] (None: the modes'), and the sign of the law that follows.
+    gamma_from: float | None = None
+    gamma_to: float | None = None
+    sign_to: float | None = None
 
     @property
     def mode(self) -> str:
         """The mode reached at the end of the transition."""
         return self.mode_to
+
+    @property
+    def start_gamma(self) -> float:
+        """Plane angle at the start [rad]."""
+        return mode_gamma(self.mode_from) if self.gamma_from is None else self.gamma_from
+
+    @property
+    def gamma(self) -> float:
+        """Plane angle at the end [rad] (the plane of the law that follows)."""
+        return mode_gamma(self.mode_to) if self.gamma_to is None else self.gamma_to
+
+    @property
+    def sign(self) -> float:
+        """Sign s of the law that follows [-]."""
+        return beta_sign(self.mode_to) if self.sign_to is None else self.sign_to
 
     @property
     def end(self) -> float:
@@ -333,7 +431,7 @@ class ModeTransition:
 
     def evaluate(self, t: float) -> FlappingReference:
         """Beta (0) and gamma with its derivatives at time ``t`` [s]."""
-        g0, g1 = mode_gamma(self.mode_from), mode_gamma(self.mode_to)
+        g0, g1 = self.start_gamma, self.gamma
         delta, big_t = g1 - g0, self.duration
         s = min(1.0, max(0.0, (t - self.t0) / big_t))
         inside = 0.0 < s < 1.0
@@ -341,8 +439,7 @@ class ModeTransition:
         gamma = g0 + delta * s2 * s * (10.0 - 15.0 * s + 6.0 * s2)
         gamma_dot = delta / big_t * 30.0 * s2 * (1.0 - s) ** 2 if inside else 0.0
         gamma_ddot = delta / big_t**2 * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) if inside else 0.0
-        sign = beta_sign(self.mode_to)
-        return FlappingReference(0.0, 0.0, 0.0, gamma, gamma_dot, gamma_ddot, sign)
+        return FlappingReference(0.0, 0.0, 0.0, gamma, gamma_dot, gamma_ddot, self.sign)
 
 
 Segment = FlappingLaw | ModeTransition
@@ -399,7 +496,7 @@ class FlappingGenerator:
         params: FlappingParameters,
         t: float,
         *,
-        transition_duration: float = MODE_SWITCH_DURATION,
+        transition_duration: float | None = None,
     ) -> FlappingGenerator:
         """Return a generator in which ``params`` take over at the next suitable neutral point.
 
@@ -408,17 +505,22 @@ class FlappingGenerator:
         an upward passage, for case 3 a downward one, any passage for off or a change of mode;
         stationary zeros (the biased cases) suit all. The new law's clock starts there. Any
         earlier request not yet in force is replaced. A request equal to the running law
-        cancels pending requests and changes nothing else. A change of swimming mode holds
-        beta at 0 while gamma rotates for ``transition_duration`` [s].
+        cancels pending requests and changes nothing else. A change of plane angle (of
+        swimming mode, or of ``gamma``) holds beta at 0 while gamma rotates for
+        ``transition_duration`` [s] (default: :func:`transition_duration_for`,
+        MODE_SWITCH_DURATION per 90 deg).
         """
-        if not (math.isfinite(transition_duration) and transition_duration > 0.0):
-            raise ValueError(f"transition_duration = {transition_duration!r} s must be > 0")
         current = self.segment_at(t)
         if params.mode is None:
             params = replace(params, mode=current.mode)
         if isinstance(current, FlappingLaw) and current.params == params:
             return FlappingGenerator((current,))
-        changes_mode = params.mode != current.mode
+        gamma_to = params.plane_angle
+        changes_mode = gamma_to != current.gamma
+        if transition_duration is None:
+            transition_duration = transition_duration_for(current.gamma, gamma_to)
+        elif changes_mode and not (math.isfinite(transition_duration) and transition_duration > 0.0):
+            raise ValueError(f"transition_duration = {transition_duration!r} s must be > 0")
         if isinstance(current, ModeTransition):
             t_star = max(current.end, t)
         else:
@@ -426,7 +528,12 @@ class FlappingGenerator:
             t_star = current.next_neutral_time(t, direction)
         segments: list[Segment] = [current]
         if changes_mode:
-            segments.append(ModeTransition(current.mode, params.mode, t_star, transition_duration))
+            segments.append(
+                ModeTransition(
+                    current.mode, params.mode, t_star, transition_duration,
+                    gamma_from=current.gamma, gamma_to=gamma_to, sign_to=params.plane_sign,
+                )
+            )  # fmt: skip
             t_star += transition_duration
         segments.append(FlappingLaw(params, t_star))
         return FlappingGenerator(tuple(segments))
@@ -443,9 +550,9 @@ def pack_generator(generator: FlappingGenerator) -> np.ndarray:
         if isinstance(segment, FlappingLaw):
             p = segment.params
             row[0], row[2], row[3], row[4], row[5] = LAW, p.amplitude, p.omega, p.phase, p.bias
-            row[6], row[7] = mode_gamma(segment.mode), beta_sign(segment.mode)
+            row[6], row[7] = segment.gamma, segment.sign
         else:
-            row[0], row[6], row[8] = TRANSITION, mode_gamma(segment.mode_from), mode_gamma(segment.mode_to)
-            row[7], row[9] = beta_sign(segment.mode_to), segment.duration
+            row[0], row[6], row[8] = TRANSITION, segment.start_gamma, segment.gamma
+            row[7], row[9] = segment.sign, segment.duration
     table.flags.writeable = False
     return table
