@@ -169,20 +169,26 @@ class Depth(FileModel):
         description="true: after the last waypoint the vehicle climbs to the surface "
         "(z <= 0.1 m) under depth control before the fin stops and it coasts.",
     )
+    frequency: Real = Field(
+        MAX_FREQUENCY, ge=MIN_FREQUENCY, le=MAX_FREQUENCY,
+        description="Flapping frequency while the vertical bias is more than a fifth of the "
+        "largest [Hz] (the fin's mean force grows with f^2; at 3.5 Hz the trimmed vehicle "
+        "barely dives).",
+    )  # fmt: skip
     vertical_lookahead: Real = Field(
-        2.0, gt=0.0, le=100.0,
+        1.0, gt=0.0, le=100.0,
         description="Lookahead Delta_z of the vertical LOS law: theta_d = theta_leg + "
         "atan((z - z_ref) / Delta_z) [m].",
     )  # fmt: skip
     pitch_gain: Real = Field(
-        1.5, gt=0.0, le=20.0, description="Bias per pitch error [deg/deg]."
+        2.0, gt=0.0, le=20.0, description="Bias per pitch error [deg/deg]."
     )  # fmt: skip
     pitch_lead_time: Real = Field(
         0.5, ge=0.0, le=10.0,
         description="The pitch error is predicted this far ahead from the mean pitch rate [s].",
     )  # fmt: skip
     depth_integral_gain: Real = Field(
-        0.05, ge=0.0, le=10.0,
+        1.0, ge=0.0, le=10.0,
         description="Pitch per integrated depth error [deg per m s] (the net buoyancy's trim).",
     )  # fmt: skip
     switch_heading_in: Real = Field(
@@ -215,6 +221,12 @@ class Depth(FileModel):
         10.0, gt=0.0, le=90.0,
         description="oblique law: gamma is chosen on a grid of this step and changed only "
         "when the wanted plane is a step or more away (each change stops the fin) [deg].",
+    )  # fmt: skip
+
+    oblique_max_rotation: Real = Field(
+        0.0, ge=0.0, le=360.0,
+        description="oblique law: largest change of gamma at one decision [deg] (0: any; a "
+        "change holds beta at 0 for MODE_SWITCH_DURATION per 90 deg).",
     )  # fmt: skip
 
     @model_validator(mode="after")

@@ -57,6 +57,7 @@ class DepthSettings:
     """A mission's depth settings in SI units (:class:`~bauv_cli.config.mission.Depth`)."""
 
     law: str
+    frequency: float
     max_depth: float
     pitch_limit: float
     surface_at_end: bool
@@ -71,13 +72,14 @@ class DepthSettings:
     dwell: float
     max_gamma: float
     gamma_step: float
+    max_rotation: float = 0.0
     pitch_sign: float = -1.0
 
     @classmethod
     def from_file(cls, depth: Depth, pitch_sign: float) -> DepthSettings:
         """Settings of a validated ``depth`` block (degrees to radians)."""
         return cls(
-            law=depth.law, max_depth=depth.max_depth, pitch_limit=math.radians(depth.pitch_limit),
+            law=depth.law, frequency=depth.frequency, max_depth=depth.max_depth, pitch_limit=math.radians(depth.pitch_limit),
             surface_at_end=depth.surface_at_end, vertical_lookahead=depth.vertical_lookahead,
             pitch_gain=depth.pitch_gain, pitch_lead_time=depth.pitch_lead_time,
             depth_integral_gain=math.radians(depth.depth_integral_gain),
@@ -85,7 +87,8 @@ class DepthSettings:
             heading_out=math.radians(depth.switch_heading_out),
             depth_in=depth.switch_depth_in, depth_out=depth.switch_depth_out,
             dwell=depth.switch_dwell, max_gamma=math.radians(depth.oblique_max_tilt),
-            gamma_step=math.radians(depth.oblique_step), pitch_sign=pitch_sign,
+            gamma_step=math.radians(depth.oblique_step),
+            max_rotation=math.radians(depth.oblique_max_rotation), pitch_sign=pitch_sign,
         )  # fmt: skip
 
 
@@ -244,12 +247,14 @@ def oblique_choice(
     The wanted line is the demand's (b_y, b_z), tilted at most ``max_gamma`` from the
     horizontal and rounded to the grid; the running plane ``gamma_now`` is kept unless its line
     is a grid step or more further from the demand's than the wanted one. The new plane is the
-    one nearest ``gamma_now`` on that line (:func:`nearest_plane`). The bias is the projection
-    of the demand, scaled to at most ``max_bias`` in magnitude, on the plane's deflection.
+    one nearest ``gamma_now`` on that line (:func:`nearest_plane`). A demand longer than
+    ``max_bias`` keeps its yaw part (the heading is unstable in the steep planes) and shortens
+    its vertical part; the bias is the demand's projection on the plane's deflection.
     """
     magnitude = math.hypot(b_y, b_z)
-    if magnitude > max_bias:
-        b_y, b_z = b_y * max_bias / magnitude, b_z * max_bias / magnitude
+    if magnitude > max_bias:  # the heading first: b_y kept, b_z shortened to fit
+        b_y = max(-max_bias, min(max_bias, b_y))
+        b_z = math.copysign(math.sqrt(max(0.0, max_bias * max_bias - b_y * b_y)), b_z)
     gamma = gamma_now
     if magnitude >= SMALLEST_DEPTH_BIAS:
         raw = line_angle(b_y, b_z)
@@ -258,6 +263,9 @@ def oblique_choice(
         wanted = limited_line(wanted, settings.max_gamma)
         if line_gap(raw, plane_line(gamma_now)) - line_gap(raw, wanted) >= step - 1e-9:
             gamma = nearest_plane(wanted, gamma_now)
+            turn = settings.max_rotation
+            if turn > 0.0 and abs(gamma - gamma_now) > turn:
+                gamma = gamma_now + math.copysign(turn, gamma - gamma_now)
     t_y, t_z = deflection_direction(gamma)
     bias = b_y * t_y + b_z * t_z
     return gamma + 0.0, max(-max_bias, min(max_bias, bias))

@@ -385,7 +385,7 @@ class _Mission:
         b_z = vertical_bias(depth, theta_d, float(x[4]), pitch_rate, settings.max_bias)
         frequency = planar.frequency if planar.frequency > 0.0 else settings.cruise_frequency
         if abs(b_z) > VERTICAL_EFFORT * settings.max_bias:
-            frequency = settings.turn_frequency  # the mean fin force grows with f^2
+            frequency = depth.frequency  # the mean fin force grows with f^2
         state = replace(state, depth_trim=trim)
         if depth.law == "oblique":
             gamma_now = state.command.plane_angle
