@@ -229,6 +229,12 @@ class Depth(FileModel):
         "change holds beta at 0 for MODE_SWITCH_DURATION per 90 deg).",
     )  # fmt: skip
 
+    oblique_heading_first: bool = Field(
+        False,
+        description="oblique law: a demand beyond the largest bias keeps its yaw part and "
+        "shortens its vertical part (false: scaled down along its direction).",
+    )
+
     @model_validator(mode="after")
     def _consistent(self) -> Depth:
         if self.switch_heading_in >= self.switch_heading_out:

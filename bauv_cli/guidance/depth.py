@@ -73,6 +73,7 @@ class DepthSettings:
     max_gamma: float
     gamma_step: float
     max_rotation: float = 0.0
+    heading_first: bool = False
     pitch_sign: float = -1.0
 
     @classmethod
@@ -88,7 +89,8 @@ class DepthSettings:
             depth_in=depth.switch_depth_in, depth_out=depth.switch_depth_out,
             dwell=depth.switch_dwell, max_gamma=math.radians(depth.oblique_max_tilt),
             gamma_step=math.radians(depth.oblique_step),
-            max_rotation=math.radians(depth.oblique_max_rotation), pitch_sign=pitch_sign,
+            max_rotation=math.radians(depth.oblique_max_rotation),
+            heading_first=depth.oblique_heading_first, pitch_sign=pitch_sign,
         )  # fmt: skip
 
 
@@ -248,13 +250,16 @@ def oblique_choice(
     horizontal and rounded to the grid; the running plane ``gamma_now`` is kept unless its line
     is a grid step or more further from the demand's than the wanted one. The new plane is the
     one nearest ``gamma_now`` on that line (:func:`nearest_plane`). A demand longer than
-    ``max_bias`` keeps its yaw part (the heading is unstable in the steep planes) and shortens
-    its vertical part; the bias is the demand's projection on the plane's deflection.
+    ``max_bias`` is scaled down along its direction (or, with ``heading_first``, keeps its yaw
+    part and shortens its vertical part); the bias is the demand's projection on the plane's
+    deflection.
     """
     magnitude = math.hypot(b_y, b_z)
-    if magnitude > max_bias:  # the heading first: b_y kept, b_z shortened to fit
+    if magnitude > max_bias and settings.heading_first:  # b_y kept, b_z shortened to fit
         b_y = max(-max_bias, min(max_bias, b_y))
         b_z = math.copysign(math.sqrt(max(0.0, max_bias * max_bias - b_y * b_y)), b_z)
+    elif magnitude > max_bias:  # the demand's direction kept
+        b_y, b_z = b_y * max_bias / magnitude, b_z * max_bias / magnitude
     gamma = gamma_now
     if magnitude >= SMALLEST_DEPTH_BIAS:
         raw = line_angle(b_y, b_z)
