@@ -36,13 +36,18 @@ All functions are pure; the state they need lives in :class:`~bauv_cli.guidance.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 from bauv_cli.config.mission import Depth
 from bauv_cli.config.nomenclature import DORSOVENTRAL, SIDEWAYS
 from bauv_cli.propulsion.flapping import (
     MAX_BETA_DEG,
+    FlappingGenerator,
     FlappingParameters,
+    ModeTransition,
     flapping_case,
     nearest_mode,
     plane_beta_sign,
@@ -80,7 +85,8 @@ class DepthSettings:
     def from_file(cls, depth: Depth, pitch_sign: float) -> DepthSettings:
         """Settings of a validated ``depth`` block (degrees to radians)."""
         return cls(
-            law=depth.law, frequency=depth.frequency, max_depth=depth.max_depth, pitch_limit=math.radians(depth.pitch_limit),
+            law=depth.law, frequency=depth.frequency, max_depth=depth.max_depth,
+            pitch_limit=math.radians(depth.pitch_limit),
             surface_at_end=depth.surface_at_end, vertical_lookahead=depth.vertical_lookahead,
             pitch_gain=depth.pitch_gain, pitch_lead_time=depth.pitch_lead_time,
             depth_integral_gain=math.radians(depth.depth_integral_gain),
@@ -308,3 +314,39 @@ def oblique_law(
     """The ``oblique`` law's flapping parameters (plane and bias, :func:`oblique_choice`)."""
     gamma, bias = oblique_choice(settings, b_y, b_z, gamma_now, max_bias)
     return biased_law(nearest_mode(gamma), bias, frequency, gamma=gamma)
+
+
+def plane_history(
+    schedule: Sequence[tuple[float, FlappingParameters]], times: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The plane angle gamma [rad] in force at ``times`` [s] and whether a plane change is under way.
+
+    Replays the flown requests (:func:`~bauv_cli.guidance.mission_log.flown_schedule`) through
+    a :class:`~bauv_cli.propulsion.flapping.FlappingGenerator` exactly as the mission made them:
+    between two requests the generator of the earlier one is in force. Returns (gamma,
+    in_transition) arrays shaped like ``times``.
+    """
+    times = np.asarray(times, dtype=float)
+    gamma = np.zeros_like(times)
+    moving = np.zeros(times.shape, dtype=bool)
+    t0, first = schedule[0]
+    generator = FlappingGenerator.start(first, t0)
+    edges = [float(t) for t, _ in schedule[1:]] + [math.inf]
+    start = 0
+    for k, end in enumerate(edges):
+        stop = int(np.searchsorted(times, end, side="left"))
+        for i in range(start, stop):
+            segment = generator.segment_at(float(times[i]))
+            gamma[i] = generator.reference(float(times[i])).gamma
+            moving[i] = isinstance(segment, ModeTransition) and segment.t0 <= times[i] < segment.end
+        start = stop
+        if k + 1 < len(schedule):
+            generator = generator.request(schedule[k + 1][1], schedule[k + 1][0])
+    return gamma, moving
+
+
+def runs_of(mask: np.ndarray) -> list[tuple[int, int]]:
+    """(first, last + 1) index pairs of the runs of True in ``mask``."""
+    padded = np.concatenate(([False], np.asarray(mask, dtype=bool), [False]))
+    changes = np.flatnonzero(padded[1:] != padded[:-1])
+    return [(int(a), int(b)) for a, b in zip(changes[::2], changes[1::2], strict=True)]
