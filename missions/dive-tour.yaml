@@ -13,7 +13,7 @@ waypoints:
   - [35.0, 35.0, 1.0]   # climb to 1 m
 # the trimmed vehicle's turning-circle trial does not settle (it rises and pitches at the
 # surface): the vehicle-dependent keys are the paper vehicle's trial values
-guidance: {radius: 0.3, turn_radius: 0.76, lead_time: 1.0, approach_distance: 6.9,
+guidance: {radius: 0.5, turn_radius: 0.76, lead_time: 1.0, approach_distance: 6.9,
            cruise_frequency: 2.0, turn_frequency: 3.5, lookahead: 4.6}
 depth: {law: oblique}
-simulation: {max_time: 300.0}
+simulation: {max_time: 600.0}

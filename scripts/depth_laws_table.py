@@ -20,6 +20,7 @@ depth law (``depth.law`` replaced, everything else as in the file); the columns 
 
 from __future__ import annotations
 
+import itertools
 import math
 import sys
 from pathlib import Path
@@ -55,7 +56,7 @@ def reached_in_3d(points: np.ndarray, waypoints: np.ndarray, radius: float) -> l
 def depth_error(run, points: np.ndarray, leg_index: np.ndarray, stop: int) -> float:
     """Largest |z - z_ref| against each active leg's interpolated depth up to sample ``stop`` [m]."""
     corners = [run.start, *run.waypoints]
-    legs = [VerticalLeg(*a, *b) for a, b in zip(corners[:-1], corners[1:], strict=True)]
+    legs = [VerticalLeg(*a, *b) for a, b in itertools.pairwise(corners)]
     errors = [
         abs(points[i, 2] - legs[int(leg_index[i])].reference_depth(points[i, 0], points[i, 1]))
         for i in range(stop)

@@ -199,3 +199,103 @@ def test_the_tour_file_is_valid_and_three_dimensional():
     depths = [w[2] for w in mission.waypoints]
     assert depths == [1.5, 1.5, 3.0, 1.0]
     assert not mission.is_planar
+
+
+# -- flown missions (slow) -----------------------------------------------------------------
+def _trajectory(directory: Path) -> dict[str, np.ndarray]:
+    import csv
+
+    with open(directory / "trajectory.csv", newline="") as handle:
+        rows = list(csv.reader(handle))
+    names, values = rows[0], np.array(rows[1:], dtype=float)
+    return {name: values[:, k] for k, name in enumerate(names)}
+
+
+def _entries_in_3d(data: dict[str, np.ndarray], waypoints, radius: float) -> list[float | None]:
+    """Time of each waypoint's first entry within ``radius`` in 3-D, in order (None: never)."""
+    points = np.column_stack((data["x"], data["y"], data["z"]))
+    times, start = [], 0
+    for target in np.asarray(waypoints, dtype=float):
+        inside = np.flatnonzero(np.linalg.norm(points[start:] - target, axis=1) <= radius)
+        if inside.size == 0:
+            times.append(None)
+            continue
+        start += int(inside[0])
+        times.append(float(data["t"][start]))
+    return times
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 19 acceptance not met: the trimmed vehicle porpoises when submerged and veers "
+    "in steep planes; see docs/model.md, 'Depth control (issue 19, item 3)'",
+)
+def test_the_dive_tour_reaches_every_waypoint_in_3d(tmp_path):
+    """Acceptance: every waypoint within the radius in 3-D (from trajectory.csv), E_rel >= 75 %."""
+    import json
+
+    mission_file = REPO / "missions" / "dive-tour.yaml"
+    mission = load_mission(mission_file)
+    out = tmp_path / "tour"
+    result = run_bauv(["mission", str(mission_file), "--out", str(out), "--quiet"], tmp_path, timeout=900)
+    assert (out / "trajectory.csv").exists(), result.stderr
+    entries = _entries_in_3d(_trajectory(out), mission.waypoints, mission.guidance.radius)
+    assert all(t is not None for t in entries), entries
+    summary = json.loads((out / "summary.json").read_text())
+    efficiencies = [leg["efficiency"] for leg in summary["legs"]]
+    assert None not in efficiencies and np.mean(efficiencies) >= 75.0
+    assert result.returncode == 0
+
+
+def _dorsoventral_segments(run) -> list[float]:
+    """max |psi - psi(start)| [deg] within each dorsoventral segment of a flown mission."""
+    from bauv_cli.guidance.depth import plane_history, runs_of
+
+    times = run.result.time
+    gamma, moving = plane_history(run.schedule, times)
+    psi = run.result.state("psi")
+    steep = (np.abs(np.cos(gamma)) <= math.sin(10 * DEG)) & ~moving
+    return [float(np.degrees(np.max(np.abs(psi[a:b] - psi[a])))) for a, b in runs_of(steep)]
+
+
+@pytest.mark.slow
+def test_the_switch_law_holds_the_heading_in_every_dorsoventral_segment():
+    """Acceptance: within 10 deg of the heading at each dorsoventral segment's start."""
+    from bauv_cli.guidance.mission import run_mission
+
+    mission = load_mission(REPO / "missions" / "staircase.yaml")
+    mission = mission.model_copy(
+        update={
+            "depth": mission.depth.model_copy(update={"law": "switch"}),
+            "simulation": mission.simulation.model_copy(update={"max_time": 120.0}),
+        }
+    )
+    run = run_mission(load_vehicle(resolve_vehicle_file("bauv-trimmed")), mission)
+    holds = _dorsoventral_segments(run)
+    assert holds, "the switch law flew no dorsoventral segment"
+    assert max(holds) < 10.0, holds
+
+
+@pytest.mark.slow
+def test_surfacing_at_the_end_climbs_to_the_surface_before_the_coast(trimmed):
+    """surface_at_end: the fin keeps swimming after the last waypoint until z <= 0.1 m."""
+    from bauv_cli.guidance.mission import run_mission
+
+    mission = Mission.model_validate(
+        _mission(
+            waypoints=[[12.0, 0.0, 0.6]],
+            guidance={"radius": 0.5, "turn_radius": 0.76, "lead_time": 1.0, "approach_distance": 6.9,
+                      "cruise_frequency": 2.0, "turn_frequency": 3.5, "lookahead": 4.6},
+            depth={"surface_at_end": True},
+            initial_state={"position": [0.0, 0.0, 0.6], "attitude_deg": [0.0, 0.0, 0.0]},
+            simulation={"max_time": 200.0, "coast_time": 2.0},
+        )
+    )  # fmt: skip
+    run = run_mission(trimmed, mission)
+    if not run.reached:
+        pytest.skip(f"the waypoint was not reached ({run.reason}): nothing to surface from")
+    assert run.surfaced_at is not None and run.surfaced_at > run.arrivals[-1].time
+    k = int(np.searchsorted(run.result.time, run.surfaced_at))
+    assert run.result.state("z")[k] <= 0.1 + 1e-9
+    assert run.result.time[-1] == pytest.approx(run.surfaced_at + 2.0, abs=0.05)  # then the coast

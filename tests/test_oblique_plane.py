@@ -3,6 +3,7 @@ mechanism's workspace over gamma and the mean fin force in an oblique plane."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -111,7 +112,7 @@ def test_transition_between_two_oblique_planes_scales_with_the_rotation():
     assert gen.reference(transition.end).beta_sign == -1.0  # the next law's sign (gamma < 0)
     # gamma monotone from 45 to -30 deg (quintic, no overshoot)
     gammas = [gen.reference(float(t)).gamma for t in np.linspace(transition.t0, transition.end, 50)]
-    assert all(b <= a + 1e-15 for a, b in zip(gammas, gammas[1:], strict=False))
+    assert all(b <= a + 1e-15 for a, b in itertools.pairwise(gammas))
 
 
 def test_a_change_of_bias_in_the_same_oblique_plane_needs_no_transition():
@@ -132,7 +133,7 @@ def test_the_mechanism_is_regular_over_a_whole_turn_of_gamma(trimmed):
             worst = max(worst, condition_number(pose.jacobian @ axes[:2].T))
             lengths.extend(pose.lengths)
     assert worst < 1.6 < SINGULARITY_CONDITION  # measured 1.50 at gamma = +-90..105 deg
-    assert 0.18 < min(lengths) and max(lengths) < 0.22  # m: 182-216 mm over the turn
+    assert min(lengths) > 0.18 and max(lengths) < 0.22  # m: 182-216 mm over the turn
 
 
 def test_the_oblique_law_finds_the_plane_of_a_demand():
@@ -141,7 +142,9 @@ def test_the_oblique_law_finds_the_plane_of_a_demand():
         gamma = nearest_plane(line_angle(b_y, b_z), 0.0)
         t_y, t_z = deflection_direction(gamma)
         assert abs(t_y * b_z - t_z * b_y) < 1e-12  # on the demand's line
-    assert plane_line(nearest_plane(math.radians(95.0), math.radians(-80.0))) == pytest.approx(math.radians(95.0))
+    assert plane_line(nearest_plane(math.radians(95.0), math.radians(-80.0))) == pytest.approx(
+        math.radians(95.0)
+    )
     # from gamma = -80 deg the line at 95 deg is reached by turning to -95 deg, not by jumping to +85
     assert nearest_plane(math.radians(95.0), math.radians(-80.0)) == pytest.approx(math.radians(-95.0))
 

@@ -181,7 +181,7 @@ class Depth(FileModel):
         "atan((z - z_ref) / Delta_z) [m].",
     )  # fmt: skip
     pitch_gain: Real = Field(
-        2.0, gt=0.0, le=20.0, description="Bias per pitch error [deg/deg]."
+        4.0, gt=0.0, le=20.0, description="Bias per pitch error [deg/deg]."
     )  # fmt: skip
     pitch_lead_time: Real = Field(
         0.5, ge=0.0, le=10.0,
@@ -212,10 +212,15 @@ class Depth(FileModel):
         description="switch law: least time in sideways mode before going dorsoventral [s].",
     )  # fmt: skip
     oblique_max_tilt: Real = Field(
-        90.0, gt=0.0, le=90.0,
+        20.0, gt=0.0, le=90.0,
         description="oblique law: largest tilt of the fin's deflection line from the "
         "horizontal [deg] (90: any plane; less keeps part of the lateral authority that holds "
         "the heading in every plane).",
+    )  # fmt: skip
+    oblique_base_tilt: Real = Field(
+        90.0, gt=0.0, le=90.0,
+        description="oblique law: the tilt limit while the heading is off course (|heading "
+        "error| > switch_heading_in) [deg]; on course the limit is oblique_max_tilt.",
     )  # fmt: skip
     oblique_step: Real = Field(
         10.0, gt=0.0, le=90.0,

@@ -79,6 +79,7 @@ class DepthSettings:
     gamma_step: float
     max_rotation: float = 0.0
     heading_first: bool = False
+    base_tilt: float = math.pi / 2
     pitch_sign: float = -1.0
 
     @classmethod
@@ -96,7 +97,8 @@ class DepthSettings:
             dwell=depth.switch_dwell, max_gamma=math.radians(depth.oblique_max_tilt),
             gamma_step=math.radians(depth.oblique_step),
             max_rotation=math.radians(depth.oblique_max_rotation),
-            heading_first=depth.oblique_heading_first, pitch_sign=pitch_sign,
+            heading_first=depth.oblique_heading_first,
+            base_tilt=math.radians(depth.oblique_base_tilt), pitch_sign=pitch_sign,
         )  # fmt: skip
 
 
@@ -248,7 +250,12 @@ def limited_line(line: float, max_tilt: float) -> float:
 
 
 def oblique_choice(
-    settings: DepthSettings, b_y: float, b_z: float, gamma_now: float, max_bias: float
+    settings: DepthSettings,
+    b_y: float,
+    b_z: float,
+    gamma_now: float,
+    max_bias: float,
+    max_tilt: float | None = None,
 ) -> tuple[float, float]:
     """(gamma, bias) of the oblique law (module docstring, item 3) [rad].
 
@@ -270,8 +277,9 @@ def oblique_choice(
     if magnitude >= SMALLEST_DEPTH_BIAS:
         raw = line_angle(b_y, b_z)
         step = settings.gamma_step
-        wanted = (step * round(limited_line(raw, settings.max_gamma) / step)) % math.pi
-        wanted = limited_line(wanted, settings.max_gamma)
+        tilt = settings.max_gamma if max_tilt is None else max_tilt
+        wanted = (step * round(limited_line(raw, tilt) / step)) % math.pi
+        wanted = limited_line(wanted, tilt)
         if line_gap(raw, plane_line(gamma_now)) - line_gap(raw, wanted) >= step - 1e-9:
             gamma = nearest_plane(wanted, gamma_now)
             turn = settings.max_rotation
@@ -308,11 +316,30 @@ def switch_mode(
     return SIDEWAYS
 
 
+def oblique_tilt(settings: DepthSettings, heading_error: float) -> float:
+    """The oblique law's tilt limit [rad]: ``max_gamma`` on course, ``base_tilt`` otherwise.
+
+    On course (|heading error| <= ``heading_in``) the plane may tilt up to ``max_gamma``; off
+    it, only ``base_tilt`` (near-horizontal planes keep the yaw authority and the fin's yaw
+    stabilisation that steep planes lose).
+    """
+    if abs(heading_error) <= settings.heading_in:
+        return settings.max_gamma
+    return min(settings.base_tilt, settings.max_gamma)
+
+
 def oblique_law(
-    settings: DepthSettings, b_y: float, b_z: float, gamma_now: float, frequency: float, max_bias: float
+    settings: DepthSettings,
+    b_y: float,
+    b_z: float,
+    gamma_now: float,
+    frequency: float,
+    max_bias: float,
+    heading_error: float = 0.0,
 ) -> FlappingParameters:
     """The ``oblique`` law's flapping parameters (plane and bias, :func:`oblique_choice`)."""
-    gamma, bias = oblique_choice(settings, b_y, b_z, gamma_now, max_bias)
+    tilt = oblique_tilt(settings, heading_error)
+    gamma, bias = oblique_choice(settings, b_y, b_z, gamma_now, max_bias, tilt)
     return biased_law(nearest_mode(gamma), bias, frequency, gamma=gamma)
 
 

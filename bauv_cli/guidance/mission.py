@@ -389,7 +389,8 @@ class _Mission:
         state = replace(state, depth_trim=trim)
         if depth.law == "oblique":
             gamma_now = state.command.plane_angle
-            command = oblique_law(depth, planar.bias, b_z, gamma_now, frequency, settings.max_bias)
+            error = self.course_error(x, state)
+            command = oblique_law(depth, planar.bias, b_z, gamma_now, frequency, settings.max_bias, error)
             return command, state
         mode = self.depth_mode(t, x, state, depth_error)
         if mode != state.swim_mode:
@@ -400,11 +401,16 @@ class _Mission:
             return biased_law(DORSOVENTRAL, b_z, frequency), state
         return planar, state
 
+    def course_error(self, x: np.ndarray, state: MissionState) -> float:
+        """The heading error against the LOS course of the active leg [rad] (no crab)."""
+        leg = self.active_leg(state)
+        course = los_course(leg, float(x[0]), float(x[1]), self.settings.lookahead)
+        return heading_error(course, float(x[5]))
+
     def depth_mode(self, t: float, x: np.ndarray, state: MissionState, depth_error: float) -> str:
         """The swimming mode of the ``paper`` or ``switch`` depth law at a decision."""
         depth, settings = self.depth, self.settings
-        leg = self.active_leg(state)
-        error = heading_error(los_course(leg, float(x[0]), float(x[1]), settings.lookahead), float(x[5]))
+        error = self.course_error(x, state)
         if depth.law == "switch":
             return switch_mode(depth, state.swim_mode, error, depth_error, t - state.mode_since)
         if state.mode_leg == state.leg and state.decisions > 0:
