@@ -167,6 +167,7 @@ def test_planar_missions_have_no_depth_control():
     assert Mission.model_validate(_mission()).depth_control == Depth()  # 3-D: the defaults
     held = Mission.model_validate(_mission(waypoints=[[10.0, 0.0, 0.0]], depth={"law": "switch"}))
     assert held.depth_control.law == "switch"
+    assert Mission.model_validate(_mission(depth={"law": "none"})).depth_control is None
 
 
 @pytest.mark.parametrize(

@@ -338,6 +338,7 @@ def test_missed_passes_are_bounded_and_said(vehicle):
         {
             "name": "below", "initial_state": {"position": [0, 0, 0], "attitude_deg": [0, 0, 0]},
             "waypoints": [[3, 0, 0], [3, 0, 1]], "simulation": {"max_time": 600.0, "coast_time": 0.0},
+            "depth": {"law": "none"},  # the planar law alone (issue 19 added depth control)
         }
     )  # fmt: skip
     run = run_mission(vehicle, mission)

@@ -152,9 +152,11 @@ class Depth(FileModel):
     Angles in degrees.
     """
 
-    law: Literal["paper", "switch", "oblique"] = Field(
+    law: Literal["paper", "switch", "oblique", "none"] = Field(
         "oblique",
-        description="paper: one swimming mode per leg (dorsoventral on a straight leg that "
+        description="none: no depth control (the planar law alone, as before issue 19: a "
+        "waypoint's depth counts only in the arrival); paper: one swimming mode per leg "
+        "(dorsoventral on a straight leg that "
         "changes depth, sideways otherwise); switch: dorsoventral while the heading is on "
         "course and the depth is off, sideways otherwise, within a leg; oblique: the plane "
         "angle gamma and the bias chosen together so that the mean fin force points where "
@@ -346,8 +348,8 @@ class Mission(FileModel):
 
     @property
     def depth_control(self) -> Depth | None:
-        """The depth settings the mission flies with (None: planar, no depth control)."""
-        if self.is_planar:
+        """The depth settings the mission flies with (None: planar or ``law: none``, no depth control)."""
+        if self.is_planar or (self.depth is not None and self.depth.law == "none"):
             return None
         return self.depth if self.depth is not None else Depth()
 

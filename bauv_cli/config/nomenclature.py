@@ -212,7 +212,7 @@ LEG_METRIC_UNITS: dict[str, str] = {
 
 #: Depth-control laws of a 3-D mission (docs/model.md, "Depth control (issue 19, item 3)"):
 #: paper, one swimming mode per leg; switch, modes switched within a leg; oblique, the plane
-#: angle gamma as a control.
-DEPTH_LAWS = ("paper", "switch", "oblique")
+#: angle gamma as a control; none, no depth control (the planar law alone).
+DEPTH_LAWS = ("paper", "switch", "oblique", "none")
 #: Depth at or above which a vehicle surfacing at the end of a mission counts as surfaced [m].
 SURFACED_DEPTH = 0.1
