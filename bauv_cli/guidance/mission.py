@@ -15,7 +15,11 @@ the end of the coast. Everything that changes it is an event of the integrator
 * ``closest``: after an arrival, the first step end at which E_d to the waypoint just reached
   grows again: the arrival pass's closest approach, at step resolution (the leg's
   ``accuracy``, docs/model.md, "Waypoint missions");
-* after the last waypoint the fin stops (``off``) and the vehicle coasts for ``coast_time``;
+* a 3-D mission (any depth not 0, or a ``depth`` block) adds depth control to every decision
+  (:mod:`bauv_cli.guidance.depth`: the vertical loop and the ``paper``, ``switch`` or
+  ``oblique`` depth law); planar missions take none of it and fly exactly as before;
+* after the last waypoint the fin stops (``off``) and the vehicle coasts for ``coast_time``
+  (with ``depth.surface_at_end`` it first climbs to z <= 0.1 m, the ``surfaced`` decision);
 * ``max_time`` ends a mission that has not reached every waypoint.
 
 The state carries, after the vehicle's and the propulsion's, the path length s with
