@@ -224,6 +224,12 @@ class Depth(FileModel):
         description="oblique law: the tilt limit while the heading is off course (|heading "
         "error| > switch_heading_in) [deg]; on course the limit is oblique_max_tilt.",
     )  # fmt: skip
+    oblique_yaw_weight: Real = Field(
+        1.0, gt=0.0, le=100.0,
+        description="oblique law: the bias is the least-squares fit of the demand in the chosen "
+        "plane with the yaw part weighted this much more than the vertical part (1: the "
+        "projection) [-].",
+    )  # fmt: skip
     oblique_step: Real = Field(
         10.0, gt=0.0, le=90.0,
         description="oblique law: gamma is chosen on a grid of this step and changed only "

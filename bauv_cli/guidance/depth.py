@@ -80,6 +80,7 @@ class DepthSettings:
     max_rotation: float = 0.0
     heading_first: bool = False
     base_tilt: float = math.pi / 2
+    yaw_weight: float = 1.0
     pitch_sign: float = -1.0
 
     @classmethod
@@ -98,7 +99,8 @@ class DepthSettings:
             gamma_step=math.radians(depth.oblique_step),
             max_rotation=math.radians(depth.oblique_max_rotation),
             heading_first=depth.oblique_heading_first,
-            base_tilt=math.radians(depth.oblique_base_tilt), pitch_sign=pitch_sign,
+            base_tilt=math.radians(depth.oblique_base_tilt), yaw_weight=depth.oblique_yaw_weight,
+            pitch_sign=pitch_sign,
         )  # fmt: skip
 
 
@@ -286,7 +288,11 @@ def oblique_choice(
             if turn > 0.0 and abs(gamma - gamma_now) > turn:
                 gamma = gamma_now + math.copysign(turn, gamma - gamma_now)
     t_y, t_z = deflection_direction(gamma)
-    bias = b_y * t_y + b_z * t_z
+    weight = settings.yaw_weight  # least squares, the yaw part weighted (1: the projection)
+    if weight == 1.0:
+        bias = b_y * t_y + b_z * t_z
+    else:
+        bias = (weight * t_y * b_y + t_z * b_z) / (weight * t_y * t_y + t_z * t_z)
     return gamma + 0.0, max(-max_bias, min(max_bias, bias))
 
 
