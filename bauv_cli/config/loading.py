@@ -344,10 +344,17 @@ def load_mission(path: str | Path) -> Mission:
 
 
 def scenario_vehicle_path(scenario: Scenario | Mission, scenario_path: str | Path) -> Path | None:
-    """The scenario's vehicle file resolved against the scenario's folder (None: built-in)."""
+    """The scenario's vehicle file resolved against the scenario's folder (None: built-in).
+
+    A name that is no file there but a built-in vehicle's (``vehicle: bauv-trimmed``) is that
+    vehicle.
+    """
     if scenario.vehicle is None:
         return None
     named = Path(scenario_path).parent / scenario.vehicle
+    builtin = builtin_vehicles().get(Path(scenario.vehicle).stem)
+    if builtin is not None and not os.path.lexists(named) and Path(scenario.vehicle).parent == Path("."):
+        return builtin
     try:
         resolved = named.resolve()
     except (OSError, RuntimeError):  # a symbolic-link loop (RuntimeError before Python 3.13)

@@ -60,6 +60,18 @@ def current_used(settings: GuidanceSettings) -> str:
     return "estimated from the velocity over ground (as a DVL or GNSS gives it)"
 
 
+def depth_control_block(run: MissionRun) -> dict[str, Any] | None:
+    """The summary's ``depth``: the depth law flown and whether it surfaced (None: planar)."""
+    depth = run.depth
+    if depth is None:
+        return None
+    return {
+        "law": depth.law, "max_depth": depth.max_depth,
+        "pitch_limit_deg": math.degrees(depth.pitch_limit),
+        "surface_at_end": depth.surface_at_end, "surfaced_at": run.surfaced_at,
+    }  # fmt: skip
+
+
 def depth_block(verdict: Any) -> dict[str, Any] | None:
     """The summary's ``depth_check``: net buoyancy, vertical authority, verdict (None if unchecked)."""
     if verdict is None:
@@ -112,6 +124,7 @@ def mission_document(
         "max_time": run.max_time,
         "coast_time": run.coast_time,
         "guidance": guidance_block(run),
+        "depth": depth_control_block(run),
         "paper": paper_legs(run.start, run.waypoints),
         **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
         "environment": {"current": run.current.model_dump()},
