@@ -113,7 +113,8 @@ def test_the_verdicts(paper_authority, monkeypatch):
     fine = vehicle_with(paper, mass={"W": paper.mass.B - 0.8 * a})
     assert vertical.depth_feasibility(fine, plan).status == "ok"
     heavy = vehicle_with(paper, mass={"W": paper.mass.B + 1.0})
-    assert vertical.depth_feasibility(heavy, plan).status == "surface"  # it sinks: nothing to refuse
+    sinks = vertical.depth_feasibility(heavy, plan)
+    assert sinks.status == "not_buoyant" and sinks.waypoint == 0  # it sinks: nothing to refuse
 
 
 def test_the_surface_layer_is_the_floating_depth_plus_the_radius():
@@ -180,3 +181,55 @@ def test_the_trial_keeps_to_the_frequencies_the_guidance_flies():
 
     grid = vertical.trial_frequency_grid(scale_vehicle(paper, 2.0))  # twice as long: 1/sqrt(2) slower
     assert max(grid) == pytest.approx(3.5 / math.sqrt(2.0), rel=1e-3) and min(grid) < 2.5
+
+
+def test_a_mission_that_forbids_the_trials_dive_is_marginal_with_the_reason(paper_authority, monkeypatch):
+    monkeypatch.setattr(vertical, "vertical_authority", lambda vehicle: paper_authority)
+    paper = load_vehicle()
+    fine = vehicle_with(paper, mass={"W": paper.mass.B - 0.5 * paper_authority.authority})
+    plan = Mission.model_validate(mission_data(3.0))
+    assert vertical.depth_feasibility(fine, plan).status == "ok"
+    without = Mission.model_validate({**mission_data(3.0), "depth": {"law": "none"}})
+    verdict = vertical.depth_feasibility(fine, without)
+    assert verdict.status == "marginal" and "depth.law: none" in verdict.note()
+    limit = 0.5 * paper_authority.pitch_deg  # the trial pitched further down than this
+    capped = Mission.model_validate({**mission_data(3.0), "depth": {"pitch_limit": limit}})
+    verdict = vertical.depth_feasibility(fine, capped)
+    assert verdict.status == "marginal" and "depth.pitch_limit" in verdict.caveat
+
+
+def test_the_trial_key_holds_the_trial_and_the_physics(monkeypatch):
+    paper = load_vehicle()
+    key = vertical.trial_key(paper)
+    monkeypatch.setattr(vertical, "TRIAL_DURATION", vertical.TRIAL_DURATION + 1.0)
+    assert vertical.trial_key(paper) != key  # a changed trial is measured again
+    monkeypatch.setattr(vertical, "TRIAL_DURATION", vertical.TRIAL_DURATION - 1.0)
+    assert vertical.trial_key(paper) == key
+    monkeypatch.setattr(vertical, "physics_fingerprint", lambda: "other physics")
+    assert vertical.trial_key(paper) != key  # so is one on changed physics
+    assert len(vertical.PHYSICS_SOURCES) >= 5
+
+
+def test_implausible_cached_figures_are_measured_again(private_cache, monkeypatch):
+    trimmed = load_vehicle("bauv-trimmed")
+    path = private_cache / f"vertical-{vertical.trial_key(trimmed)}.txt"
+    good = vertical.VerticalAuthority(0.9, 3.5, 15.0, 5.2, 2.0, 13.0, 0.5, 27.0)
+    vertical.write_cached(path, good, "test")
+    assert vertical.is_cached(trimmed) and vertical.vertical_authority(trimmed) == good
+    for bad in ({"authority": -0.1}, {"frequency": 0.0}, {"dive_case": 7.0}):
+        vertical._MEMORY.clear()
+        vertical.write_cached(path, vertical.VerticalAuthority(**{**good.__dict__, **bad}), "test")
+        assert not vertical.is_cached(trimmed)
+
+
+def test_a_swim_that_stops_does_not_dive(monkeypatch):
+    from bauv_cli.config.errors import SimulationError
+
+    def stops(*args, **kwargs):
+        raise SimulationError("pitch angle reached the Euler-angle singularity")
+
+    monkeypatch.setattr(vertical, "run_swim", stops)
+    rate, pitch, speed = vertical._swim(load_vehicle(), 0.0, "bottom", 3.5, 1.0)
+    assert rate == -math.inf and math.isnan(pitch) and math.isnan(speed)
+    with pytest.raises(SimulationError, match="vertical-authority trial of paper-bauv"):
+        vertical.measure_authority(load_vehicle())

@@ -158,7 +158,7 @@ def _check_tour_depths(file: Path, base: BaseCase, index: int, plan: Any) -> Non
     verdict = depth_feasibility(base.vehicle, plan)
     if verdict.status == "refused":
         problem = refusal_problem(verdict, plan)
-        raise InputError(file, "tours.depth", f"tour {index}, waypoint {verdict.waypoint}: {problem}")
+        raise InputError(file, "tours.depth", f"tour {index}, waypoint {verdict.waypoint + 1}: {problem}")
 
 
 def _design(file: Path, campaign: Campaign) -> Design:

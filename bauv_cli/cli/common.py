@@ -372,9 +372,15 @@ def checked_depths(plan: Mission, vehicle: Any, mission_file: Path | str) -> Any
         When a waypoint lies deeper than the vehicle, too buoyant for its fin and hull lift,
         can go (``waypoints.<index>``: net buoyancy against the vertical authority).
     """
-    from bauv_cli.guidance.vertical import depth_feasibility, refusal_problem
+    from bauv_cli.guidance.vertical import depth_feasibility, is_cached, refusal_problem, surface_layer
 
-    verdict = depth_feasibility(vehicle, plan)
+    deep = any(point[2] > surface_layer(vehicle, plan.guidance.radius) for point in plan.waypoints)
+    if deep and vehicle.mass.B > vehicle.mass.W and not is_cached(vehicle):
+        # a spinner, not a notice line: a refusal stays one line on stderr
+        with spinner("measuring the vehicle's vertical authority (a short dive trial, once, cached)"):
+            verdict = depth_feasibility(vehicle, plan)
+    else:
+        verdict = depth_feasibility(vehicle, plan)
     if verdict.status == "refused":
         raise InputError(str(mission_file), f"waypoints.{verdict.waypoint}", refusal_problem(verdict, plan))
     return verdict

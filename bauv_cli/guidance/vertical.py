@@ -23,12 +23,16 @@ mission's net buoyancy with the authority.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
+from functools import cache
+from importlib import resources
 
 import numpy as np
 
-from bauv_cli.config.mission import Mission
+from bauv_cli.config.errors import SimulationError
+from bauv_cli.config.mission import Depth, Mission
 from bauv_cli.config.nomenclature import DORSOVENTRAL, MIN_FREQUENCY
 from bauv_cli.config.overrides import replaced
 from bauv_cli.config.schema import Vehicle
@@ -66,6 +70,13 @@ PAPER_FREQUENCIES = tuple(2.5 + 0.25 * k for k in range(5))
 PROBE_FRACTION = 0.02
 #: The dorsoventral biases the trial tries (Table 3's names).
 DIVE_CASES = ("bottom", "top")
+#: Revision of the trial's design: bump it when the trial changes in a way its constants
+#: above do not show (the key also holds those constants and the physics' source).
+TRIAL_REVISION = "vertical-authority/2"
+#: The package folders and modules whose source the trial's result depends on.
+PHYSICS_SOURCES = (
+    "dynamics", "propulsion", "simulation", "coefficients.py", "hull.py", "guidance/vertical.py",
+)  # fmt: skip
 #: In-process cache: vehicle key -> authority.
 _MEMORY: dict[str, VerticalAuthority] = {}
 
@@ -105,13 +116,20 @@ class VerticalAuthority:
 
 
 def _swim(vehicle: Vehicle, net_buoyancy: float, case: str, frequency: float, duration: float) -> tuple:
-    """Depth rate [m/s] over the last strokes, nose-down pitch [deg] and speed [m/s] at the end."""
+    """Depth rate [m/s] over the last strokes, nose-down pitch [deg] and speed [m/s] at the end.
+
+    A swim that stops (it diverges, pitches to the Euler singularity, leaves the water) does
+    not dive: its rate is -inf.
+    """
     copy = replaced(vehicle, {"mass.B": vehicle.mass.W + net_buoyancy})
     depth = TRIAL_DEPTH_LENGTHS * vehicle.hull.l
     model = build_swim_model(copy)
     eta0 = [0.0, 0.0, depth, 0.0, 0.0, 0.0]
     schedule = [(0.0, flapping_parameters(DORSOVENTRAL, case, frequency))]
-    result = run_swim(model, eta0, [0.0] * 6, schedule, SimulationSettings(duration=duration))
+    try:
+        result = run_swim(model, eta0, [0.0] * 6, schedule, SimulationSettings(duration=duration))
+    except SimulationError:
+        return -math.inf, math.nan, math.nan
     time, states = result.time, result.states
     window = time >= duration - RATE_STROKES / frequency
     rate = float(np.polyfit(time[window], states[window, 2], 1)[0])
@@ -130,7 +148,14 @@ def trial_frequency_grid(vehicle: Vehicle) -> tuple[float, ...]:
 def _dive_setting(vehicle: Vehicle, duration: float) -> tuple[str, float, int]:
     """The bias and frequency that dive best against a probe buoyancy, and the swims it took."""
     turn = trial_frequencies(vehicle)[1]
-    case = max(DIVE_CASES, key=lambda name: _swim(vehicle, 0.0, name, turn, duration)[0])
+    rates = {name: _swim(vehicle, 0.0, name, turn, duration)[0] for name in DIVE_CASES}
+    case = max(DIVE_CASES, key=rates.__getitem__)
+    if rates[case] == -math.inf:
+        raise SimulationError(
+            f"vertical-authority trial of {vehicle.name}: every neutrally buoyant dorsoventral "
+            f"swim at {turn:g} Hz stopped before {duration:g} s (see docs/model.md, 'Vertical "
+            "authority and refused depths')"
+        )
     probe = PROBE_FRACTION * vehicle.mass.W
     best, frequency, swims = -math.inf, turn, len(DIVE_CASES)
     for candidate in trial_frequency_grid(vehicle):
@@ -152,12 +177,15 @@ def measure_authority(vehicle: Vehicle) -> VerticalAuthority:
     found = _swim(vehicle, 0.0, case, frequency, duration)
     low, high = 0.0, PROBE_FRACTION * vehicle.mass.W
     if found[0] > 0.0:
-        while high < vehicle.mass.W:  # bracket: double until it no longer dives
+        while True:  # bracket: double until it no longer dives, at most up to W
             runs += 1
             outcome = _swim(vehicle, high, case, frequency, duration)
             if outcome[0] <= 0.0:
                 break
-            low, high, found = high, 2.0 * high, outcome
+            low, found = high, outcome
+            if high >= vehicle.mass.W:  # dives against a buoyancy of its own weight: W, at least
+                return _authority(vehicle, low, frequency, duration, case, found, runs)
+            high = min(2.0 * high, vehicle.mass.W)
         for _ in range(BISECTION_STEPS):
             middle = 0.5 * (low + high)
             outcome = _swim(vehicle, middle, case, frequency, duration)
@@ -166,19 +194,66 @@ def measure_authority(vehicle: Vehicle) -> VerticalAuthority:
                 low, found = middle, outcome
             else:
                 high = middle
+    return _authority(vehicle, low, frequency, duration, case, found, runs)
+
+
+def _authority(
+    vehicle: Vehicle, authority: float, frequency: float, duration: float, case: str, found: tuple, runs: int
+) -> VerticalAuthority:
     return VerticalAuthority(
-        low, frequency, duration, TRIAL_DEPTH_LENGTHS * vehicle.hull.l,
+        authority, frequency, duration, TRIAL_DEPTH_LENGTHS * vehicle.hull.l,
         float(2 + DIVE_CASES.index(case)), found[1], found[2], float(runs),
     )  # fmt: skip
 
 
+@cache
+def physics_fingerprint() -> str:
+    """sha256 of the source of the modules the trial's result depends on (:data:`PHYSICS_SOURCES`)."""
+    root = resources.files("bauv_cli")
+    digest = hashlib.sha256()
+    for name in PHYSICS_SOURCES:
+        entry = root.joinpath(name)
+        files = [entry] if name.endswith(".py") else sorted(
+            (item for item in entry.iterdir() if item.name.endswith(".py")), key=lambda item: item.name
+        )  # fmt: skip
+        for item in files:
+            digest.update(item.name.encode())
+            digest.update(item.read_bytes())
+    return digest.hexdigest()
+
+
+def trial_key(vehicle: Vehicle) -> str:
+    """The cache key of the trial: the vehicle, the package version, the trial and the physics."""
+    constants = (
+        TRIAL_REVISION, TRIAL_DURATION, TRIAL_DEPTH_LENGTHS, RATE_STROKES, BISECTION_STEPS,
+        PAPER_FREQUENCIES, PROBE_FRACTION, DIVE_CASES, physics_fingerprint(),
+    )  # fmt: skip
+    return hashlib.sha256(f"{cache_key(vehicle)}\n{constants!r}".encode()).hexdigest()
+
+
+def _plausible(found: VerticalAuthority | None) -> VerticalAuthority | None:
+    """A cached result whose figures make sense (else None: measure again)."""
+    if found is None or found.authority < 0.0 or found.frequency <= 0.0 or found.duration <= 0.0:
+        return None
+    if found.dive_case not in (2.0, 3.0) or found.runs < 1.0:
+        return None
+    return found
+
+
+def is_cached(vehicle: Vehicle) -> bool:
+    """Whether :func:`vertical_authority` will answer without flying the trial."""
+    key = trial_key(vehicle)
+    path = cache_directory() / f"vertical-{key}.txt"
+    return key in _MEMORY or _plausible(read_cached(path, VerticalAuthority, positive=False)) is not None
+
+
 def vertical_authority(vehicle: Vehicle) -> VerticalAuthority:
     """The vehicle's vertical authority: from memory, else the cache directory, else the trial."""
-    key = cache_key(vehicle)
+    key = trial_key(vehicle)
     if key in _MEMORY:
         return _MEMORY[key]
     path = cache_directory() / f"vertical-{key}.txt"
-    found = read_cached(path, VerticalAuthority, positive=False)
+    found = _plausible(read_cached(path, VerticalAuthority, positive=False))
     if found is None:
         found = measure_authority(vehicle)
         write_cached(path, found, "vertical-authority trial")
@@ -190,9 +265,12 @@ def vertical_authority(vehicle: Vehicle) -> VerticalAuthority:
 class DepthVerdict:
     """What :func:`depth_feasibility` found.
 
-    ``status``: ``"surface"`` (no waypoint below the surface layer, or the vehicle is not
-    positively buoyant: nothing to check), ``"ok"`` (net buoyancy within the authority),
-    ``"marginal"`` (above it, within the margin: flown), ``"refused"``.
+    ``status``: ``"surface"`` (no waypoint below the surface layer: nothing to check),
+    ``"not_buoyant"`` (waypoints below it, but the vehicle is not positively buoyant: it sinks
+    or hovers, nothing to check), ``"ok"`` (net buoyancy within the authority), ``"marginal"``
+    (above it within the margin, or within it while the mission flies with less than the trial
+    used: no depth control, a pitch limit below the trial's pitch; flown), ``"refused"``.
+    ``caveat``: why an ``ok`` by the buoyancy alone became ``marginal`` (empty otherwise).
     """
 
     status: str
@@ -200,15 +278,17 @@ class DepthVerdict:
     authority: float | None = None
     waypoint: int | None = None
     surface_layer: float = 0.0
+    caveat: str = ""
 
     def note(self) -> str:
         """Why a waypoint below the surface layer may stay unreached (empty when it should not)."""
         if self.status not in ("marginal", "refused") or self.authority is None:
             return ""
-        return (
+        text = (
             f"net buoyancy {self.net_buoyancy:.3g} N against the largest steady downward force "
             f"{self.authority:.3g} N this vehicle makes (its vertical-authority trial)"
         )
+        return f"{text}; {self.caveat}" if self.caveat else text
 
 
 def surface_layer(vehicle: Vehicle, radius: float) -> float:
@@ -222,15 +302,35 @@ def surface_layer(vehicle: Vehicle, radius: float) -> float:
 def depth_feasibility(vehicle: Vehicle, mission: Mission) -> DepthVerdict:
     """Whether ``vehicle`` can reach ``mission``'s depths (module docstring; :data:`MARGIN`)."""
     net = vehicle.mass.B - vehicle.mass.W
-    layer = surface_layer(vehicle, mission.guidance.radius)
-    deep = [index for index, point in enumerate(mission.waypoints) if point[2] > layer]
-    if net <= 0.0 or not deep:
+    radius = mission.guidance.radius
+    layer = surface_layer(vehicle, radius)
+    deep = [index for index, point in enumerate(mission.waypoints) if point[2] > min(layer, radius)]
+    if net <= 0.0 and deep:  # it sinks or hovers: deep waypoints need no check
+        return DepthVerdict("not_buoyant", net, waypoint=deep[0], surface_layer=layer)
+    deep = [index for index in deep if mission.waypoints[index][2] > layer]
+    if not deep:
         return DepthVerdict("surface", net, surface_layer=layer)
-    authority = vertical_authority(vehicle).authority
-    status = "ok"
+    trial = vertical_authority(vehicle)
+    authority, status = trial.authority, "ok"
     if net > authority:
         status = "refused" if net > (1.0 + MARGIN) * authority else "marginal"
-    return DepthVerdict(status, net, authority, deep[0], layer)
+    caveat = _settings_caveat(mission, trial)
+    if status == "ok" and caveat:
+        status = "marginal"
+    return DepthVerdict(status, net, authority, deep[0], layer, caveat)
+
+
+def _settings_caveat(mission: Mission, trial: VerticalAuthority) -> str:
+    """What of the trial's dive the mission's own depth settings forbid (empty: nothing)."""
+    depth = mission.depth if mission.depth is not None else Depth()  # a 3-D mission's defaults
+    if depth.law == "none":
+        return "the mission flies without depth control (depth.law: none)"
+    if math.isfinite(trial.pitch_deg) and depth.pitch_limit < trial.pitch_deg:
+        return (
+            f"the trial dived pitched {trial.pitch_deg:.3g} deg nose down, beyond the mission's "
+            f"depth.pitch_limit {depth.pitch_limit:g} deg"
+        )
+    return ""
 
 
 def refusal_problem(verdict: DepthVerdict, mission: Mission) -> str:

@@ -80,6 +80,7 @@ def depth_block(verdict: Any) -> dict[str, Any] | None:
         "status": verdict.status, "net_buoyancy": verdict.net_buoyancy, "authority": verdict.authority,
         "surface_layer": None if math.isinf(verdict.surface_layer) else verdict.surface_layer,
         "waypoint": None if verdict.waypoint is None else verdict.waypoint + 1,
+        "caveat": verdict.caveat,
     }  # fmt: skip
 
 
@@ -276,7 +277,9 @@ def mission_notes(document: dict[str, Any]) -> list[str]:
         legs = ", ".join(f"waypoint {leg}: {count}" for leg, count in missed.items())
         notes.append(f"missed passes, each flown round again ({legs})")
     check = document.get("depth_check") or {}
-    if check.get("status") == "marginal":
+    if check.get("status") == "marginal" and check.get("caveat"):
+        notes.append(f"depth: {check['caveat']} (flown; the vertical-authority trial assumed otherwise)")
+    elif check.get("status") == "marginal":
         notes.append(
             f"depth: net buoyancy {check['net_buoyancy']:.3g} N exceeds the largest steady downward "
             f"force {check['authority']:.3g} N this vehicle makes (within the margin: flown)"
