@@ -173,12 +173,21 @@ class Depth(FileModel):
     )
     frequency: Real = Field(
         MAX_FREQUENCY, ge=MIN_FREQUENCY, le=MAX_FREQUENCY,
-        description="Flapping frequency while the vertical bias is more than a fifth of the "
-        "largest [Hz] (the fin's mean force grows with f^2; at 3.5 Hz the trimmed vehicle "
-        "barely dives).",
+        description="Flapping frequency of a 3-D mission, every stroke [Hz] (the fin's mean force "
+        "grows with f^2; at the planar cruise frequency the trimmed vehicle cannot get under).",
+    )  # fmt: skip
+    update_period: Real = Field(
+        0.25, gt=0.0, le=60.0,
+        description="Time between two decisions of a 3-D mission [s] (replaces guidance."
+        "update_period there: the vertical loop damps the hull's pitch, which needs the faster rate).",
+    )  # fmt: skip
+    glide_angle: Real = Field(
+        6.0, gt=0.0, le=45.0,
+        description="The depth reference changes at this glide angle from a leg's start and "
+        "then holds the waypoint's depth (a leg too short for it changes depth all along) [deg].",
     )  # fmt: skip
     vertical_lookahead: Real = Field(
-        1.0, gt=0.0, le=100.0,
+        2.0, gt=0.0, le=100.0,
         description="Lookahead Delta_z of the vertical LOS law: theta_d = theta_leg + "
         "atan((z - z_ref) / Delta_z) [m].",
     )  # fmt: skip
@@ -186,7 +195,7 @@ class Depth(FileModel):
         4.0, gt=0.0, le=20.0, description="Bias per pitch error [deg/deg]."
     )  # fmt: skip
     pitch_lead_time: Real = Field(
-        0.5, ge=0.0, le=10.0,
+        1.5, ge=0.0, le=10.0,
         description="The pitch error is predicted this far ahead from the mean pitch rate [s].",
     )  # fmt: skip
     depth_integral_gain: Real = Field(
@@ -214,21 +223,10 @@ class Depth(FileModel):
         description="switch law: least time in sideways mode before going dorsoventral [s].",
     )  # fmt: skip
     oblique_max_tilt: Real = Field(
-        20.0, gt=0.0, le=90.0,
+        30.0, gt=0.0, le=90.0,
         description="oblique law: largest tilt of the fin's deflection line from the "
-        "horizontal [deg] (90: any plane; less keeps part of the lateral authority that holds "
-        "the heading in every plane).",
-    )  # fmt: skip
-    oblique_base_tilt: Real = Field(
-        90.0, gt=0.0, le=90.0,
-        description="oblique law: the tilt limit while the heading is off course (|heading "
-        "error| > switch_heading_in) [deg]; on course the limit is oblique_max_tilt.",
-    )  # fmt: skip
-    oblique_yaw_weight: Real = Field(
-        1.0, gt=0.0, le=100.0,
-        description="oblique law: the bias is the least-squares fit of the demand in the chosen "
-        "plane with the yaw part weighted this much more than the vertical part (1: the "
-        "projection) [-].",
+        "horizontal [deg] (the top of the band of planes whose full-range flapping keeps both "
+        "sway-yaw and heave-pitch damped: docs/model.md, \"Depth control\").",
     )  # fmt: skip
     oblique_step: Real = Field(
         10.0, gt=0.0, le=90.0,
@@ -236,20 +234,13 @@ class Depth(FileModel):
         "when the wanted plane is a step or more away (each change stops the fin) [deg].",
     )  # fmt: skip
 
-    oblique_max_rotation: Real = Field(
-        0.0, ge=0.0, le=360.0,
-        description="oblique law: largest change of gamma at one decision [deg] (0: any; a "
-        "change holds beta at 0 for MODE_SWITCH_DURATION per 90 deg).",
-    )  # fmt: skip
-
-    oblique_heading_first: bool = Field(
-        False,
-        description="oblique law: a demand beyond the largest bias keeps its yaw part and "
-        "shortens its vertical part (false: scaled down along its direction).",
-    )
-
     @model_validator(mode="after")
     def _consistent(self) -> Depth:
+        if self.glide_angle >= self.pitch_limit:
+            raise ValueError(
+                f"glide_angle: {self.glide_angle:g} deg must be less than pitch_limit = "
+                f"{self.pitch_limit:g} deg (the loop needs pitch beyond the glide to correct)"
+            )
         if self.switch_heading_in >= self.switch_heading_out:
             raise ValueError(
                 f"switch_heading_in: {self.switch_heading_in:g} deg must be less than "

@@ -77,15 +77,13 @@ class DepthSettings:
     dwell: float
     max_gamma: float
     gamma_step: float
-    max_rotation: float = 0.0
-    heading_first: bool = False
-    base_tilt: float = math.pi / 2
-    yaw_weight: float = 1.0
+    update_period: float = 0.25
+    glide: float = math.tan(math.radians(6.0))
     pitch_sign: float = -1.0
 
     @classmethod
     def from_file(cls, depth: Depth, pitch_sign: float) -> DepthSettings:
-        """Settings of a validated ``depth`` block (degrees to radians)."""
+        """Settings of a validated ``depth`` block (degrees to radians, the glide as a slope)."""
         return cls(
             law=depth.law, frequency=depth.frequency, max_depth=depth.max_depth,
             pitch_limit=math.radians(depth.pitch_limit),
@@ -96,11 +94,8 @@ class DepthSettings:
             heading_out=math.radians(depth.switch_heading_out),
             depth_in=depth.switch_depth_in, depth_out=depth.switch_depth_out,
             dwell=depth.switch_dwell, max_gamma=math.radians(depth.oblique_max_tilt),
-            gamma_step=math.radians(depth.oblique_step),
-            max_rotation=math.radians(depth.oblique_max_rotation),
-            heading_first=depth.oblique_heading_first,
-            base_tilt=math.radians(depth.oblique_base_tilt), yaw_weight=depth.oblique_yaw_weight,
-            pitch_sign=pitch_sign,
+            gamma_step=math.radians(depth.oblique_step), update_period=depth.update_period,
+            glide=math.tan(math.radians(depth.glide_angle)), pitch_sign=pitch_sign,
         )  # fmt: skip
 
 
@@ -119,7 +114,13 @@ def pitch_sign(turn_sign: float) -> float:
 
 @dataclass(frozen=True)
 class VerticalLeg:
-    """A leg's depth profile: from (x0, y0, z0) to (x1, y1, z1) [m], horizontal length L."""
+    """A leg's depth profile: from (x0, y0, z0) to (x1, y1, z1) [m], horizontal length L.
+
+    ``glide``: the tangent of the glide angle the depth changes at (0: spread over the whole
+    leg, z_ref interpolated along it). With a glide, z_ref changes at that slope from the
+    leg's start and holds z1 from where it gets there (or over the whole leg if it is too
+    short for the glide), so that the vehicle is at the waypoint's depth before it arrives.
+    """
 
     x0: float
     y0: float
@@ -127,6 +128,7 @@ class VerticalLeg:
     x1: float
     y1: float
     z1: float
+    glide: float = 0.0
 
     @property
     def length(self) -> float:
@@ -134,18 +136,44 @@ class VerticalLeg:
         return math.hypot(self.x1 - self.x0, self.y1 - self.y0)
 
     @property
-    def climb_angle(self) -> float:
-        """The leg's own climb angle theta_leg = atan2(z0 - z1, L) [rad] (> 0 climbing)."""
-        return math.atan2(self.z0 - self.z1, self.length)
-
-    def reference_depth(self, x: float, y: float) -> float:
-        """z_ref at the foot of (x, y) on the leg: the depth interpolated along its length [m]."""
+    def slope(self) -> float:
+        """The reference's slope |dz_ref/ds| while it changes [-]."""
         length = self.length
         if length <= 1e-9:
+            return 0.0
+        linear = abs(self.z1 - self.z0) / length
+        return max(linear, self.glide)
+
+    def along(self, x: float, y: float) -> float:
+        """Horizontal distance s of the foot of (x, y) from the leg's start, within [0, L] [m]."""
+        length = self.length
+        if length <= 1e-9:
+            return 0.0
+        s = ((x - self.x0) * (self.x1 - self.x0) + (y - self.y0) * (self.y1 - self.y0)) / length
+        return min(length, max(0.0, s))
+
+    def climb_angle_at(self, x: float, y: float) -> float:
+        """The reference's own climb angle at (x, y) [rad] (> 0 climbing; 0 once it holds z1)."""
+        slope = self.slope
+        if slope == 0.0:
+            return 0.0
+        if abs(self.reference_depth(x, y) - self.z1) <= 1e-12:
+            return 0.0
+        return math.copysign(math.atan(slope), self.z0 - self.z1)
+
+    @property
+    def climb_angle(self) -> float:
+        """The leg's climb angle at its start [rad] (> 0 climbing)."""
+        return self.climb_angle_at(self.x0, self.y0)
+
+    def reference_depth(self, x: float, y: float) -> float:
+        """z_ref at the foot of (x, y) on the leg [m]."""
+        if self.length <= 1e-9:
             return self.z1
-        along = ((x - self.x0) * (self.x1 - self.x0) + (y - self.y0) * (self.y1 - self.y0)) / length
-        fraction = min(1.0, max(0.0, along / length))
-        return self.z0 + (self.z1 - self.z0) * fraction
+        change = self.slope * self.along(x, y)
+        if self.z1 >= self.z0:
+            return min(self.z1, self.z0 + change)
+        return max(self.z1, self.z0 - change)
 
 
 def commanded_pitch(
@@ -156,7 +184,7 @@ def commanded_pitch(
     Deeper than the reference (z > z_ref) commands nose up; ``trim`` is theta_trim [rad].
     """
     error = z - leg.reference_depth(x, y)
-    theta = leg.climb_angle + math.atan(error / settings.vertical_lookahead) + trim
+    theta = leg.climb_angle_at(x, y) + math.atan(error / settings.vertical_lookahead) + trim
     return max(-settings.pitch_limit, min(settings.pitch_limit, theta))
 
 
@@ -252,12 +280,7 @@ def limited_line(line: float, max_tilt: float) -> float:
 
 
 def oblique_choice(
-    settings: DepthSettings,
-    b_y: float,
-    b_z: float,
-    gamma_now: float,
-    max_bias: float,
-    max_tilt: float | None = None,
+    settings: DepthSettings, b_y: float, b_z: float, gamma_now: float, max_bias: float
 ) -> tuple[float, float]:
     """(gamma, bias) of the oblique law (module docstring, item 3) [rad].
 
@@ -265,34 +288,22 @@ def oblique_choice(
     horizontal and rounded to the grid; the running plane ``gamma_now`` is kept unless its line
     is a grid step or more further from the demand's than the wanted one. The new plane is the
     one nearest ``gamma_now`` on that line (:func:`nearest_plane`). A demand longer than
-    ``max_bias`` is scaled down along its direction (or, with ``heading_first``, keeps its yaw
-    part and shortens its vertical part); the bias is the demand's projection on the plane's
-    deflection.
+    ``max_bias`` is scaled down along its direction; the bias is the demand's projection on
+    the plane's deflection.
     """
     magnitude = math.hypot(b_y, b_z)
-    if magnitude > max_bias and settings.heading_first:  # b_y kept, b_z shortened to fit
-        b_y = max(-max_bias, min(max_bias, b_y))
-        b_z = math.copysign(math.sqrt(max(0.0, max_bias * max_bias - b_y * b_y)), b_z)
-    elif magnitude > max_bias:  # the demand's direction kept
+    if magnitude > max_bias:  # the demand's direction kept
         b_y, b_z = b_y * max_bias / magnitude, b_z * max_bias / magnitude
     gamma = gamma_now
     if magnitude >= SMALLEST_DEPTH_BIAS:
         raw = line_angle(b_y, b_z)
-        step = settings.gamma_step
-        tilt = settings.max_gamma if max_tilt is None else max_tilt
+        step, tilt = settings.gamma_step, settings.max_gamma
         wanted = (step * round(limited_line(raw, tilt) / step)) % math.pi
         wanted = limited_line(wanted, tilt)
         if line_gap(raw, plane_line(gamma_now)) - line_gap(raw, wanted) >= step - 1e-9:
             gamma = nearest_plane(wanted, gamma_now)
-            turn = settings.max_rotation
-            if turn > 0.0 and abs(gamma - gamma_now) > turn:
-                gamma = gamma_now + math.copysign(turn, gamma - gamma_now)
     t_y, t_z = deflection_direction(gamma)
-    weight = settings.yaw_weight  # least squares, the yaw part weighted (1: the projection)
-    if weight == 1.0:
-        bias = b_y * t_y + b_z * t_z
-    else:
-        bias = (weight * t_y * b_y + t_z * b_z) / (weight * t_y * t_y + t_z * t_z)
+    bias = b_y * t_y + b_z * t_z
     return gamma + 0.0, max(-max_bias, min(max_bias, bias))
 
 
@@ -322,30 +333,11 @@ def switch_mode(
     return SIDEWAYS
 
 
-def oblique_tilt(settings: DepthSettings, heading_error: float) -> float:
-    """The oblique law's tilt limit [rad]: ``max_gamma`` on course, ``base_tilt`` otherwise.
-
-    On course (|heading error| <= ``heading_in``) the plane may tilt up to ``max_gamma``; off
-    it, only ``base_tilt`` (near-horizontal planes keep the yaw authority and the fin's yaw
-    stabilisation that steep planes lose).
-    """
-    if abs(heading_error) <= settings.heading_in:
-        return settings.max_gamma
-    return min(settings.base_tilt, settings.max_gamma)
-
-
 def oblique_law(
-    settings: DepthSettings,
-    b_y: float,
-    b_z: float,
-    gamma_now: float,
-    frequency: float,
-    max_bias: float,
-    heading_error: float = 0.0,
+    settings: DepthSettings, b_y: float, b_z: float, gamma_now: float, frequency: float, max_bias: float
 ) -> FlappingParameters:
     """The ``oblique`` law's flapping parameters (plane and bias, :func:`oblique_choice`)."""
-    tilt = oblique_tilt(settings, heading_error)
-    gamma, bias = oblique_choice(settings, b_y, b_z, gamma_now, max_bias, tilt)
+    gamma, bias = oblique_choice(settings, b_y, b_z, gamma_now, max_bias)
     return biased_law(nearest_mode(gamma), bias, frequency, gamma=gamma)
 
 

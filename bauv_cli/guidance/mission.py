@@ -110,10 +110,6 @@ from bauv_cli.simulation.waypoints import distance_from_state
 #: is still passing the waypoint, and a full bias held from there built yaw rates that
 #: overshot mild turns onto short legs (docs/model.md, "The los law").
 ANTICIPATION_BIAS_FRACTION = 0.7
-#: Vertical bias, in ``max_bias``, beyond which a depth law flaps at the turn frequency [-]:
-#: at the cruise frequency the fin's mean force cannot pitch the trimmed vehicle under
-#: (docs/model.md, "Depth control (issue 19, item 3)").
-VERTICAL_EFFORT = 0.2
 #: Time constant of the los law's current estimate [s] (docs/model.md, "The los law").
 CURRENT_TIME_CONSTANT = 5.0
 
@@ -285,12 +281,13 @@ class _Mission:
         self.n_waypoints = len(waypoints)
         self.depth = depth
         points = [tuple(float(v) for v in start), *(tuple(float(v) for v in w) for w in waypoints)]
-        self.vertical_legs = tuple(VerticalLeg(*a, *b) for a, b in itertools.pairwise(points))
+        glide = depth.glide if depth is not None else 0.0
+        self.vertical_legs = tuple(VerticalLeg(*a, *b, glide) for a, b in itertools.pairwise(points))
         last = self.legs[-1]
         far = 1000.0  # the surfacing leg: the last leg continued, at the surface
         ahead = (last.x1 + far * math.cos(last.direction), last.y1 + far * math.sin(last.direction))
         self.surface_leg = LegFrame.between((last.x1, last.y1), ahead)
-        self.surface_vertical = VerticalLeg(last.x1, last.y1, 0.0, *ahead, 0.0)
+        self.surface_vertical = VerticalLeg(last.x1, last.y1, 0.0, *ahead, 0.0, glide)
         self.max_time = max_time
         self.coast_time = coast_time
         self.n_vehicle = model.n_states  # the path length comes after these
@@ -387,14 +384,11 @@ class _Mission:
             trim = trim_step(depth, trim, depth_error, t - state.t_at_update)
         theta_d = commanded_pitch(depth, vleg, x_v, y_v, z_v, trim)
         b_z = vertical_bias(depth, theta_d, float(x[4]), pitch_rate, settings.max_bias)
-        frequency = planar.frequency if planar.frequency > 0.0 else settings.cruise_frequency
-        if abs(b_z) > VERTICAL_EFFORT * settings.max_bias:
-            frequency = depth.frequency  # the mean fin force grows with f^2
+        frequency = depth.frequency  # every stroke of a 3-D mission: the fin's force grows with f^2
         state = replace(state, depth_trim=trim)
         if depth.law == "oblique":
             gamma_now = state.command.plane_angle
-            error = self.course_error(x, state)
-            command = oblique_law(depth, planar.bias, b_z, gamma_now, frequency, settings.max_bias, error)
+            command = oblique_law(depth, planar.bias, b_z, gamma_now, frequency, settings.max_bias)
             return command, state
         mode = self.depth_mode(t, x, state, depth_error)
         if mode != state.swim_mode:
@@ -403,6 +397,8 @@ class _Mission:
             state = replace(state, mode_leg=state.leg)
         if mode == DORSOVENTRAL:
             return biased_law(DORSOVENTRAL, b_z, frequency), state
+        if planar.frequency > 0.0 and planar.frequency != frequency:
+            planar = replace(planar, frequency=frequency)
         return planar, state
 
     def course_error(self, x: np.ndarray, state: MissionState) -> float:
@@ -634,6 +630,8 @@ def run_mission(
     check_step(model.propulsion, sim.dt)
     settings = guidance_settings(vehicle, mission)
     depth = depth_settings(mission, settings)
+    if depth is not None:  # the vertical loop's decision rate (docs/model.md, "Depth control")
+        settings = replace(settings, update_period=depth.update_period)
     waypoints = np.array(mission.waypoints, dtype=float)
     current = current_array(mission.environment.current)
     flight = _Mission(

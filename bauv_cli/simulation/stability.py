@@ -293,3 +293,114 @@ def predicted_onset(
     heading = np.concatenate(([0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t))))
     beyond = np.flatnonzero(heading > threshold)
     return float(t[beyond[0]]) if beyond.size else math.inf
+
+
+# -- issue 19, item 3: the coupled linearisation in an oblique plane -------------------------
+
+#: Body velocity indices of the coupled linearisation: v, w, q, r.
+COUPLED_AXES = (1, 2, 4, 5)
+
+
+@dataclass(frozen=True)
+class PlaneAngleStability:
+    """Coupled sway-heave-pitch-yaw stability of straight submerged cruise in the plane ``gamma``.
+
+    ``fin``: the fin's 4 x 4 derivative block d(Y, Z, M, N)/d(v, w, q, r) (row-major);
+    ``growth_hull``/``growth``: the largest real part of the eigenvalues of the coupled system
+    (v, w, q, r, theta) of the hull alone / hull plus fin [1/s]; ``sway_yaw``, ``heave_pitch``:
+    the same of each plane's 2 x 2 block alone (the fin's cross terms left out).
+    """
+
+    gamma: float
+    speed: float
+    frequency: float
+    fin: tuple[float, ...]
+    growth_hull: float
+    growth: float
+    sway_yaw: float
+    heave_pitch: float
+
+    def as_dict(self) -> dict[str, object]:
+        """Plain mapping for result files."""
+        return asdict(self)
+
+
+def _fin_block(model: PropulsionModel, params, speed: float) -> np.ndarray:
+    """d(Y, Z, M, N)/d(v, w, q, r) of the fin's cycle-mean wrench under ``params`` (4 x 4)."""
+    generator = FlappingGenerator.start(params)
+    times = np.arange(SAMPLES_PER_PERIOD) / (SAMPLES_PER_PERIOD * params.frequency)
+    axes = list(COUPLED_AXES)
+
+    def mean(index: int, step: float) -> np.ndarray:
+        nu = np.array([speed, 0.0, 0.0, 0.0, 0.0, 0.0])
+        nu[index] = step
+        wrench = np.mean([propulsion_step(model, t, np.zeros(0), nu, generator).wrench for t in times], 0)
+        return wrench[axes]
+
+    columns = [(mean(i, STEP) - mean(i, -STEP)) / (2 * STEP) for i in axes]
+    return np.column_stack(columns)
+
+
+def plane_angle_stability(
+    vehicle: Vehicle, gamma: float, speed: float, *, frequency: float = 2.0,
+    plant: PlantModel | None = None, propulsion: PropulsionModel | None = None,
+) -> PlaneAngleStability:  # fmt: skip
+    """Linear stability of straight, fully submerged cruise flapping full range in the plane ``gamma``.
+
+    As :func:`mode_stability`, with the hull's coefficients at ``gamma`` (blended,
+    ``plane_coefficients``) and the fin's derivatives under full-range flapping in the plane
+    ``gamma`` [rad] at ``frequency`` [Hz]; in an oblique plane the fin's cross terms (a sway
+    velocity makes a heave force and a pitch moment, and so on) couple the two planes, so the
+    growth rate is that of the coupled system M (v, w, q, r)_dot = D (v, w, q, r) + K theta,
+    theta_dot = q, with K = (0, 0, -W z_g, 0).
+    """
+    from bauv_cli.propulsion.flapping import FlappingParameters
+
+    if plant is None:
+        plant = build_plant(vehicle)
+    if propulsion is None:
+        propulsion = build_propulsion_model(vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=IDEAL)
+    c = plant.plane_coefficients(gamma)
+    m, (x_g, _, z_g), (_, i_yy, i_zz) = plant.mass, plant.r_g, plant.inertia
+    u = speed
+    mass = np.zeros((4, 4))
+    mass[np.ix_([0, 3], [0, 3])] = [
+        [m - c["Y_vdot"], m * x_g - c["Y_rdot"]],
+        [m * x_g - c["N_vdot"], i_zz - c["N_rdot"]],
+    ]
+    mass[np.ix_([1, 2], [1, 2])] = [
+        [m - c["Z_wdot"], -m * x_g - c["Z_qdot"]],
+        [-m * x_g - c["M_wdot"], i_yy - c["M_qdot"]],
+    ]
+    hull = np.zeros((4, 4))
+    hull[np.ix_([0, 3], [0, 3])] = [
+        [c["Y_uv"] * u, c["Y_ur"] * u - m * u],
+        [c["N_uv"] * u, c["N_ur"] * u - m * x_g * u],
+    ]
+    hull[np.ix_([1, 2], [1, 2])] = [
+        [c["Z_uw"] * u, c["Z_uq"] * u + m * u],
+        [c["M_uw"] * u, c["M_uq"] * u - m * x_g * u],
+    ]
+    law = flapping_case("sideways", "full", frequency)
+    params = FlappingParameters(
+        mode=law.mode, amplitude=law.amplitude, frequency=frequency, case=1, gamma=gamma
+    )
+    fin = _fin_block(propulsion, params, u)
+    stiffness = -plant.weight * z_g
+
+    def growth(damping: np.ndarray) -> float:
+        a = np.linalg.solve(mass, damping)
+        k = np.linalg.solve(mass, np.array([0.0, 0.0, stiffness, 0.0]))
+        system = np.zeros((5, 5))
+        system[:4, :4], system[:4, 4], system[4, 2] = a, k, 1.0
+        return float(np.max(np.linalg.eigvals(system).real))
+
+    total = hull + fin
+    lateral = [0, 3]
+    vertical = [1, 2]
+    sway_yaw = growth_rate(mass[np.ix_(lateral, lateral)], total[np.ix_(lateral, lateral)])
+    heave_pitch = growth_rate(mass[np.ix_(vertical, vertical)], total[np.ix_(vertical, vertical)], stiffness)
+    return PlaneAngleStability(
+        gamma=gamma, speed=speed, frequency=frequency, fin=tuple(float(f) for f in fin.ravel()),
+        growth_hull=growth(hull), growth=growth(total), sway_yaw=sway_yaw, heave_pitch=heave_pitch,
+    )  # fmt: skip
