@@ -181,6 +181,8 @@ def test_planar_missions_have_no_depth_control():
         ({"depth": {"pitch_lim": 10.0}}, "depth.pitch_lim"),
         ({"depth": {"switch_depth_in": 0.1, "switch_depth_out": 0.2}}, "depth.switch_depth_out"),
         ({"depth": {"frequency": 6.0}}, "depth.frequency"),
+        ({"depth": {"glide_angle": 20.0}}, "depth.glide_angle"),
+        ({"depth": {"update_period": 0.0}}, "depth.update_period"),
     ],
 )  # fmt: skip
 def test_bad_depth_settings_are_input_errors(tmp_path, changes, field):
@@ -227,11 +229,6 @@ def _entries_in_3d(data: dict[str, np.ndarray], waypoints, radius: float) -> lis
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 19 acceptance not met: the trimmed vehicle porpoises when submerged and veers "
-    "in steep planes; see docs/model.md, 'Depth control (issue 19, item 3)'",
-)
 def test_the_dive_tour_reaches_every_waypoint_in_3d(tmp_path):
     """Acceptance: every waypoint within the radius in 3-D (from trajectory.csv), E_rel >= 75 %."""
     import json

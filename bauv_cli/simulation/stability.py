@@ -27,7 +27,7 @@ from bauv_cli.config.schema import Vehicle
 from bauv_cli.dynamics.plant import PlantModel, build_plant
 from bauv_cli.propulsion.controller import IDEAL, PropulsionModel, build_propulsion_model, propulsion_step
 from bauv_cli.propulsion.fin_load import CaudalFinLoad, fin_load_model
-from bauv_cli.propulsion.flapping import FlappingGenerator, flapping_case
+from bauv_cli.propulsion.flapping import FlappingGenerator, FlappingParameters, flapping_case
 
 #: Samples per flapping period of the cycle mean, and the velocity step of the differences.
 SAMPLES_PER_PERIOD = 200
@@ -354,8 +354,6 @@ def plane_angle_stability(
     growth rate is that of the coupled system M (v, w, q, r)_dot = D (v, w, q, r) + K theta,
     theta_dot = q, with K = (0, 0, -W z_g, 0).
     """
-    from bauv_cli.propulsion.flapping import FlappingParameters
-
     if plant is None:
         plant = build_plant(vehicle)
     if propulsion is None:
