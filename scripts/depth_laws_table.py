@@ -8,8 +8,11 @@ depth law (``depth.law`` replaced, everything else as in the file); the columns 
   (in order: waypoint i counts when the vehicle comes within the radius of it after it has
   come within the radius of waypoint i - 1), of all;
 * **E_rel**: the mean leg efficiency I_D / R_D over the reached legs [%] (the leg table's);
-* **max |dz|**: the largest depth error against the leg's interpolated depth (the vertical
-  loop's own reference) until the last arrival or the end [m];
+* **max |dz|**: the largest depth error against the leg's depth reference (the vertical
+  loop's own: the glide from the leg's start, then the waypoint's depth) until the last
+  arrival or the end [m];
+* **max |theta|**: the largest pitch over the same span [deg];
+* **worst miss**: the largest closest 3-D approach to a waypoint, in order [m];
 * **time**: the last arrival [s] (the run's end when unreached);
 * **changes**: plane changes flown (transitions of gamma, beta held at 0);
 * **W+ / W net**: limb work over the plane changes, int sum_i F_i d_dot_i dt over each
@@ -56,7 +59,8 @@ def reached_in_3d(points: np.ndarray, waypoints: np.ndarray, radius: float) -> l
 def depth_error(run, points: np.ndarray, leg_index: np.ndarray, stop: int) -> float:
     """Largest |z - z_ref| against each active leg's interpolated depth up to sample ``stop`` [m]."""
     corners = [run.start, *run.waypoints]
-    legs = [VerticalLeg(*a, *b) for a, b in itertools.pairwise(corners)]
+    glide = run.depth.glide if run.depth is not None else 0.0
+    legs = [VerticalLeg(*a, *b, glide) for a, b in itertools.pairwise(corners)]
     errors = [
         abs(points[i, 2] - legs[int(leg_index[i])].reference_depth(points[i, 0], points[i, 1]))
         for i in range(stop)
@@ -105,7 +109,14 @@ def measure(path: Path, law: str) -> dict:
     changes, positive, net = transition_work(result.output, moving, times)
     hold, segments = dorsoventral_hold(gamma, moving, result.state("psi"))
     table = leg_table(run)
+    misses, first = [], 0
+    for target in waypoints:  # the closest approach to each waypoint after the previous one's
+        gaps = np.linalg.norm(points[first:] - target, axis=1)
+        first += int(np.argmin(gaps))
+        misses.append(float(gaps.min()))
     return {
+        "pitch": float(np.degrees(np.max(np.abs(result.state("theta")[:stop])))),
+        "miss": max(misses),
         "reached": f"{len(reached)}/{len(waypoints)}",
         "E_rel": table.average_efficiency,
         "dz": depth_error(run, points, leg_index, stop),
@@ -125,17 +136,18 @@ def _cell(value, fmt: str) -> str:
 
 def main(argv: list[str]) -> None:
     paths = [Path(a) for a in argv] or [REPO / "missions" / name for name in MISSIONS]
-    print("| mission | law | reached (3-D) | mean E_rel % | max \\|dz\\| m | time s | plane changes "
-          "| W+ J | W net J | DV hold deg (segments) |")  # fmt: skip
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| mission | law | reached (3-D) | worst miss m | mean E_rel % | max \\|dz\\| m "
+          "| max \\|theta\\| deg | time s | plane changes | W+ J | W net J | DV hold deg (segments) |")  # fmt: skip
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for path in paths:
         for law in LAWS:
             m = measure(path, law)
             time = _cell(m["time"], ".1f") + ("" if m["complete"] else " (end)")
             hold = f"{_cell(m['hold'], '.1f')} ({m['segments']})"
             print(
-                f"| {path.stem} | {law} | {m['reached']} | {_cell(m['E_rel'], '.1f')} | {m['dz']:.2f} | "
-                f"{time} | {m['changes']} | {m['W+']:.3f} | {m['Wnet']:.3f} | {hold} |",
+                f"| {path.stem} | {law} | {m['reached']} | {m['miss']:.2f} | {_cell(m['E_rel'], '.1f')} | "
+                f"{m['dz']:.2f} | {m['pitch']:.1f} | {time} | {m['changes']} | {m['W+']:.3f} | "
+                f"{m['Wnet']:.3f} | {hold} |",
                 flush=True,
             )
 
