@@ -137,7 +137,8 @@ def _cell(value, fmt: str) -> str:
 def main(argv: list[str]) -> None:
     paths = [Path(a) for a in argv] or [REPO / "missions" / name for name in MISSIONS]
     print("| mission | law | reached (3-D) | worst miss m | mean E_rel % | max \\|dz\\| m "
-          "| max \\|theta\\| deg | time s | plane changes | W+ J | W net J | DV hold deg (segments) |")  # fmt: skip
+          "| max \\|theta\\| deg | time s | plane changes | W+ J | W net J "
+          "| DV hold deg (segments) |")  # fmt: skip
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for path in paths:
         for law in LAWS:
