@@ -282,8 +282,9 @@ def test_the_oblique_law_never_flies_the_unstable_dorsoventral_plane():
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured 13.8 deg on the tour: dorsoventral yaw grows ~1 /s and the way back to "
-    "sideways (neutral point, 0.5 s transition) outlasts the 10 deg (docs/model.md)",
+    reason="measured 16.4 deg on the tour (8 segments, 5 Hz, 0.25 s decisions): dorsoventral "
+    "yaw grows ~1-1.5 /s and the way back to sideways (neutral point, 0.5 s transition) "
+    "outlasts the 10 deg (docs/model.md)",
 )
 def test_the_switch_law_holds_the_heading_in_every_dorsoventral_segment():
     """Acceptance: within 10 deg of the heading at each dorsoventral segment's start."""
