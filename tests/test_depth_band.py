@@ -104,3 +104,28 @@ def test_a_3d_mission_flaps_at_the_depth_frequency_and_decides_at_its_period(tri
     updates = [r.time for r in run.result.events if r.name == "update"]
     assert len(updates) >= 10  # 6 s at 0.4 s
     assert np.allclose(np.diff(updates), 0.4, atol=1e-6)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["lawnmower-2m", "staircase", "descending-square"])
+def test_the_other_3d_missions_reach_every_waypoint_in_3d(tmp_path, name):
+    """The same law and settings as the tour: every waypoint within the radius in 3-D,
+    recomputed from trajectory.csv, and mean E_rel >= 75 %."""
+    import json
+    from pathlib import Path
+
+    from bauv_cli.config.loading import load_mission
+    from tests.helpers import run_bauv
+    from tests.test_depth_control import _entries_in_3d, _trajectory
+
+    mission_file = Path(__file__).resolve().parents[1] / "missions" / f"{name}.yaml"
+    mission = load_mission(mission_file)
+    assert mission.depth is None or mission.depth.law == "oblique"
+    out = tmp_path / name
+    result = run_bauv(["mission", str(mission_file), "--out", str(out), "--quiet"], tmp_path, timeout=900)
+    assert (out / "trajectory.csv").exists(), result.stderr
+    entries = _entries_in_3d(_trajectory(out), mission.waypoints, mission.guidance.radius)
+    assert all(t is not None for t in entries), entries
+    efficiencies = [leg["efficiency"] for leg in json.loads((out / "summary.json").read_text())["legs"]]
+    assert None not in efficiencies and np.mean(efficiencies) >= 75.0
+    assert result.returncode == 0

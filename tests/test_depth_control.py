@@ -182,6 +182,7 @@ def test_planar_missions_have_no_depth_control():
         ({"depth": {"switch_depth_in": 0.1, "switch_depth_out": 0.2}}, "depth.switch_depth_out"),
         ({"depth": {"frequency": 6.0}}, "depth.frequency"),
         ({"depth": {"glide_angle": 20.0}}, "depth.glide_angle"),
+        ({"depth": {"oblique_base_tilt": 45.0}}, "depth.oblique_base_tilt"),  # removed, round 2
         ({"depth": {"update_period": 0.0}}, "depth.update_period"),
     ],
 )  # fmt: skip
