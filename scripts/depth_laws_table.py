@@ -1,8 +1,12 @@
 """The three depth laws on the same 3-D missions (issue 19, item 3): a markdown table.
 
 Usage: ``python scripts/depth_laws_table.py [MISSION.yaml ...]`` (default: the four 3-D
-missions below, each on its own vehicle, ``bauv-trimmed``). Every mission is flown once per
-depth law (``depth.law`` replaced, everything else as in the file); the columns are
+missions below, each on its own vehicle, ``bauv-trimmed``), or
+``python scripts/depth_laws_table.py --tours SEED COUNT`` (random 3-D tours the law was not
+tuned on: :func:`~bauv_cli.campaign.tours.draw_tour` with a 40 m box, legs of 6-20 m, 3-5
+waypoints at 0.5-2.5 m, the default sharp turns; the guidance block of ``dive-tour.yaml``).
+Every mission is flown once per depth law (``depth.law`` replaced, everything else as in the
+file); the columns are
 
 * **reached**: waypoints reached within the radius in 3-D, recomputed from the trajectory
   (in order: waypoint i counts when the vehicle comes within the radius of it after it has
@@ -134,7 +138,36 @@ def _cell(value, fmt: str) -> str:
     return "–" if value is None else format(value, fmt)
 
 
+def tour_files(seed: int, count: int, directory: Path) -> list[Path]:
+    """Mission files of ``count`` random 3-D tours drawn from ``seed``, written into ``directory``."""
+    import yaml
+
+    from bauv_cli.campaign.tours import draw_tour
+    from bauv_cli.config.campaign import Tours
+
+    spec = Tours(count=count, seed=seed, box=40.0, leg_length=(6.0, 20.0), depth=(0.5, 2.5), waypoints=(3, 5))
+    base = yaml.safe_load((REPO / "missions" / "dive-tour.yaml").read_text())
+    base["vehicle"] = str(REPO / "configs" / "bauv-trimmed.yaml")
+    paths = []
+    for k in range(count):
+        tour = draw_tour(spec, k)
+        mission = dict(base, name=f"tour-{seed}-{k}")
+        attitude = [0.0, 0.0, tour.heading_deg]
+        mission["initial_state"] = {"position": list(tour.start), "attitude_deg": attitude}
+        mission["waypoints"] = [list(w) for w in tour.waypoints]
+        mission["simulation"] = {"max_time": spec.time_margin + spec.time_per_metre * tour.length}
+        path = directory / f"tour-{seed}-{k}.yaml"
+        path.write_text(yaml.safe_dump(mission))
+        paths.append(path)
+    return paths
+
+
 def main(argv: list[str]) -> None:
+    if argv[:1] == ["--tours"]:
+        import tempfile
+
+        directory = Path(tempfile.mkdtemp(prefix="bauv-tours-"))
+        argv = [str(p) for p in tour_files(int(argv[1]), int(argv[2]), directory)]
     paths = [Path(a) for a in argv] or [REPO / "missions" / name for name in MISSIONS]
     print("| mission | law | reached (3-D) | worst miss m | mean E_rel % | max \\|dz\\| m "
           "| max \\|theta\\| deg | time s | plane changes | W+ J | W net J "

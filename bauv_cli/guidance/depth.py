@@ -1,12 +1,17 @@
 """Depth control of 3-D missions (issue 19, item 3): the vertical loop and three depth laws.
 
-The planar law (``los`` by default) keeps steering the heading; this module adds depth:
+The planar law (``los`` by default) keeps steering the heading; this module adds depth. A 3-D
+mission flies every stroke at the depth block's ``frequency`` and decides every
+``update_period`` (docs/model.md, "Depth control (issue 19, item 3)": the fin's authority grows
+with f^2, and the loop must out-damp the hull's pitch anti-damping M_uq u).
 
-1. **Vertical LOS.** The leg's depth is interpolated along its horizontal length,
-   z_ref(s) = z_0 + (z_1 - z_0) clip(s / L, 0, 1); the commanded pitch is
-   theta_d = theta_leg + atan((z - z_ref) / Delta_z) + theta_trim, with theta_leg the leg's
-   own climb angle, Delta_z the vertical lookahead and theta_trim an integral of the depth
-   error (the net buoyancy's trim), saturated at the mission's ``pitch_limit``.
+1. **Vertical LOS.** The leg's depth reference glides: z_ref changes at the glide angle from
+   the leg's start, then holds the waypoint's depth (a leg too short for the glide changes
+   depth all along it); the commanded pitch is
+   theta_d = theta_ref + atan((z - z_ref) / Delta_z) + theta_trim, with theta_ref the glide's
+   own climb angle while it changes (0 after), Delta_z the vertical lookahead and theta_trim
+   an integral of the depth error (the net buoyancy's trim), saturated at the mission's
+   ``pitch_limit``.
 2. **Pitch to bias.** b_z = pitch_sign clip(k_theta (theta_d - theta - T_theta q_mean),
    +-b_max): the vertical component of the fin's bias, in the dorsoventral naming (positive
    deflects the trailing edge to the bottom). ``pitch_sign`` is the sign of the nose-up pitch
@@ -25,7 +30,8 @@ The planar law (``los`` by default) keeps steering the heading; this module adds
    * ``oblique``: the plane angle gamma and the bias b chosen together so that the deflection
      b t(gamma) of the fin's centre line equals (b_y, b_z) (the mean fin force is opposite the
      deflection and proportional to it: tests/test_oblique_plane.py), gamma on a grid of
-     ``oblique_step``, its line tilted at most ``oblique_max_gamma`` from the horizontal,
+     ``oblique_step``, its line tilted at most ``oblique_max_tilt`` from the horizontal (the
+     top of the band of planes that damp both sway-yaw and heave-pitch: ``plane_angle_stability``),
      changed only when the wanted plane is a step or more closer to the demand (each change
      holds beta at 0 while gamma rotates); gamma may run over a whole turn, +-180 deg, so the
      plane rotates continuously through the vertical.
