@@ -181,6 +181,9 @@ def test_planar_missions_have_no_depth_control():
         ({"depth": {"pitch_lim": 10.0}}, "depth.pitch_lim"),
         ({"depth": {"switch_depth_in": 0.1, "switch_depth_out": 0.2}}, "depth.switch_depth_out"),
         ({"depth": {"frequency": 6.0}}, "depth.frequency"),
+        ({"depth": {"glide_angle": 20.0}}, "depth.glide_angle"),
+        ({"depth": {"oblique_base_tilt": 45.0}}, "depth.oblique_base_tilt"),  # removed, round 2
+        ({"depth": {"update_period": 0.0}}, "depth.update_period"),
     ],
 )  # fmt: skip
 def test_bad_depth_settings_are_input_errors(tmp_path, changes, field):
@@ -227,11 +230,6 @@ def _entries_in_3d(data: dict[str, np.ndarray], waypoints, radius: float) -> lis
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 19 acceptance not met: the trimmed vehicle porpoises when submerged and veers "
-    "in steep planes; see docs/model.md, 'Depth control (issue 19, item 3)'",
-)
 def test_the_dive_tour_reaches_every_waypoint_in_3d(tmp_path):
     """Acceptance: every waypoint within the radius in 3-D (from trajectory.csv), E_rel >= 75 %."""
     import json
@@ -285,8 +283,9 @@ def test_the_oblique_law_never_flies_the_unstable_dorsoventral_plane():
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured 13.8 deg on the tour: dorsoventral yaw grows ~1 /s and the way back to "
-    "sideways (neutral point, 0.5 s transition) outlasts the 10 deg (docs/model.md)",
+    reason="measured 16.4 deg on the tour (8 segments, 5 Hz, 0.25 s decisions): dorsoventral "
+    "yaw grows ~1-1.5 /s and the way back to sideways (neutral point, 0.5 s transition) "
+    "outlasts the 10 deg (docs/model.md)",
 )
 def test_the_switch_law_holds_the_heading_in_every_dorsoventral_segment():
     """Acceptance: within 10 deg of the heading at each dorsoventral segment's start."""
