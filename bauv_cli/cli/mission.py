@@ -64,7 +64,8 @@ def mission(
     mission_file: Annotated[
         Path,
         typer.Argument(
-            help="Mission file (YAML), or the name of a built-in one (paper-table4, paper-table5, square).",
+            help="Mission file (YAML), or the name of a built-in one "
+            "(paper-table4, paper-table5, square, dive-tour).",
             metavar="MISSION.yaml",
         ),
     ],
