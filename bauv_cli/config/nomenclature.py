@@ -170,7 +170,7 @@ SCHEMA_CAMPAIGN = "bauv.campaign/1"
 SCHEMA_CALIBRATION = "bauv.calibration/2"
 SCHEMA_MANEUVER = "bauv.maneuver/1"
 #: The manoeuvring trials of ``bauv maneuver KIND`` (bauv_cli.guidance.maneuver.OUTCOMES).
-MANEUVER_KINDS = ("turning-circle", "zigzag")
+MANEUVER_KINDS = ("turning-circle", "zigzag", "speed")
 #: The kind of result each schema tag marks (``bauv report`` and ``bauv plot`` tell them apart so).
 RESULT_KINDS: dict[str, str] = {
     SCHEMA_COEFFS: "coeffs",

@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from bauv_cli.config.errors import InputError
+from bauv_cli.config.errors import InputError, SimulationError
 from bauv_cli.config.nomenclature import MAX_FREQUENCY, MIN_FREQUENCY
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import DEFAULT_DT, SimulationSettings
@@ -52,8 +52,10 @@ from bauv_cli.simulation.events import EventOutcome, StateEvent
 from bauv_cli.simulation.integrator import TIME_TOLERANCE, simulate
 from bauv_cli.simulation.maneuver_metrics import (
     APPROACH_WINDOW,
+    SpeedSamples,
     Track,
     approach_heading,
+    speed_figures,
     turning_circle_figures,
     zigzag_figures,
 )
@@ -66,6 +68,7 @@ from bauv_cli.simulation.swim import (
     compiled_swim,
     initial_swim_state,
     limb_reports,
+    submerged_check,
     swim_outputs,
     swim_rhs,
 )
@@ -424,7 +427,7 @@ def run_maneuver(
 #: ManeuverRun. The two-phase trials share :func:`run_maneuver`; a trial of another shape
 #: (``speed``: several straight runs; ``pullout``) adds its own runner here and its name to
 #: ``config.nomenclature.MANEUVER_KINDS`` (what the CLI accepts).
-TRIALS: dict[str, Callable[..., ManeuverRun]] = {kind: run_maneuver for kind in OUTCOMES}
+TRIALS: dict[str, Callable[..., Any]] = {kind: run_maneuver for kind in OUTCOMES}
 
 
 def run_trial(
@@ -438,3 +441,206 @@ def run_trial(
     if settings.kind not in TRIALS:
         raise ValueError(f"unknown manoeuvring trial {settings.kind!r}; known: {', '.join(TRIALS)}")
     return TRIALS[settings.kind](vehicle, settings, progress, plant=plant)
+
+
+# -- the speed-power curve (issue 20, item 3) -------------------------------------------------
+#: The speed trial's flapping frequencies for the paper's vehicle [Hz] (Froude-scaled for others).
+PAPER_SPEED_FREQUENCIES = (1.0, 1.5, 2.0, 2.5, 3.0, 3.5)
+#: Settled: largest (max - min) / mean of the stroke-mean speeds over the window [-] (the
+#: turning circle's approach band).
+SPEED_BAND = APPROACH_SPEED_BAND
+#: The window of whole strokes over which a point must be steady and is averaged, and the
+#: longest run of a point, for the paper's vehicle (Froude-scaled) [s].
+SPEED_WINDOW, MAX_SPEED_TIME = 10.0, 120.0
+
+
+@dataclass(frozen=True)
+class SpeedSettings:
+    """What the speed trial flies (SI; ``frequencies`` None: Froude-scaled, :func:`resolved`)."""
+
+    kind: str = "speed"
+    frequencies: tuple[float, ...] | None = None
+    case: str = "full"
+    window: float | None = None
+    max_time: float | None = None
+    dt: float = DEFAULT_DT
+    output_rate: float = 50.0
+
+    def resolved(self, vehicle: Vehicle) -> SpeedSettings:
+        """The settings with the vehicle's Froude-scaled defaults filled in.
+
+        Frequencies 1.0-3.5 Hz by 0.5 Hz times sqrt(0.6446 / L) (within the mechanism's
+        range), window 10 s and longest run 120 s, both times sqrt(L / 0.6446).
+        """
+        scale = math.sqrt(vehicle.hull.l / PAPER_LENGTH)
+        frequencies = self.frequencies
+        if frequencies is None:
+            frequencies = tuple(
+                round(min(MAX_FREQUENCY, max(MIN_FREQUENCY, f / scale)), 6) for f in PAPER_SPEED_FREQUENCIES
+            )
+        flapping_case(SIDEWAYS, self.case, frequencies[0])  # a bad case: ValueError here
+        return replace(
+            self, frequencies=tuple(frequencies),
+            window=self.window or round(SPEED_WINDOW * scale, 3),
+            max_time=self.max_time or round(MAX_SPEED_TIME * scale, 3),
+        )  # fmt: skip
+
+    def as_dict(self) -> dict[str, Any]:
+        """The settings as plain values (the summary's ``settings`` block)."""
+        values = {name: getattr(self, name) for name in self.__dataclass_fields__}
+        values["frequencies"] = list(values["frequencies"] or ())
+        return values
+
+
+@dataclass(frozen=True)
+class SpeedPoint:
+    """One frequency of the speed trial: its open-loop run from rest and its figures."""
+
+    frequency: float
+    case: str
+    result: SimulationResult | None
+    figures: dict[str, Any]
+    settled: bool
+    reason: str
+    actuator: ActuatorReport | None
+    tracking: TrackingReport | None
+    fin_flow: FinFlowReport | None
+
+
+@dataclass(frozen=True)
+class SpeedRun:
+    """A finished speed trial: one :class:`SpeedPoint` per frequency."""
+
+    kind: str
+    settings: SpeedSettings
+    points: tuple[SpeedPoint, ...]
+
+    @property
+    def settled(self) -> bool:
+        """Whether every point settled."""
+        return all(point.settled for point in self.points)
+
+    @property
+    def reason(self) -> str:
+        """Why the points that did not settle did not, one a line."""
+        return "; ".join(f"{p.frequency:g} Hz: {p.reason}" for p in self.points if not p.settled)
+
+
+@dataclass(frozen=True)
+class SpeedState:
+    """A speed run's discrete state: the generator (never changed) and the last stroke ends."""
+
+    generator: FlappingGenerator
+    next_check: float
+    strokes: tuple[tuple[float, float, float, float], ...] = ()
+
+
+def speed_check(period: float, n: int) -> Callable[[float, np.ndarray, SpeedState], EventOutcome]:
+    """The stroke-end check of a speed run: ``n`` steady strokes end it."""
+
+    def check(t: float, x: np.ndarray, state: SpeedState) -> EventOutcome:
+        strokes = (*state.strokes, (t, float(x[0]), float(x[1]), float(x[5])))[-(n + 1) :]
+        new = replace(state, strokes=strokes, next_check=state.next_check + period)
+        if len(strokes) <= n:
+            return EventOutcome(params=new)
+        steady = band(stroke_means(strokes)[0]) <= SPEED_BAND
+        return EventOutcome(params=new, terminal=steady, info={"steady": True} if steady else {})
+
+    return check
+
+
+def _speed_generator(state: SpeedState) -> FlappingGenerator:
+    return state.generator
+
+
+def speed_samples(result: SimulationResult) -> SpeedSamples:
+    """The samples of a run that :func:`speed_figures` uses (limb power from the outputs)."""
+    power = sum(result.output(f"F_{i}") * result.output(f"d_dot_{i}") for i in (1, 2, 3))
+    return SpeedSamples(
+        t=result.time, x=result.state("x"), y=result.state("y"), psi=result.state("psi"),
+        theta=result.state("theta"), beta=result.output("beta"), power=np.asarray(power),
+    )  # fmt: skip
+
+
+#: The figures of a point, null when it did not settle (io.maneuver's units name them).
+SPEED_FIGURES = (
+    "speed", "mean_power", "cost_of_transport", "strouhal", "trailing_edge_excursion",
+    "distance_per_beat", "heading_swing_deg", "pitch_swing_deg",
+)  # fmt: skip
+
+
+def fly_speed_point(
+    vehicle: Vehicle, model: SwimModel, settings: SpeedSettings, frequency: float,
+    use_compiled: bool = True, progress: Callable[[float], None] | None = None,
+) -> SpeedPoint:  # fmt: skip
+    """One point: the case at ``frequency`` from rest at the origin until settled or max_time.
+
+    The run is :func:`~bauv_cli.simulation.swim.run_swim`'s of a one-entry schedule (the
+    stroke-end checks change nothing but their own record and take no extra steps), so an
+    open-loop scenario of that case, frequency and duration flies the same trajectory.
+    """
+    period = 1.0 / frequency
+    n = math.ceil(settings.window / period - 1e-9)
+    generator = FlappingGenerator.start(flapping_case(SIDEWAYS, settings.case, frequency), 0.0)
+    state = SpeedState(generator=generator, next_check=period)
+    tolerance = TIME_TOLERANCE * settings.dt
+    event = StateEvent.clock("stroke", lambda p: p.next_check - tolerance, speed_check(period, n))
+    compiled = compiled_swim(model, generator_of=_speed_generator) if use_compiled else None
+    swim, sampled = swim_rhs(model), swim_outputs(model)
+    sim = SimulationSettings(dt=settings.dt, output_rate=settings.output_rate, duration=settings.max_time)
+    nulls = dict.fromkeys(SPEED_FIGURES)
+    try:
+        result = simulate(
+            lambda t, x, s: swim(t, x, s.generator), initial_swim_state(model, generator, np.zeros(6), np.zeros(6)),
+            sim, params=state, state_names=model.state_names, state_events=[event],
+            outputs=lambda t, x, s: sampled(t, x, s.generator), output_names=SWIM_OUTPUT_NAMES,
+            progress=progress, compiled=compiled,
+            state_check=None if compiled is not None else submerged_check(model.plant),
+        )  # fmt: skip
+    except SimulationError as exc:
+        return SpeedPoint(frequency, settings.case, None, {**nulls, "settle_time": None}, False,
+                          f"the run stopped: {exc}", None, None, None)  # fmt: skip
+    theta = result.state("theta")
+    extra = {"theta_min_deg": math.degrees(float(np.min(theta))), "theta_max_deg": math.degrees(float(np.max(theta)))}
+    strokes = result.params.strokes
+    actuator, tracking = limb_reports(vehicle, result.output)
+    flow = fin_flow_report(result.output("fin_axial_flow"))
+    if result.stop_reason != "event stroke":
+        last = band(stroke_means(strokes)[0]) if len(strokes) > 1 else math.inf
+        reason = (
+            f"the stroke-mean speed did not settle within {100 * SPEED_BAND:g} % over {n} strokes "
+            f"({settings.window:g} s) in max_time = {settings.max_time:g} s (last window: {100 * last:.3g} %; "
+            f"pitch {extra['theta_min_deg']:.0f} to {extra['theta_max_deg']:.0f} deg)"
+        )  # fmt: skip
+        figures = {**nulls, "settle_time": None, "final_band": last, **extra}
+        return SpeedPoint(frequency, settings.case, result, figures, False, reason, actuator, tracking, flow)
+    boundaries = np.array([s[0] for s in strokes])
+    figures = speed_figures(speed_samples(result), boundaries, frequency, vehicle.fin.length, vehicle.mass.W)
+    figures.update(
+        settle_time=result.final_time, window_start=float(boundaries[0]),
+        final_band=band(stroke_means(strokes)[0]), **extra,
+    )  # fmt: skip
+    return SpeedPoint(frequency, settings.case, result, figures, True, "", actuator, tracking, flow)
+
+
+def run_speed_trial(
+    vehicle: Vehicle,
+    settings: SpeedSettings,
+    progress: Callable[[float], None] | None = None,
+    *,
+    plant: PlantModel | None = None,
+    use_compiled: bool = True,
+) -> SpeedRun:
+    """The speed-power curve: one open-loop point per frequency (a pure function of its inputs)."""
+    settings = settings.resolved(vehicle)
+    model = build_swim_model(vehicle, plant=plant)
+    check_step(model.propulsion, settings.dt)
+    points, elapsed = [], 0.0
+    for frequency in settings.frequencies:
+        shifted = None if progress is None else (lambda t, base=elapsed: progress(base + t))
+        points.append(fly_speed_point(vehicle, model, settings, frequency, use_compiled, shifted))
+        elapsed += settings.max_time
+    return SpeedRun(kind="speed", settings=settings, points=tuple(points))
+
+
+TRIALS["speed"] = run_speed_trial

@@ -161,3 +161,64 @@ def zigzag_figures(
         overshoots.append(math.degrees(peak - execute))
     period = reversals[2] - reversals[0] if len(reversals) >= 3 else math.nan
     return {"overshoot_deg": overshoots, "period": period}
+
+
+@dataclass(frozen=True)
+class SpeedSamples:
+    """The samples of a straight speed-trial run that its figures use (SI, angles in rad).
+
+    ``power`` is the limb power sum_i F_i d_i_dot [W] at each sample; ``beta`` the fin angle.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    psi: np.ndarray
+    theta: np.ndarray
+    beta: np.ndarray
+    power: np.ndarray
+
+
+def per_stroke_swing(t: np.ndarray, values: np.ndarray, boundaries: np.ndarray) -> np.ndarray:
+    """max - min of a sampled signal within each stroke [boundaries[k], boundaries[k + 1]]."""
+    swings = []
+    for start, end in zip(boundaries[:-1], boundaries[1:], strict=True):
+        inside = (t > start) & (t < end)
+        stroke = np.concatenate(([np.interp(start, t, values)], values[inside], [np.interp(end, t, values)]))
+        swings.append(float(np.ptp(stroke)))
+    return np.array(swings)
+
+
+def speed_figures(
+    samples: SpeedSamples, boundaries: np.ndarray, frequency: float, fin_length: float, weight: float
+) -> dict[str, float]:
+    """The figures of one speed-trial point over the window of whole strokes ``boundaries``.
+
+    * ``speed``: distance made good over the window (the horizontal chord from its start to
+      its end, positions interpolated) over its duration [m/s];
+    * ``mean_power``: time-mean of sum_i F_i d_i_dot over the window [W] (trapezoids);
+    * ``cost_of_transport``: mean_power / (W speed) [-];
+    * ``strouhal``: f A / speed with A the trailing edge's peak-to-peak excursion across the
+      hull, fin_length (max sin beta - min sin beta) over the window [m];
+    * ``heading_swing_deg``, ``pitch_swing_deg``: the mean over the window's strokes of the
+      peak-to-peak heading and pitch within each stroke (the wobble).
+    """
+    t = samples.t
+    start, end = float(boundaries[0]), float(boundaries[-1])
+    dx = np.interp(end, t, samples.x) - np.interp(start, t, samples.x)
+    dy = np.interp(end, t, samples.y) - np.interp(start, t, samples.y)
+    speed = math.hypot(dx, dy) / (end - start)
+    power = time_mean(t, samples.power, start, end)
+    inside = (t >= start) & (t <= end)
+    sine = np.sin(samples.beta[inside])
+    excursion = fin_length * float(np.max(sine) - np.min(sine))
+    return {
+        "speed": speed,
+        "mean_power": power,
+        "cost_of_transport": power / (weight * speed),
+        "strouhal": frequency * excursion / speed,
+        "trailing_edge_excursion": excursion,
+        "distance_per_beat": speed / frequency,
+        "heading_swing_deg": math.degrees(float(np.mean(per_stroke_swing(t, samples.psi, boundaries)))),
+        "pitch_swing_deg": math.degrees(float(np.mean(per_stroke_swing(t, samples.theta, boundaries)))),
+    }
