@@ -57,6 +57,39 @@ ExecuteOption = Annotated[
         callback=common.number_in(1.0, 45.0),
     ),
 ]
+
+
+def _frequency_list(value: str | None) -> tuple[float, ...] | None:
+    """``--frequencies 1,2,3``: comma-separated, each 0.5 to 5 Hz, increasing order kept as given."""
+    if value is None:
+        return None
+    try:
+        numbers = tuple(float(part) for part in value.split(",") if part.strip())
+    except ValueError:
+        raise typer.BadParameter(f"{value!r} is not a comma-separated list of numbers") from None
+    if not numbers or any(not 0.5 <= f <= 5.0 for f in numbers):
+        raise typer.BadParameter(f"{value!r}: give one or more frequencies, each from 0.5 to 5 Hz")
+    return numbers
+
+
+class SpeedCase(StrEnum):
+    """The Table 3 case (sideways mode) the speed trial flies."""
+
+    full = "full"
+    starboard = "starboard"
+    port = "port"
+
+
+FrequenciesOption = Annotated[
+    str | None,
+    typer.Option(
+        "--frequencies",
+        callback=_frequency_list,
+        help="Speed: flapping frequencies, Hz, comma-separated (default 1.0-3.5 by 0.5, "
+        "times sqrt(0.6446 / L)).",
+    ),
+]
+CaseOption = Annotated[SpeedCase, typer.Option("--case", help="Speed: the Table 3 case flown (sideways mode).")]
 OutOption = Annotated[
     Path | None,
     typer.Option("--out", help="Output directory (default: outputs/maneuver/KIND).", file_okay=False),
@@ -90,6 +123,33 @@ def fly_trial(settings: Any, vehicle: Path | None, target: Path, plot: bool) -> 
         raise typer.Exit(code=1)
 
 
+def fly_speed(settings: Any, vehicle: Path | None, target: Path, plot: bool) -> None:
+    """Run the speed trial, write its result set, print its table; exit 1 if a point did not settle."""
+    from bauv_cli.config.loading import load_vehicle
+    from bauv_cli.guidance.maneuver import run_speed_trial
+    from bauv_cli.io.maneuver import speed_document, speed_table, write_speed
+    from bauv_cli.simulation.checks import check_runnable
+
+    model = load_vehicle(vehicle)
+    settings = settings.resolved(model)
+    with common.about(vehicle):
+        plant = check_runnable(model, settings.dt)
+    start = time.perf_counter()
+    total = settings.max_time * len(settings.frequencies)
+    with common.progress(total, "speed") as advance, common.about(vehicle):
+        run = run_speed_trial(model, settings, progress=advance, plant=plant)
+    document = speed_document(run, time.perf_counter() - start, model.name)
+    paths = write_speed(target, run, document)
+    common.console.print(speed_table(document))
+    if "actuator" in document:
+        common.print_actuator(document["actuator"])
+    common.said_wrote(paths)
+    plot_after(target, plot)
+    if not run.settled:
+        common.error_console.print(f"trial failed: {run.reason}", markup=False, highlight=False)
+        raise typer.Exit(code=1)
+
+
 def maneuver(
     ctx: typer.Context,
     kind: KindArgument,
@@ -98,6 +158,8 @@ def maneuver(
     turn_frequency: TurnFrequencyOption = None,
     side: SideOption = Side.starboard,
     execute_deg: ExecuteOption = 10.0,
+    frequencies: FrequenciesOption = None,
+    case: CaseOption = SpeedCase.full,
     out: OutOption = None,
     plot: PlotOption = False,
 ) -> None:
@@ -106,18 +168,26 @@ def maneuver(
     Approach straight under full-range flapping until steady, then the half-span turn command:
     turning-circle holds it (540 deg and a steady turn: advance, transfer, tactical diameter,
     steady radius); zigzag reverses it at +-EXECUTE deg from the approach heading (overshoots,
-    period). Writes summary.json (bauv.maneuver/1) and trajectory.csv; exits 1, with the
-    results written, when the trial did not settle.
+    period). speed flies the case open loop from rest at each frequency until the stroke-mean
+    speed settles: steady speed, mean limb power, cost of transport, Strouhal number, wobble.
+    Writes summary.json (bauv.maneuver/1) and trajectory.csv; exits 1, with the results
+    written, when the trial (or a point of it) did not settle.
 
     Example: bauv maneuver turning-circle --plot
 
     Example: bauv maneuver zigzag --execute-deg 20 --side port
+
+    Example: bauv maneuver speed --frequencies 1,2,3 --plot
     """
+    speed_frequencies: Any = frequencies  # the callback made it a tuple of Hz (or None)
 
     def action() -> None:
-        from bauv_cli.guidance.maneuver import ManeuverSettings
+        from bauv_cli.guidance.maneuver import ManeuverSettings, SpeedSettings
 
         target = common.output_dir(out or Path("outputs/maneuver") / kind, (vehicle,), plot)
+        if kind == "speed":
+            fly_speed(SpeedSettings(frequencies=speed_frequencies, case=case.value), vehicle, target, plot)
+            return
         settings = ManeuverSettings(
             kind=kind, frequency=frequency, turn_frequency=turn_frequency, side=side.value,
             execute_deg=execute_deg,

@@ -22,7 +22,7 @@ from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS, sample_columns, swim_blocks
 
 if TYPE_CHECKING:  # the tables of ``bauv report`` must not load the physics
-    from bauv_cli.guidance.maneuver import ManeuverRun
+    from bauv_cli.guidance.maneuver import ManeuverRun, SpeedRun
 
 MANEUVER_SCHEMA = SCHEMA_MANEUVER
 #: Unit of every figure of merit (and the extras beside them).
@@ -32,6 +32,13 @@ FIGURE_UNITS = {
     "steady_centre": "m", "steady_yaw_rate": "rad/s", "steady_speed": "m/s",
     "steady_window": "s", "time_to_90": "s", "time_to_180": "s", "execute_deg": "deg",
     "overshoot_deg": "deg", "period": "s", "reversal_times": "s",
+}  # fmt: skip
+#: Unit of every key of a speed-trial point.
+POINT_UNITS = {
+    "frequency": "Hz", "speed": "m/s", "mean_power": "W", "cost_of_transport": "-",
+    "strouhal": "-", "trailing_edge_excursion": "m", "distance_per_beat": "m",
+    "heading_swing_deg": "deg", "pitch_swing_deg": "deg", "settle_time": "s", "window_start": "s",
+    "final_band": "-", "theta_min_deg": "deg", "theta_max_deg": "deg",
 }  # fmt: skip
 #: The keys of each trial's table, in order, with what they mean (ITTC 7.5-04-02-01).
 TABLE_ROWS = {
@@ -99,6 +106,8 @@ def _shown(value: Any) -> str:
 def maneuver_table(document: dict[str, Any]) -> Table:
     """The figures of merit of a trial, one a row (value, unit, meaning)."""
     kind = str(document["kind"])
+    if kind == "speed":
+        return speed_table(document)
     settings = document["settings"]
     title = (
         f"{kind} ({settings['side']}, turn case {document['turn_case']} at {settings['turn_frequency']:g} Hz)"
@@ -111,4 +120,87 @@ def maneuver_table(document: dict[str, Any]) -> Table:
         table.add_column(column, justify=justify, overflow="fold")
     for key, meaning in TABLE_ROWS.get(kind, ()):
         table.add_row(key, _shown(document.get(key)), document["units"].get(key, ""), meaning)
+    return table
+
+
+def speed_point_entry(point: Any) -> dict[str, Any]:
+    """One entry of the speed trial's ``points`` (interface contract names first)."""
+    figures = {key: _finite_or_null(value) for key, value in point.figures.items()}
+    entry = {
+        "frequency": point.frequency, "case": point.case, "speed": figures.pop("speed"),
+        "mean_power": figures.pop("mean_power"), "cost_of_transport": figures.pop("cost_of_transport"),
+        "strouhal": figures.pop("strouhal"), "settled": point.settled, "reason": point.reason, **figures,
+    }  # fmt: skip
+    if point.actuator is not None:
+        entry["actuator"] = point.actuator.as_dict()
+    return entry
+
+
+def speed_document(run: SpeedRun, wall_time: float, vehicle_name: str) -> dict[str, Any]:
+    """The ``summary.json`` document of the speed trial (interface contract).
+
+    The limb blocks (``actuator``, ``tracking``, ``fin_flow``, ``final_state``) are those of
+    the highest frequency that ran: the largest limb demand.
+    """
+    flown = [point for point in run.points if point.result is not None]
+    document: dict[str, Any] = {
+        "schema": MANEUVER_SCHEMA, "kind": run.kind, "name": run.kind, "vehicle": vehicle_name,
+        "settled": run.settled, "reason": run.reason,
+        "points": [speed_point_entry(point) for point in run.points],
+        "settings": run.settings.as_dict(),
+        "sim_time": sum(point.result.final_time for point in flown), "wall_time": wall_time,
+    }  # fmt: skip
+    if flown:
+        last = flown[-1]
+        document.update(swim_blocks(last.result, last.actuator, last.tracking, last.fin_flow))
+    document["units"] = {**POINT_UNITS, **UNITS}
+    return document
+
+
+def write_speed(out_dir: Path, run: SpeedRun, document: dict[str, Any]) -> list[Path]:
+    """Publish ``summary.json`` and ``trajectory.csv``: the points' runs one after another.
+
+    Each run's ``t`` starts at 0; the column ``frequency`` says which point a row belongs to.
+    """
+    blocks = []
+    for point in run.points:
+        if point.result is None:
+            continue
+        header, columns = sample_columns(point.result, CONTRACT_OUTPUTS + EXTRA_OUTPUTS)
+        blocks.append(np.column_stack([*columns, np.full(point.result.time.size, point.frequency)]))
+    if not blocks:
+        raise ValueError("no point of the speed trial ran: nothing to write")
+    return write_series_and_summary(
+        out_dir / "trajectory.csv", (*header, "frequency"), np.vstack(blocks), out_dir / "summary.json", document
+    )
+
+
+def _cell(value: Any, digits: str = ".4g") -> str:
+    return "-" if value is None else format(value, digits)
+
+
+def speed_table(document: dict[str, Any]) -> Table:
+    """The speed-power curve, one frequency a row (null figures: a point that did not settle)."""
+    settings = document["settings"]
+    title = f"speed-power curve, case {settings['case']} (open loop from rest)"
+    caption = (
+        f"{document['vehicle']}; settled: stroke-mean speed within 0.5 % over {settings['window']:g} s "
+        "of whole strokes; COT = mean limb power / (W speed); St = f A / U, A the trailing edge's "
+        "peak-to-peak excursion across the hull"
+    )
+    table = Table(title=escape(title), caption=escape(caption))
+    for column in ("f Hz", "U m/s", "m/beat", "P W", "COT", "St", "ψ pp °", "θ pp °", "settled"):
+        table.add_column(column, justify="right" if column != "settled" else "left")
+    unsettled = [point for point in document["points"] if not point["settled"]]
+    if unsettled:
+        caption += "".join(f"; {p['frequency']:g} Hz NOT SETTLED: {p['reason']}" for p in unsettled)
+        table.caption = escape(caption)
+    for point in document["points"]:
+        settled = f"{point['settle_time']:.1f} s" if point["settled"] else "NO"
+        table.add_row(
+            f"{point['frequency']:g}", _cell(point["speed"]), _cell(point.get("distance_per_beat")),
+            _cell(point["mean_power"]), _cell(point["cost_of_transport"]), _cell(point["strouhal"], ".3f"),
+            _cell(point.get("heading_swing_deg"), ".2f"), _cell(point.get("pitch_swing_deg"), ".2f"),
+            escape(settled),
+        )  # fmt: skip
     return table
