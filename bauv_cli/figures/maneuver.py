@@ -116,9 +116,35 @@ def zigzag(result: ResultSet) -> Figure:
     return figure
 
 
+def speed_power(result: ResultSet) -> Figure:
+    """Steady speed and cost of transport against flapping frequency; unsettled points marked."""
+    fields = result.maneuver
+    assert fields is not None
+    settled = [p for p in fields.points if p[3] and p[1] is not None and p[2] is not None]
+    figure = new_figure()
+    speed_axes, cost_axes = figure.subplots(2, 1, sharex=True)
+    frequency = [p[0] for p in settled]
+    speed_axes.plot(frequency, [p[1] for p in settled], "o-", color=PATH, label="settled: steady speed")
+    cost_axes.plot(frequency, [p[2] for p in settled], "s-", color=DESIRED, label="settled: cost of transport")
+    for k, point in enumerate(p for p in fields.points if not p[3]):
+        for axes in (speed_axes, cost_axes):
+            axes.axvline(point[0], color=MARK, linestyle="--", linewidth=0.9,
+                         label="did not settle (no steady value)" if k == 0 else None)  # fmt: skip
+    speed_axes.set_ylabel("steady speed [m/s]")
+    cost_axes.set_ylabel(r"COT = $\bar P$ / (W U) [-]")
+    cost_axes.set_xlabel("flapping frequency f [Hz]")
+    for axes in (speed_axes, cost_axes):
+        axes.set_ylim(bottom=0.0)
+        axes.legend(loc="lower right")
+    set_title(figure, result.name, "speed-power curve: steady speed and cost of transport")
+    return figure
+
+
 def figures_of(result: ResultSet) -> dict[str, Callable[[ResultSet], Figure]]:
     """The figures of a trial by file name (without extension)."""
     assert result.maneuver is not None
+    if result.maneuver.trial == "speed":
+        return {"maneuver_speed": speed_power}
     if result.maneuver.trial == "zigzag":
         return {"maneuver_zigzag": zigzag}
     return {"maneuver_turning_circle": turning_circle}

@@ -565,7 +565,7 @@ def speed_samples(result: SimulationResult) -> SpeedSamples:
 #: The figures of a point, null when it did not settle (io.maneuver's units name them).
 SPEED_FIGURES = (
     "speed", "mean_power", "cost_of_transport", "strouhal", "trailing_edge_excursion",
-    "distance_per_beat", "heading_swing_deg", "pitch_swing_deg",
+    "trailing_edge_excursion_sampled", "distance_per_beat", "heading_swing_deg", "pitch_swing_deg",
 )  # fmt: skip
 
 
@@ -581,7 +581,8 @@ def fly_speed_point(
     """
     period = 1.0 / frequency
     n = math.ceil(settings.window / period - 1e-9)
-    generator = FlappingGenerator.start(flapping_case(SIDEWAYS, settings.case, frequency), 0.0)
+    law = flapping_case(SIDEWAYS, settings.case, frequency)
+    generator = FlappingGenerator.start(law, 0.0)
     state = SpeedState(generator=generator, next_check=period)
     tolerance = TIME_TOLERANCE * settings.dt
     event = StateEvent.clock("stroke", lambda p: p.next_check - tolerance, speed_check(period, n))
@@ -615,7 +616,10 @@ def fly_speed_point(
         figures = {**nulls, "settle_time": None, "final_band": last, **extra}
         return SpeedPoint(frequency, settings.case, result, figures, False, reason, actuator, tracking, flow)
     boundaries = np.array([s[0] for s in strokes])
-    figures = speed_figures(speed_samples(result), boundaries, frequency, vehicle.fin.length, vehicle.mass.W)
+    limits = (law.bias - law.amplitude, law.bias + law.amplitude)
+    figures = speed_figures(
+        speed_samples(result), boundaries, frequency, vehicle.fin.length, vehicle.mass.W, limits
+    )
     figures.update(
         settle_time=result.final_time, window_start=float(boundaries[0]),
         final_band=band(stroke_means(strokes)[0]), **extra,

@@ -36,7 +36,8 @@ FIGURE_UNITS = {
 #: Unit of every key of a speed-trial point.
 POINT_UNITS = {
     "frequency": "Hz", "speed": "m/s", "mean_power": "W", "cost_of_transport": "-",
-    "strouhal": "-", "trailing_edge_excursion": "m", "distance_per_beat": "m",
+    "strouhal": "-", "trailing_edge_excursion": "m",
+    "trailing_edge_excursion_sampled": "m", "distance_per_beat": "m",
     "heading_swing_deg": "deg", "pitch_swing_deg": "deg", "settle_time": "s", "window_start": "s",
     "final_band": "-", "theta_min_deg": "deg", "theta_max_deg": "deg",
 }  # fmt: skip
@@ -186,7 +187,7 @@ def speed_table(document: dict[str, Any]) -> Table:
     caption = (
         f"{document['vehicle']}; settled: stroke-mean speed within 0.5 % over {settings['window']:g} s "
         "of whole strokes; COT = mean limb power / (W speed); St = f A / U, A the trailing edge's "
-        "peak-to-peak excursion across the hull"
+        "peak-to-peak excursion across the hull in the flapping law"
     )
     table = Table(title=escape(title), caption=escape(caption))
     for column in ("f Hz", "U m/s", "m/beat", "P W", "COT", "St", "ψ pp °", "θ pp °", "settled"):

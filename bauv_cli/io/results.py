@@ -179,6 +179,8 @@ class ManeuverFields:
     execute: float = 0.0
     overshoots: tuple[float, ...] = ()
     reversal_times: tuple[float, ...] = ()
+    #: The speed trial's points: (frequency [Hz], speed [m/s], cost of transport, settled).
+    points: tuple[tuple[float, float | None, float | None, bool], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -367,8 +369,19 @@ def _mission_fields(fields: _Fields) -> MissionFields:
 TURNING_NUMBERS = ("advance", "transfer", "tactical_diameter", "steady_radius", "time_to_90", "time_to_180")
 
 
+def _speed_fields(fields: _Fields) -> ManeuverFields:
+    points = tuple(
+        (fields.real(f"points.{k}.frequency"), fields.number(f"points.{k}.speed", optional=True),
+         fields.number(f"points.{k}.cost_of_transport", optional=True), fields.flag(f"points.{k}.settled"))
+        for k, _ in enumerate(fields.items("points"))
+    )  # fmt: skip
+    return ManeuverFields(trial="speed", sign=1.0, execute_time=0.0, approach_heading=0.0, numbers={}, points=points)
+
+
 def _maneuver_fields(fields: _Fields) -> ManeuverFields:
     trial = fields.text("kind")
+    if trial == "speed":
+        return _speed_fields(fields)
     side = fields.text("settings.side")
     if trial not in ("turning-circle", "zigzag") or side not in ("starboard", "port"):
         raise InputError(fields.file, "kind", f"{trial[:40]!r} ({side[:20]!r}) is not a trial bauv draws")

@@ -190,8 +190,9 @@ def per_stroke_swing(t: np.ndarray, values: np.ndarray, boundaries: np.ndarray) 
 
 
 def speed_figures(
-    samples: SpeedSamples, boundaries: np.ndarray, frequency: float, fin_length: float, weight: float
-) -> dict[str, float]:
+    samples: SpeedSamples, boundaries: np.ndarray, frequency: float, fin_length: float, weight: float,
+    beta_limits: tuple[float, float],
+) -> dict[str, float]:  # fmt: skip
     """The figures of one speed-trial point over the window of whole strokes ``boundaries``.
 
     * ``speed``: distance made good over the window (the horizontal chord from its start to
@@ -199,7 +200,10 @@ def speed_figures(
     * ``mean_power``: time-mean of sum_i F_i d_i_dot over the window [W] (trapezoids);
     * ``cost_of_transport``: mean_power / (W speed) [-];
     * ``strouhal``: f A / speed with A the trailing edge's peak-to-peak excursion across the
-      hull, fin_length (max sin beta - min sin beta) over the window [m];
+      hull in the flapping law, fin_length (sin beta_max - sin beta_min) with ``beta_limits``
+      = (beta_min, beta_max) of the law [m] (the sampled fin angle's, over the window, is
+      ``trailing_edge_excursion_sampled``: the output samples miss the peaks by up to
+      2 pi f / (2 output rate) in phase, so it reads up to about 1.5 % low at 3 Hz and 50 Hz);
     * ``heading_swing_deg``, ``pitch_swing_deg``: the mean over the window's strokes of the
       peak-to-peak heading and pitch within each stroke (the wobble).
     """
@@ -211,13 +215,14 @@ def speed_figures(
     power = time_mean(t, samples.power, start, end)
     inside = (t >= start) & (t <= end)
     sine = np.sin(samples.beta[inside])
-    excursion = fin_length * float(np.max(sine) - np.min(sine))
+    excursion = fin_length * (math.sin(beta_limits[1]) - math.sin(beta_limits[0]))
     return {
         "speed": speed,
         "mean_power": power,
         "cost_of_transport": power / (weight * speed),
         "strouhal": frequency * excursion / speed,
         "trailing_edge_excursion": excursion,
+        "trailing_edge_excursion_sampled": fin_length * float(np.max(sine) - np.min(sine)),
         "distance_per_beat": speed / frequency,
         "heading_swing_deg": math.degrees(float(np.mean(per_stroke_swing(t, samples.psi, boundaries)))),
         "pitch_swing_deg": math.degrees(float(np.mean(per_stroke_swing(t, samples.theta, boundaries)))),
