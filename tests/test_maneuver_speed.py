@@ -126,7 +126,13 @@ def test_each_settled_point_is_the_open_loop_run_of_its_case_and_35_hz_porpoises
         end = point["settle_time"]
         start = end - math.ceil(10.0 * f - 1e-9) / f  # the 10 s window of whole strokes
         expected = _window_figures(_open_loop(tmp_path, f, end), f, start, end)
-        for key in ("speed", "mean_power", "cost_of_transport", "strouhal", "trailing_edge_excursion_sampled"):
+        for key in (
+            "speed",
+            "mean_power",
+            "cost_of_transport",
+            "strouhal",
+            "trailing_edge_excursion_sampled",
+        ):
             assert point[key] == pytest.approx(expected[key], rel=0.01), (f, key)
         assert expected["band"] <= 0.005  # settled on the open-loop run as well
         assert 0.36 < expected["speed"] / f < 0.39  # the 0.375 m per beat

@@ -89,7 +89,9 @@ FrequenciesOption = Annotated[
         "times sqrt(0.6446 / L)).",
     ),
 ]
-CaseOption = Annotated[SpeedCase, typer.Option("--case", help="Speed: the Table 3 case flown (sideways mode).")]
+CaseOption = Annotated[
+    SpeedCase, typer.Option("--case", help="Speed: the Table 3 case flown (sideways mode).")
+]
 OutOption = Annotated[
     Path | None,
     typer.Option("--out", help="Output directory (default: outputs/maneuver/KIND).", file_okay=False),

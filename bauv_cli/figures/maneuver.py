@@ -125,7 +125,9 @@ def speed_power(result: ResultSet) -> Figure:
     speed_axes, cost_axes = figure.subplots(2, 1, sharex=True)
     frequency = [p[0] for p in settled]
     speed_axes.plot(frequency, [p[1] for p in settled], "o-", color=PATH, label="settled: steady speed")
-    cost_axes.plot(frequency, [p[2] for p in settled], "s-", color=DESIRED, label="settled: cost of transport")
+    cost_axes.plot(
+        frequency, [p[2] for p in settled], "s-", color=DESIRED, label="settled: cost of transport"
+    )
     for k, point in enumerate(p for p in fields.points if not p[3]):
         for axes in (speed_axes, cost_axes):
             axes.axvline(point[0], color=MARK, linestyle="--", linewidth=0.9,

@@ -569,40 +569,51 @@ SPEED_FIGURES = (
 )  # fmt: skip
 
 
-def fly_speed_point(
-    vehicle: Vehicle, model: SwimModel, settings: SpeedSettings, frequency: float,
+def speed_run(
+    model: SwimModel, settings: SpeedSettings, law: FlappingParameters, n: int,
     use_compiled: bool = True, progress: Callable[[float], None] | None = None,
-) -> SpeedPoint:  # fmt: skip
-    """One point: the case at ``frequency`` from rest at the origin until settled or max_time.
+) -> SimulationResult:  # fmt: skip
+    """``law`` from rest at the origin until ``n`` strokes are steady (:func:`speed_check`) or max_time.
 
     The run is :func:`~bauv_cli.simulation.swim.run_swim`'s of a one-entry schedule (the
     stroke-end checks change nothing but their own record and take no extra steps), so an
     open-loop scenario of that case, frequency and duration flies the same trajectory.
     """
-    period = 1.0 / frequency
-    n = math.ceil(settings.window / period - 1e-9)
-    law = flapping_case(SIDEWAYS, settings.case, frequency)
+    period = 1.0 / law.frequency
     generator = FlappingGenerator.start(law, 0.0)
-    state = SpeedState(generator=generator, next_check=period)
     tolerance = TIME_TOLERANCE * settings.dt
     event = StateEvent.clock("stroke", lambda p: p.next_check - tolerance, speed_check(period, n))
     compiled = compiled_swim(model, generator_of=_speed_generator) if use_compiled else None
     swim, sampled = swim_rhs(model), swim_outputs(model)
-    sim = SimulationSettings(dt=settings.dt, output_rate=settings.output_rate, duration=settings.max_time)
+    x0 = initial_swim_state(model, generator, np.zeros(6), np.zeros(6))
+    return simulate(
+        lambda t, x, s: swim(t, x, s.generator), x0,
+        SimulationSettings(dt=settings.dt, output_rate=settings.output_rate, duration=settings.max_time),
+        params=SpeedState(generator=generator, next_check=period), state_names=model.state_names,
+        state_events=[event], outputs=lambda t, x, s: sampled(t, x, s.generator),
+        output_names=SWIM_OUTPUT_NAMES, progress=progress, compiled=compiled,
+        state_check=None if compiled is not None else submerged_check(model.plant),
+    )  # fmt: skip
+
+
+def fly_speed_point(
+    vehicle: Vehicle, model: SwimModel, settings: SpeedSettings, frequency: float,
+    use_compiled: bool = True, progress: Callable[[float], None] | None = None,
+) -> SpeedPoint:  # fmt: skip
+    """One point: the case at ``frequency`` from rest until settled (:func:`speed_run`); its figures."""
+    n = math.ceil(settings.window * frequency - 1e-9)
+    law = flapping_case(SIDEWAYS, settings.case, frequency)
     nulls = dict.fromkeys(SPEED_FIGURES)
     try:
-        result = simulate(
-            lambda t, x, s: swim(t, x, s.generator), initial_swim_state(model, generator, np.zeros(6), np.zeros(6)),
-            sim, params=state, state_names=model.state_names, state_events=[event],
-            outputs=lambda t, x, s: sampled(t, x, s.generator), output_names=SWIM_OUTPUT_NAMES,
-            progress=progress, compiled=compiled,
-            state_check=None if compiled is not None else submerged_check(model.plant),
-        )  # fmt: skip
+        result = speed_run(model, settings, law, n, use_compiled, progress)
     except SimulationError as exc:
         return SpeedPoint(frequency, settings.case, None, {**nulls, "settle_time": None}, False,
                           f"the run stopped: {exc}", None, None, None)  # fmt: skip
     theta = result.state("theta")
-    extra = {"theta_min_deg": math.degrees(float(np.min(theta))), "theta_max_deg": math.degrees(float(np.max(theta)))}
+    extra = {
+        "theta_min_deg": math.degrees(float(np.min(theta))),
+        "theta_max_deg": math.degrees(float(np.max(theta))),
+    }
     strokes = result.params.strokes
     actuator, tracking = limb_reports(vehicle, result.output)
     flow = fin_flow_report(result.output("fin_axial_flow"))
@@ -610,7 +621,8 @@ def fly_speed_point(
         last = band(stroke_means(strokes)[0]) if len(strokes) > 1 else math.inf
         reason = (
             f"the stroke-mean speed did not settle within {100 * SPEED_BAND:g} % over {n} strokes "
-            f"({settings.window:g} s) in max_time = {settings.max_time:g} s (last window: {100 * last:.3g} %; "
+            f"({settings.window:g} s) in max_time = {settings.max_time:g} s "
+            f"(last window: {100 * last:.3g} %; "
             f"pitch {extra['theta_min_deg']:.0f} to {extra['theta_max_deg']:.0f} deg)"
         )  # fmt: skip
         figures = {**nulls, "settle_time": None, "final_band": last, **extra}

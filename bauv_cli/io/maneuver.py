@@ -172,7 +172,11 @@ def write_speed(out_dir: Path, run: SpeedRun, document: dict[str, Any]) -> list[
     if not blocks:
         raise ValueError("no point of the speed trial ran: nothing to write")
     return write_series_and_summary(
-        out_dir / "trajectory.csv", (*header, "frequency"), np.vstack(blocks), out_dir / "summary.json", document
+        out_dir / "trajectory.csv",
+        (*header, "frequency"),
+        np.vstack(blocks),
+        out_dir / "summary.json",
+        document,
     )
 
 

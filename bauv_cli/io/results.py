@@ -375,7 +375,9 @@ def _speed_fields(fields: _Fields) -> ManeuverFields:
          fields.number(f"points.{k}.cost_of_transport", optional=True), fields.flag(f"points.{k}.settled"))
         for k, _ in enumerate(fields.items("points"))
     )  # fmt: skip
-    return ManeuverFields(trial="speed", sign=1.0, execute_time=0.0, approach_heading=0.0, numbers={}, points=points)
+    return ManeuverFields(
+        trial="speed", sign=1.0, execute_time=0.0, approach_heading=0.0, numbers={}, points=points
+    )
 
 
 def _maneuver_fields(fields: _Fields) -> ManeuverFields:

@@ -20,6 +20,7 @@ docs/model.md, "Manoeuvring trials".
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -180,9 +181,9 @@ class SpeedSamples:
 
 
 def per_stroke_swing(t: np.ndarray, values: np.ndarray, boundaries: np.ndarray) -> np.ndarray:
-    """max - min of a sampled signal within each stroke [boundaries[k], boundaries[k + 1]]."""
+    """The range (max - min) of a sampled signal within each stroke [boundaries[k], boundaries[k + 1]]."""
     swings = []
-    for start, end in zip(boundaries[:-1], boundaries[1:], strict=True):
+    for start, end in itertools.pairwise(boundaries):
         inside = (t > start) & (t < end)
         stroke = np.concatenate(([np.interp(start, t, values)], values[inside], [np.interp(end, t, values)]))
         swings.append(float(np.ptp(stroke)))
