@@ -48,6 +48,21 @@ def test_a_straight_run_gives_its_speed_power_strouhal_and_wobble():
     assert figures["pitch_swing_deg"] == pytest.approx(1.0, rel=1e-4)
 
 
+def test_a_circling_run_gives_its_speed_along_the_circle_not_the_chord():
+    f, speed, radius = 2.0, 0.15, 0.4  # a half-span case circles: 0.375 rad of heading a stroke
+    t = np.arange(0.0, 20.0 + 1e-9, 0.0025)
+    psi = speed / radius * t
+    samples = SpeedSamples(
+        t=t, x=radius * np.sin(psi), y=radius * (1.0 - np.cos(psi)), psi=psi, theta=0.0 * t,
+        beta=math.radians(15.0) * (1.0 + np.sin(2 * math.pi * f * t)), power=0.2 + 0.0 * t,
+    )  # fmt: skip
+    boundaries = np.arange(5.0, 15.0 + 1e-9, 1.0 / f)  # 10 s: 0.6 turns, a chord of 0.37 m
+    figures = speed_figures(samples, boundaries, f, FIN_LENGTH, WEIGHT, (0.0, math.radians(30.0)))
+    assert figures["speed"] == pytest.approx(speed, rel=1e-9)
+    assert figures["heading_swing_deg"] == pytest.approx(math.degrees(speed / radius / f), rel=1e-9)
+    assert figures["trailing_edge_excursion"] == pytest.approx(FIN_LENGTH * 0.5, rel=1e-12)
+
+
 def test_the_default_frequencies_window_and_time_limit_scale_with_froude():
     paper = SpeedSettings().resolved(load_vehicle())
     assert paper.frequencies == (1.0, 1.5, 2.0, 2.5, 3.0, 3.5)

@@ -196,8 +196,9 @@ def speed_figures(
 ) -> dict[str, float]:  # fmt: skip
     """The figures of one speed-trial point over the window of whole strokes ``boundaries``.
 
-    * ``speed``: distance made good over the window (the horizontal chord from its start to
-      its end, positions interpolated) over its duration [m/s];
+    * ``speed``: the horizontal distance over the window's strokes over its duration: each
+      stroke's chord (positions interpolated at the boundaries), arc-corrected for the heading
+      change over it as the settling test's stroke-mean speeds are (a turning case circles) [m/s];
     * ``mean_power``: time-mean of sum_i F_i d_i_dot over the window [W] (trapezoids);
     * ``cost_of_transport``: mean_power / (W speed) [-];
     * ``strouhal``: f A / speed with A the trailing edge's peak-to-peak excursion across the
@@ -210,9 +211,12 @@ def speed_figures(
     """
     t = samples.t
     start, end = float(boundaries[0]), float(boundaries[-1])
-    dx = np.interp(end, t, samples.x) - np.interp(start, t, samples.x)
-    dy = np.interp(end, t, samples.y) - np.interp(start, t, samples.y)
-    speed = math.hypot(dx, dy) / (end - start)
+    chords = np.hypot(
+        np.diff(np.interp(boundaries, t, samples.x)), np.diff(np.interp(boundaries, t, samples.y))
+    )
+    half = 0.5 * np.abs(np.diff(np.interp(boundaries, t, samples.psi)))
+    arcs = np.where(half > 1e-9, chords * half / np.sin(np.maximum(half, 1e-9)), chords)
+    speed = float(np.sum(arcs)) / (end - start)
     power = time_mean(t, samples.power, start, end)
     inside = (t >= start) & (t <= end)
     sine = np.sin(samples.beta[inside])
