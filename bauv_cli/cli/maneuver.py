@@ -140,6 +140,9 @@ def fly_speed(settings: Any, vehicle: Path | None, target: Path, plot: bool) -> 
     total = settings.max_time * len(settings.frequencies)
     with common.progress(total, "speed") as advance, common.about(vehicle):
         run = run_speed_trial(model, settings, progress=advance, plant=plant)
+    if all(point.result is None for point in run.points):  # every run left the water: no samples
+        common.error_console.print(f"trial failed: {run.reason}", markup=False, highlight=False)
+        raise typer.Exit(code=1)
     document = speed_document(run, time.perf_counter() - start, model.name)
     paths = write_speed(target, run, document)
     common.console.print(speed_table(document))
