@@ -76,7 +76,7 @@ def test_bad_mission_file_is_refused(tmp_path, case):
 def test_missing_mission_names_the_built_in_ones(tmp_path):
     result = run_bauv(["mission", "nowhere"], tmp_path)
     assert result.returncode == 2
-    assert "built-in missions: paper-table4, paper-table5, square" in result.stderr
+    assert "built-in missions: dive-tour, paper-table4, paper-table5, square" in result.stderr
 
 
 @pytest.mark.parametrize("paper", [[{"efficiency": 1.0}], [1]])
