@@ -10,7 +10,7 @@ waypoints:                         # x, y, z [m], earth frame; z >= 0 (at or bel
   - [-5.0, 15.0, 0.0]
 guidance: {law: paper, radius: 0.2, update_period: 2.0}   # every key optional
 depth: {law: oblique, max_depth: 5.0, pitch_limit: 20.0, surface_at_end: false}  # 3-D missions
-simulation: {max_time: 300.0, coast_time: 5.0}             # dt, output_rate, limb_controller
+simulation: {max_time: 300.0, coast_time: 5.0}             # dt, output_rate, limb_controller, actuators
 ```
 
 Names follow ``shared/notes/interface.md``; unknown keys are errors. Angles are in degrees in

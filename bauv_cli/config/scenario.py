@@ -10,7 +10,7 @@ initial_state:
 schedule:
   - {t: 0.0, mode: sideways, case: full, frequency: 2.0}
   - {t: 30.0, mode: off}
-simulation: {duration: 60.0}       # dt, output_rate, limb_controller optional
+simulation: {duration: 60.0}       # dt, output_rate, limb_controller, actuators optional
 ```
 
 Names follow ``shared/notes/interface.md``; unknown keys are errors.
@@ -172,6 +172,11 @@ class RunSettings(FileModel):
     limb_controller: Literal["pd", "ideal"] = Field(
         "pd", description="pd: computed-torque limbs (Eqs. 28-31); ideal: exact beta."
     )
+    actuators: Literal["report", "enforce"] = Field(
+        "report",
+        description="report: limbs unlimited, their demand reported against Table A1; "
+        "enforce: each limb's speed and force saturate at the vehicle's actuator ratings (pd only).",
+    )
 
     @property
     def run_duration(self) -> float:
@@ -185,6 +190,11 @@ class RunSettings(FileModel):
     @model_validator(mode="after")
     def _valid_settings(self) -> RunSettings:
         self.settings()  # whole number of steps per output interval
+        if self.actuators == "enforce" and self.limb_controller != "pd":
+            raise ValueError(
+                "actuators: enforce needs limb_controller: pd (the ideal controller makes the "
+                "fin angle exact and has no limb dynamics to saturate)"
+            )
         return self
 
 

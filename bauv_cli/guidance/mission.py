@@ -626,7 +626,7 @@ def run_mission(
     plant if the caller has built it already (:func:`build_swim_model`).
     """
     sim = mission.simulation
-    model = build_swim_model(vehicle, controller=sim.limb_controller, plant=plant)
+    model = build_swim_model(vehicle, controller=sim.limb_controller, plant=plant, actuators=sim.actuators)
     check_step(model.propulsion, sim.dt)
     settings = guidance_settings(vehicle, mission)
     depth = depth_settings(mission, settings)
@@ -658,7 +658,9 @@ def run_mission(
     arrivals = arrivals_from_log(result, model.n_states, waypoints)
     reached = len(arrivals) == len(waypoints)
     reason = "" if reached else unreached_reason(result, mission, len(arrivals))
-    actuator, tracking = limb_reports(vehicle, result.output)
+    actuator, tracking = limb_reports(
+        vehicle, result.output, sample_period=1.0 / sim.output_rate, actuators=sim.actuators
+    )
     return MissionRun(
         name=mission.name, result=result, start=tuple(mission.initial_state.position),
         waypoints=tuple(tuple(w) for w in mission.waypoints), settings=settings,

@@ -16,6 +16,11 @@ import numpy as np
 
 from bauv_cli.config.schema import Actuator
 
+#: A sample counts as saturated when |d_dot| or |F| is at least this fraction of the rating:
+#: enforced limbs settle on the rating from below through the limb loop (docs/model.md,
+#: "Enforced actuators (issue 20, item 4)"); unlimited ones (report) pass it.
+SATURATION_LEVEL = 0.99
+
 
 @dataclass(frozen=True)
 class ActuatorReport:
@@ -40,6 +45,14 @@ class ActuatorReport:
         speed_ok and force_ok and stroke_ok and length_ok.
     warnings
         Human-readable messages, one per failed check and limb.
+    actuators
+        ``"report"`` (limbs unlimited) or ``"enforce"`` (limbs saturated at the ratings).
+    speed_saturated_fraction, force_saturated_fraction
+        Per limb: fraction of the samples at or above :data:`SATURATION_LEVEL` of the rated
+        speed / force [-] (with ``report``: the time the rating would have saturated the limb).
+    speed_saturated_time, force_saturated_time
+        Per limb: the same as time [s] (samples times the sample period), or None when the
+        sample period is not known.
     """
 
     model: str
@@ -61,6 +74,11 @@ class ActuatorReport:
     length_ok: bool
     feasible: bool
     warnings: tuple[str, ...]
+    actuators: str = "report"
+    speed_saturated_fraction: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    force_saturated_fraction: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    speed_saturated_time: tuple[float, float, float] | None = None
+    force_saturated_time: tuple[float, float, float] | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """Plain values for the ``actuator`` block of result files."""
@@ -86,7 +104,23 @@ class ActuatorReport:
             "stroke_ok": self.stroke_ok,
             "length_ok": self.length_ok,
             "warnings": list(self.warnings),
+            "actuators": self.actuators,
+            "speed_saturated_time": _listed(self.speed_saturated_time),
+            "speed_saturated_fraction": list(self.speed_saturated_fraction),
+            "force_saturated_time": _listed(self.force_saturated_time),
+            "force_saturated_fraction": list(self.force_saturated_fraction),
         }
+
+
+def _listed(values: tuple[float, ...] | None) -> list[float] | None:
+    return None if values is None else list(values)
+
+
+def _saturated_fractions(values: np.ndarray, rating: float) -> tuple[float, float, float]:
+    """Per limb, the fraction of samples with |value| >= SATURATION_LEVEL * rating."""
+    at_rating = np.abs(values) >= SATURATION_LEVEL * rating
+    fractions = at_rating.mean(axis=0)
+    return (float(fractions[0]), float(fractions[1]), float(fractions[2]))
 
 
 def _per_limb(values: np.ndarray, name: str) -> np.ndarray:
@@ -109,8 +143,15 @@ def actuator_check(
     limb_speeds: np.ndarray,
     limb_forces: np.ndarray,
     limb_lengths: np.ndarray,
+    *,
+    sample_period: float | None = None,
+    actuators: str = "report",
 ) -> ActuatorReport:
-    """Compare sampled limb speeds [m/s], forces [N] and lengths [m] ((n, 3) each) with Table A1."""
+    """Compare sampled limb speeds [m/s], forces [N] and lengths [m] ((n, 3) each) with Table A1.
+
+    ``sample_period`` [s] (the output interval) gives the saturated times in seconds;
+    ``actuators`` names the run's setting (``report`` or ``enforce``) in the report.
+    """
     speeds = _per_limb(limb_speeds, "limb_speeds")
     forces = _per_limb(limb_forces, "limb_forces")
     lengths = _per_limb(limb_lengths, "limb_lengths")
@@ -149,6 +190,15 @@ def actuator_check(
     def _t(a: np.ndarray) -> tuple[float, float, float]:
         return (float(a[0]), float(a[1]), float(a[2]))
 
+    speed_fraction = _saturated_fractions(speeds, actuator.max_speed)
+    force_fraction = _saturated_fractions(forces, actuator.max_force)
+    samples = speeds.shape[0]
+
+    def _seconds(fraction: tuple[float, float, float]) -> tuple[float, float, float] | None:
+        if sample_period is None:
+            return None
+        return _t(np.asarray(fraction) * samples * sample_period)
+
     return ActuatorReport(
         model=actuator.model,
         peak_speed=_t(peak_speed),
@@ -169,6 +219,11 @@ def actuator_check(
         length_ok=length_ok,
         feasible=bool(speed_ok and force_ok and stroke_ok and length_ok),
         warnings=tuple(warnings),
+        actuators=actuators,
+        speed_saturated_fraction=speed_fraction,
+        force_saturated_fraction=force_fraction,
+        speed_saturated_time=_seconds(speed_fraction),
+        force_saturated_time=_seconds(force_fraction),
     )
 
 

@@ -61,7 +61,7 @@ from bauv_cli.propulsion.mechanism import (
     mechanism_geometry,
     workspace_error,
 )
-from bauv_cli.propulsion.packing import compilable, kernel_step, pack_mechanism
+from bauv_cli.propulsion.packing import ENFORCE, compilable, kernel_step, pack_mechanism
 from bauv_cli.propulsion.reference import reference_ideal_step, reference_pd_step
 from bauv_cli.propulsion.transmission import CARDAN, JOINT_MODELS, MovingBody, moving_body
 
@@ -137,6 +137,9 @@ PD = "pd"
 IDEAL = "ideal"
 #: Limb controller options.
 CONTROLLERS = (PD, IDEAL)
+REPORT = "report"
+#: ``simulation.actuators``: report the limbs' demand (default) or saturate them at Table A1.
+ACTUATOR_MODES = (REPORT, ENFORCE)
 #: Number of propulsion states of the ``pd`` controller: (alpha, beta_M, alpha_dot, beta_M_dot).
 PD_STATES = 4
 
@@ -175,6 +178,12 @@ class PropulsionModel:
     joint
         Restrictive joint model, ``"cardan"`` (twist locked) or ``"spherical"`` (``ideal``
         only; singular in sideways mode).
+    actuators
+        ``"report"`` (limbs unlimited; the run reports their demand) or ``"enforce"`` (``pd``
+        only: each limb's commanded rate is held within ``max_speed`` and its force within
+        ``max_force``; docs/model.md, "Enforced actuators (issue 20, item 4)").
+    max_speed, max_force
+        The actuator's ratings (Table A1) [m/s, N]; used with ``enforce``.
     """
 
     geometry: MechanismGeometry
@@ -185,6 +194,9 @@ class PropulsionModel:
     controller: str = PD
     feedforward_fin_load: bool = False
     joint: str = CARDAN
+    actuators: str = REPORT
+    max_speed: float = math.inf
+    max_force: float = math.inf
     packed: np.ndarray | None = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -196,6 +208,7 @@ class PropulsionModel:
             raise ValueError(f"joint model {self.joint!r} is unknown; use one of {known}")
         if self.controller == PD and self.joint != CARDAN:
             raise ValueError("the pd limb controller needs the twist-locked (cardan) joint")
+        self._check_actuators()
         if not isinstance(self.fin_load, FinLoad):
             raise TypeError(
                 "PropulsionModel.fin_load must have load() (FinLoad); wrap a "
@@ -208,6 +221,22 @@ class PropulsionModel:
 
         packed = pack_mechanism(self) if compilable(self) else None
         object.__setattr__(self, "packed", packed)
+
+    def _check_actuators(self) -> None:
+        if self.actuators not in ACTUATOR_MODES:
+            known = ", ".join(ACTUATOR_MODES)
+            raise ValueError(f"actuators {self.actuators!r} is unknown; use one of {known}")
+        if self.actuators != ENFORCE:
+            return
+        if self.controller != PD:
+            raise ValueError(
+                "actuators: enforce needs the pd limb controller (the ideal controller has "
+                "no limb dynamics to saturate)"
+            )
+        for name in ("max_speed", "max_force"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"actuator rating {name} = {value!r} must be finite and > 0")
 
     @property
     def n_states(self) -> int:
@@ -222,10 +251,12 @@ def build_propulsion_model(
     controller: str = PD,
     feedforward_fin_load: bool | None = None,
     joint: str = CARDAN,
+    actuators: str = REPORT,
 ) -> PropulsionModel:
     """Build the propulsion model of a vehicle once per run.
 
-    ``fin_load`` is e.g. ``CaudalFinLoad(fin_load_model(vehicle))`` (the LAEBT load with its
+    ``actuators``: ``"report"`` or ``"enforce"`` (the vehicle's ``actuator`` ratings, Table
+    A1, saturate the limbs). ``fin_load`` is e.g. ``CaudalFinLoad(fin_load_model(vehicle))`` (the LAEBT load with its
     analytic linear part) or a :data:`FinLoadFunction`, which is wrapped in
     :class:`EvaluatedFinLoad`.
     """
@@ -242,6 +273,9 @@ def build_propulsion_model(
         controller=controller,
         feedforward_fin_load=feedforward_fin_load,
         joint=joint,
+        actuators=actuators,
+        max_speed=vehicle.actuator.max_speed,
+        max_force=vehicle.actuator.max_force,
     )
 
 

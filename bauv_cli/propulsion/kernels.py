@@ -12,7 +12,8 @@ Packed constants (once per run, :mod:`bauv_cli.propulsion.packing`):
 
 * ``mech`` (:data:`MECH_SIZE`): R_B^F by rows, the pivot, B_i^M (x, y), A_i (body), the
   moving assembly's inertia about the pivot (xx, yy, zz, xy, xz, yz) in {O_M} axes, its centre
-  of mass and mass, kp, kv, the controller (0 pd, 1 ideal) and the feedforward flag;
+  of mass and mass, kp, kv, the controller (0 pd, 1 ideal), the feedforward flag and the
+  enforced actuators (flag, rated speed, rated force; docs/model.md, "Enforced actuators");
 * ``fin`` (:data:`FIN_SIZE`): m_v, L_f, root, k, m_v int sigma^k (k = 0, 1, 2), r_P;
 * ``gen`` (n x 10): the flapping generator's segments (:data:`SEGMENT_COLUMNS`).
 
@@ -43,7 +44,9 @@ SINGULARITY_CONDITION = 100.0
 # mech offsets
 M_ROT, M_PIVOT, M_PLATFORM, M_BASE = 0, 9, 12, 18
 M_INERTIA, M_COM, M_MASS, M_KP, M_KV, M_IDEAL, M_FEEDFORWARD = 27, 33, 36, 37, 38, 39, 40
-MECH_SIZE = 41
+# enforced actuators (issue 20, item 4): flag (0 report, 1 enforce), rated speed [m/s], force [N]
+M_ENFORCE, M_MAX_SPEED, M_MAX_FORCE = 41, 42, 43
+MECH_SIZE = 44
 # fin offsets
 F_MV, F_LENGTH, F_ROOT, F_DRAG, F_M0, F_M1, F_M2, F_PIVOT = 0, 1, 2, 3, 4, 5, 6, 7
 FIN_SIZE = 10

@@ -19,12 +19,15 @@ from bauv_cli.propulsion.kernels import (
     FIN_LOAD_NOT_FINITE,
     M_BASE,
     M_COM,
+    M_ENFORCE,
     M_FEEDFORWARD,
     M_IDEAL,
     M_INERTIA,
     M_KP,
     M_KV,
     M_MASS,
+    M_MAX_FORCE,
+    M_MAX_SPEED,
     M_PIVOT,
     M_PLATFORM,
     M_ROT,
@@ -42,6 +45,9 @@ from bauv_cli.propulsion.mechanism import (
 )
 from bauv_cli.propulsion.step_kernels import WORK_SIZE, propulsion_kernel
 from bauv_cli.propulsion.transmission import CARDAN
+
+#: ``simulation.actuators`` value that saturates the limbs (PropulsionModel.actuators).
+ENFORCE = "enforce"
 
 __all__ = [
     "compilable",
@@ -80,6 +86,8 @@ def pack_mechanism(model: Any) -> np.ndarray:
     mech[M_MASS], mech[M_KP], mech[M_KV] = body.mass, model.kp, model.kv
     mech[M_IDEAL] = 0.0 if model.n_states else 1.0
     mech[M_FEEDFORWARD] = 1.0 if model.feedforward_fin_load else 0.0
+    if model.actuators == ENFORCE:
+        mech[M_ENFORCE], mech[M_MAX_SPEED], mech[M_MAX_FORCE] = 1.0, model.max_speed, model.max_force
     return _frozen(mech)
 
 

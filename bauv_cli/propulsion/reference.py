@@ -186,11 +186,15 @@ def reference_pd_step(
     omega = platform_angular_velocity(geometry, angles, rates)
     bias = platform_angular_acceleration(geometry, angles, rates, np.array([0.0, 0.0, ref.gamma_ddot]))
     desired, omega_d, omega_dot_d = _desired(model, ref)
-    command = (
-        limb_accelerations(desired, omega_d, omega_dot_d)
-        + model.kp * (desired.lengths - pose.lengths)
-        + model.kv * (limb_rates(desired, omega_d) - limb_rates(pose, omega))
-    )  # Eq. 28
+    enforce = model.actuators == "enforce"
+    if enforce:
+        command = _enforced_command(model, pose, omega, desired, omega_d, omega_dot_d)
+    else:
+        command = (
+            limb_accelerations(desired, omega_d, omega_dot_d)
+            + model.kp * (desired.lengths - pose.lengths)
+            + model.kv * (limb_rates(desired, omega_d) - limb_rates(pose, omega))
+        )  # Eq. 28
     ju = pose.jacobian @ free
     gram = ju.T @ ju
     cond = gram_condition(gram[0, 0], gram[0, 1], gram[1, 1])
@@ -204,6 +208,8 @@ def reference_pd_step(
     if model.feedforward_fin_load:
         moment = moment - (m_a + k_m @ free @ q_cmd)
     forces, _ = limb_forces_cardan(pose, axes, moment)
+    if enforce:
+        forces = np.clip(forces, -model.max_force, model.max_force)
     plant = free.T @ (inertia - k_m) @ free
     plant_rhs = free.T @ (m_a - cross(omega, inertia @ omega) - inertia @ bias + pose.jacobian.T @ forces)
     q_ddot = solve2(plant, plant_rhs)
@@ -215,6 +221,21 @@ def reference_pd_step(
     rates_out = np.array([alpha_dot, beta_m_dot, *q_ddot.tolist()])
     beta = ref.beta_sign * beta_m
     return _output(rates_out, loads, beta, ref.beta, gamma, pose, desired, omega, fin_force, fin_moment)
+
+
+def _enforced_command(model: Any, pose: Any, omega, desired: Any, omega_d, omega_dot_d) -> np.ndarray:
+    """Eq. 28 as f' = d_ddot_D + kv (v_c - d_dot), v_c = d_dot_D + (kp / kv) e, rate-limited.
+
+    When the largest |v_c| exceeds the rated speed, v_c is scaled onto it (one factor for the
+    three limbs) and the feed-forward d_ddot_D is dropped (docs/model.md, "Enforced actuators").
+    """
+    rate_command = limb_rates(desired, omega_d) + model.kp / model.kv * (desired.lengths - pose.lengths)
+    peak = float(np.max(np.abs(rate_command)))
+    feedforward = limb_accelerations(desired, omega_d, omega_dot_d)
+    if peak > model.max_speed:
+        rate_command = rate_command * (model.max_speed / peak)
+        feedforward = np.zeros(3)
+    return feedforward + model.kv * (rate_command - limb_rates(pose, omega))
 
 
 def _output(rates, loads, beta, beta_desired, gamma, pose, desired, omega, fin_force, fin_moment) -> dict:

@@ -18,12 +18,15 @@ from bauv_cli.dynamics.kernels import KERNEL_OPTIONS
 from bauv_cli.propulsion.kernels import (
     FIN_LOAD_NOT_FINITE,
     M_COM,
+    M_ENFORCE,
     M_FEEDFORWARD,
     M_IDEAL,
     M_INERTIA,
     M_KP,
     M_KV,
     M_MASS,
+    M_MAX_FORCE,
+    M_MAX_SPEED,
     M_PIVOT,
     M_ROT,
     POSE_SIZE,
@@ -297,6 +300,46 @@ def _limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, 
 
 
 @njit(**KERNEL_OPTIONS)
+def _enforced_limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, ju):
+    """:func:`_limb_commands` with the commanded limb rates held within the rated speed.
+
+    Eq. 28 as a cascade, f' = d_ddot_D + kv (v_c - d_dot) with v_c = d_dot_D + (kp / kv) e;
+    when a limb's |v_c| exceeds max_speed the three v_c are scaled by one factor (the
+    direction of the platform's motion kept) and the feed-forward d_ddot_D is dropped
+    (docs/model.md, "Enforced actuators (issue 20, item 4)").
+    """
+    kp, kv, v_max = mech[M_KP], mech[M_KV], mech[M_MAX_SPEED]
+    wx, wy, wz = omega
+    dwx, dwy, dwz = des_omega
+    dax, day, daz = des_accel
+    v_peak = 0.0
+    for i in range(3):
+        o = 9 + 16 * i
+        jdx, jdy, jdz = desired[o + 12], desired[o + 13], desired[o + 14]
+        v_c = jdx * dwx + jdy * dwy + jdz * dwz + kp / kv * (desired[o + 15] - pose[o + 15])
+        v_peak = max(v_peak, abs(v_c))
+    scale = 1.0 if v_peak <= v_max else v_max / v_peak
+    r0 = r1 = 0.0
+    for i in range(3):
+        o = 9 + 16 * i
+        jx, jy, jz = pose[o + 12], pose[o + 13], pose[o + 14]
+        jdx, jdy, jdz = desired[o + 12], desired[o + 13], desired[o + 14]
+        c = _velocity_term(pose, o, wx, wy, wz)
+        v_c = jdx * dwx + jdy * dwy + jdz * dwz + kp / kv * (desired[o + 15] - pose[o + 15])
+        feedforward = jdx * dax + jdy * day + jdz * daz + _velocity_term(desired, o, dwx, dwy, dwz)
+        if scale < 1.0:
+            feedforward = 0.0
+        command = feedforward + kv * (scale * v_c - (jx * wx + jy * wy + jz * wz))
+        p = jx * pose[0] + jy * pose[3] + jz * pose[6]  # row of J U
+        q = jx * u_y[0] + jy * u_y[1] + jz * u_y[2]
+        rest = command - (jx * bias[0] + jy * bias[1] + jz * bias[2]) - c
+        r0 += p * rest
+        r1 += q * rest
+        ju[2 * i], ju[2 * i + 1] = p, q
+    return r0, r1
+
+
+@njit(**KERNEL_OPTIONS)
 def _dot3(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
@@ -335,17 +378,18 @@ def _fin_maps(fin, u_x, u_y, e):
 
 
 @njit(**KERNEL_OPTIONS)
-def _plant_accelerations(inertia, u_x, u_y, bias, gyro, m_a, kmx, kmy, gram, y, status, info):
-    """q_ddot of U^T (I_P - K_m) U q_ddot = U^T (m_a - omega x I_P omega - I_P a_v) + G y."""
-    g_a, g_b, g_d = gram
+def _plant_accelerations(inertia, u_x, u_y, bias, gyro, m_a, kmx, kmy, limb_load, status, info):
+    """q_ddot of U^T (I_P - K_m) U q_ddot = U^T (m_a - omega x I_P omega - I_P a_v) + (J U)^T F.
+
+    ``limb_load``: (J U)^T F, the limb forces' generalised forces on the free axes.
+    """
     i_bias = _inertia_times(inertia, bias)
     t = (m_a[0] - gyro[0] - i_bias[0], m_a[1] - gyro[1] - i_bias[1], m_a[2] - gyro[2] - i_bias[2])
     iux, iuy = _inertia_times(inertia, u_x), _inertia_times(inertia, u_y)
     return solve2_kernel(
         _dot3(u_x, iux) - _dot3(u_x, kmx), _dot3(u_x, iuy) - _dot3(u_x, kmy),
         _dot3(u_y, iux) - _dot3(u_y, kmx), _dot3(u_y, iuy) - _dot3(u_y, kmy),
-        _dot3(u_x, t) + (g_a * y[0] + g_b * y[1]), _dot3(u_y, t) + (g_b * y[0] + g_d * y[1]),
-        status, info,
+        _dot3(u_x, t) + limb_load[0], _dot3(u_y, t) + limb_load[1], status, info,
     )  # fmt: skip
 
 
@@ -368,7 +412,11 @@ def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info
     _, des_omega, des_accel = desired_motion_kernel(mech, ref)
     u_x, e = (pose[0], pose[3], pose[6]), (pose[2], pose[5], pose[8])
     ju = work[_JU : _JU + 6]
-    r0, r1 = _limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, ju)
+    enforce = mech[M_ENFORCE] != 0.0
+    if enforce:
+        r0, r1 = _enforced_limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, ju)
+    else:
+        r0, r1 = _limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, ju)
     gram = free_axis_gram_kernel(ju, alpha, beta_m, gamma, status, info)
     if status[0] != 0:
         return
@@ -387,9 +435,13 @@ def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info
         moment = _sub3(moment, _add3(m_a, _axpy3(kmx, qc[0], kmy, qc[1])))
     # minimum-norm limb forces for the free-axis components: F = (J U) y, G y = U^T moment
     y = solve2_kernel(g_a, g_b, g_b, g_d, _dot3(u_x, moment), _dot3(u_y, moment), status, info)
-    for i in range(3):
-        res[R_FORCES + i] = ju[2 * i] * y[0] + ju[2 * i + 1] * y[1]
-    qa, qb = _plant_accelerations(inertia, u_x, u_y, bias, gyro, m_a, kmx, kmy, gram, y, status, info)
+    if enforce:
+        limb_load = _saturated_forces(mech, ju, y, res)
+    else:
+        for i in range(3):
+            res[R_FORCES + i] = ju[2 * i] * y[0] + ju[2 * i + 1] * y[1]
+        limb_load = (g_a * y[0] + g_b * y[1], g_b * y[0] + g_d * y[1])  # G y = (J U)^T F
+    qa, qb = _plant_accelerations(inertia, u_x, u_y, bias, gyro, m_a, kmx, kmy, limb_load, status, info)
     if status[0] != 0:
         return
     omega_dot = _add3(_axpy3(u_x, qa, u_y, qb), bias)
@@ -401,6 +453,19 @@ def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info
     res[R_RATES], res[R_RATES + 1], res[R_RATES + 2], res[R_RATES + 3] = alpha_dot, beta_m_dot, qa, qb
     res[R_BETA], res[R_BETA_D], res[R_GAMMA] = ref[6] * beta_m, ref[0], gamma
     _store_pose(pose, desired, res, omega)
+
+
+@njit(**KERNEL_OPTIONS)
+def _saturated_forces(mech, ju, y, res):
+    """Limb forces F = (J U) y clipped at +-max_force into ``res``; returns (J U)^T F."""
+    f_max = mech[M_MAX_FORCE]
+    l0 = l1 = 0.0
+    for i in range(3):
+        force = min(f_max, max(-f_max, ju[2 * i] * y[0] + ju[2 * i + 1] * y[1]))
+        res[R_FORCES + i] = force
+        l0 += ju[2 * i] * force
+        l1 += ju[2 * i + 1] * force
+    return l0, l1
 
 
 @njit(**KERNEL_OPTIONS)

@@ -57,14 +57,16 @@ def run_open_loop(
     ``plant``: the vehicle's plant if the caller has built it already (:func:`build_swim_model`).
     """
     sim = scenario.simulation
-    model = build_swim_model(vehicle, controller=sim.limb_controller, plant=plant)
+    model = build_swim_model(vehicle, controller=sim.limb_controller, plant=plant, actuators=sim.actuators)
     schedule = [(entry.t, schedule_parameters(entry)) for entry in scenario.schedule]
     current = current_array(scenario.environment.current)
     eta0, nu0 = scenario.initial_state.eta, scenario.initial_state.velocity  # nu: through the water
     result = run_swim(
         model, eta0, nu0, schedule, sim.settings(), progress=progress, current=current
     )  # fmt: skip
-    actuator, tracking = limb_reports(vehicle, result.output)
+    actuator, tracking = limb_reports(
+        vehicle, result.output, sample_period=1.0 / sim.output_rate, actuators=sim.actuators
+    )
     return OpenLoopResult(
         name=scenario.name, result=result, actuator=actuator, tracking=tracking,
         fin_flow=fin_flow_report(result.output("fin_axial_flow")),

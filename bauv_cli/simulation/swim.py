@@ -125,17 +125,20 @@ def check_step(propulsion: PropulsionModel, dt: float) -> None:
             )  # fmt: skip
 
 
-def build_swim_model(vehicle: Vehicle, *, controller: str = PD, plant: PlantModel | None = None) -> SwimModel:
+def build_swim_model(
+    vehicle: Vehicle, *, controller: str = PD, plant: PlantModel | None = None, actuators: str = "report"
+) -> SwimModel:
     """Precompute plant and propulsion of a vehicle (once per run).
 
     ``plant`` is the vehicle's :func:`~bauv_cli.dynamics.plant.build_plant`, when the caller
     has it already (e.g. from :func:`~bauv_cli.simulation.checks.check_runnable`); the plant
     does not depend on the caudal fin (``vehicle.fin``), so fin variants may share it.
+    ``actuators``: ``"report"`` or ``"enforce"`` (the limbs saturate at Table A1).
     """
     return SwimModel(
         plant=build_plant(vehicle) if plant is None else plant,
         propulsion=build_propulsion_model(
-            vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=controller
+            vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=controller, actuators=actuators
         ),
     )
 
@@ -318,15 +321,23 @@ def limb_columns(column: Callable[[str], np.ndarray], prefix: str) -> np.ndarray
 
 
 def limb_reports(
-    vehicle: Vehicle, column: Callable[[str], np.ndarray]
+    vehicle: Vehicle,
+    column: Callable[[str], np.ndarray],
+    *,
+    sample_period: float | None = None,
+    actuators: str = "report",
 ) -> tuple[ActuatorReport, TrackingReport]:
     """What the limbs needed against Table A1, and the limb controller's tracking error.
 
     ``column(name)`` returns the samples of a :data:`SWIM_OUTPUT_NAMES` output, e.g.
-    ``result.output`` of a swimming run.
+    ``result.output`` of a swimming run; ``sample_period`` [s] and ``actuators`` as
+    :func:`~bauv_cli.propulsion.actuator.actuator_check`.
     """
     limbs = partial(limb_columns, column)
-    actuator = actuator_check(vehicle.actuator, limbs("d_dot_"), limbs("F_"), limbs("d_"))
+    actuator = actuator_check(
+        vehicle.actuator, limbs("d_dot_"), limbs("F_"), limbs("d_"),
+        sample_period=sample_period, actuators=actuators,
+    )  # fmt: skip
     tracking = tracking_report(column("beta"), column("beta_desired"), limbs("d_"), limbs("d_D_"))
     return actuator, tracking
 
