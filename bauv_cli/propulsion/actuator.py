@@ -19,7 +19,7 @@ from bauv_cli.config.schema import Actuator
 #: A sample counts as saturated when |d_dot| or |F| is at least this fraction of the rating:
 #: enforced limbs settle on the rating from below through the limb loop (docs/model.md,
 #: "Enforced actuators (issue 20, item 4)"); unlimited ones (report) pass it.
-SATURATION_LEVEL = 0.99
+SATURATION_LEVEL = 0.95
 
 
 @dataclass(frozen=True)

@@ -256,8 +256,8 @@ def build_propulsion_model(
     """Build the propulsion model of a vehicle once per run.
 
     ``actuators``: ``"report"`` or ``"enforce"`` (the vehicle's ``actuator`` ratings, Table
-    A1, saturate the limbs). ``fin_load`` is e.g. ``CaudalFinLoad(fin_load_model(vehicle))`` (the LAEBT load with its
-    analytic linear part) or a :data:`FinLoadFunction`, which is wrapped in
+    A1, saturate the limbs). ``fin_load`` is e.g. ``CaudalFinLoad(fin_load_model(vehicle))``
+    (the LAEBT load with its analytic linear part) or a :data:`FinLoadFunction`, which is wrapped in
     :class:`EvaluatedFinLoad`.
     """
     if not isinstance(fin_load, FinLoad):
