@@ -16,7 +16,7 @@ import pytest
 
 from bauv_cli.config.loading import load_scenario
 from bauv_cli.config.settings import SimulationSettings
-from bauv_cli.propulsion.actuator import SATURATION_LEVEL, actuator_check
+from bauv_cli.propulsion.actuator import ENFORCED_SPEED_TOLERANCE, SATURATION_LEVEL, actuator_check
 from bauv_cli.propulsion.controller import (
     PropulsionOutput,
     build_propulsion_model,
@@ -105,7 +105,11 @@ def test_enforced_limbs_never_exceed_the_rated_speed(vehicle, tmp_path):
     result = run_open_loop(vehicle, _cruise(tmp_path))
     speeds = np.column_stack([result.result.output(f"d_dot_{i}") for i in (1, 2, 3)])
     rated = vehicle.actuator.max_speed
-    assert np.max(np.abs(speeds)) <= rated
+    # the commanded rates never exceed the rating; the limbs follow within the limb loop's
+    # tracking error (the fin load is not in the controller's model)
+    assert ENFORCED_SPEED_TOLERANCE <= 1e-3
+    assert np.max(np.abs(speeds)) <= rated * (1.0 + ENFORCED_SPEED_TOLERANCE)
+    assert np.max(np.abs(speeds)) > 0.95 * rated
     # the unlimited limbs need about 20x the rating: the limit is what shapes this run
     unlimited = run_open_loop(vehicle, _cruise(tmp_path, settings="")).actuator
     assert unlimited.speed_ratio > 10.0
@@ -237,9 +241,9 @@ def test_a_change_of_mode_is_the_one_excess_and_is_reported(vehicle, tmp_path):
     speeds = np.max(np.abs([result.result.output(f"d_dot_{i}") for i in (1, 2, 3)]), axis=0)
     gamma = result.result.output("gamma")
     rotating = (gamma > 1e-9) & (gamma < 0.5 * np.pi - 1e-9)
-    over = speeds > vehicle.actuator.max_speed
+    over = speeds > vehicle.actuator.max_speed * (1.0 + ENFORCED_SPEED_TOLERANCE)
     assert np.any(over) and np.all(rotating[over] | np.roll(rotating, 1)[over] | np.roll(rotating, -1)[over])
-    assert np.all(speeds[t < 0.55] <= vehicle.actuator.max_speed)
+    assert np.all(speeds[t < 0.55] <= vehicle.actuator.max_speed * (1.0 + ENFORCED_SPEED_TOLERANCE))
     report = result.actuator
     assert not report.speed_ok and any("rated" in w for w in report.warnings)
 
@@ -256,7 +260,39 @@ def test_summary_carries_the_setting_and_the_saturated_times(tmp_path):
     assert done.returncode == 0, done.stderr
     block = json.loads((out / "summary.json").read_text())["actuator"]
     assert block["actuators"] == "enforce"
-    assert block["peak_limb_speed"] <= block["rated_speed"]
+    assert block["peak_limb_speed"] <= block["rated_speed"] * (1.0 + ENFORCED_SPEED_TOLERANCE)
+    assert block["speed_ok"] and not any("rated" in w for w in block["warnings"])
     for key in ("speed_saturated_time", "force_saturated_time"):
         assert len(block[key]) == 3 and all(0.0 <= v <= 1.2 + 1e-9 for v in block[key])
     assert block["stroke_used"] and block["length_range"]  # the length range against the stroke
+
+
+@pytest.mark.parametrize(
+    "over,actuators,ok", [(5e-4, "report", False), (5e-4, "enforce", True), (1e-2, "enforce", False)]
+)
+def test_the_speed_check_allows_only_the_enforced_loops_error(vehicle, over, actuators, ok):
+    actuator = vehicle.actuator
+    speeds = np.zeros((10, 3))
+    speeds[3, 1] = actuator.max_speed * (1.0 + over)
+    lengths = np.full((10, 3), actuator.max_length - 0.5 * actuator.stroke)
+    report = actuator_check(actuator, speeds, np.zeros((10, 3)), lengths, actuators=actuators)
+    assert report.speed_ok is ok
+    assert any("limb 2 needs" in w for w in report.warnings) is not ok
+
+
+def test_unsaturated_enforce_is_the_pd_law_of_eq_28(vehicle):
+    """Ratings no step reaches: the cascade with its least-squares rates is Eq. 28 exactly."""
+    built = vehicle_with(vehicle, actuator={"max_speed": 90.0, "max_force": 9e5})
+    free = build_propulsion_model(built, CaudalFinLoad(fin_load_model(built)), actuators="enforce")
+    plain = build_propulsion_model(built, CaudalFinLoad(fin_load_model(built)))
+    rng = np.random.default_rng(23)
+    for _ in range(30):
+        generator = FlappingGenerator.start(flapping_case("sideways", "full", float(rng.uniform(0.5, 3.0))))
+        generator = generator.request(flapping_case("dorsoventral", "full", 2.0), 0.1)
+        t = float(rng.uniform(0.0, 1.2))
+        state = np.r_[rng.normal(0, 0.02, 2), rng.normal(0, 0.3, 2)]
+        nu = rng.normal(size=6) * [0.3, 0.1, 0.1, 0.2, 0.2, 0.2]
+        a, b = propulsion_step(free, t, state, nu, generator), propulsion_step(plain, t, state, nu, generator)
+        for name in ("state_derivative", "limb_forces", "wrench"):
+            expected = getattr(b, name)
+            assert np.max(np.abs(getattr(a, name) - expected)) <= 1e-9 * np.max(np.abs(expected)), name

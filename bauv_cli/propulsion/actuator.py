@@ -20,6 +20,11 @@ from bauv_cli.config.schema import Actuator
 #: enforced limbs settle on the rating from below through the limb loop (docs/model.md,
 #: "Enforced actuators (issue 20, item 4)"); unlimited ones (report) pass it.
 SATURATION_LEVEL = 0.95
+#: With ``enforce`` the commanded limb rates stay within the rating and the limbs follow them
+#: through the limb loop, which does not know the fin's water load: the achieved speed may
+#: pass the rating by the loop's tracking error. Up to this fraction over the rating the
+#: speed check passes (measured: at most 0.03 % over at 2 Hz; docs/model.md).
+ENFORCED_SPEED_TOLERANCE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -160,10 +165,11 @@ def actuator_check(
     d_min, d_max = lengths.min(axis=0), lengths.max(axis=0)
     used = d_max - d_min
     lo, hi = actuator.max_length - actuator.stroke, actuator.max_length
+    speed_limit = 1.0 + ENFORCED_SPEED_TOLERANCE if actuators == "enforce" else 1.0
     warnings: list[str] = []
     for i in range(3):
         limb = i + 1
-        if peak_speed[i] > actuator.max_speed:
+        if peak_speed[i] > speed_limit * actuator.max_speed:
             warnings.append(
                 f"limb {limb} needs {peak_speed[i]:.3g} m/s, "
                 f"{peak_speed[i] / actuator.max_speed:.1f}x the rated {actuator.max_speed:.3g} m/s"
@@ -184,7 +190,7 @@ def actuator_check(
     speed_ratio = float(peak_speed.max() / actuator.max_speed)
     force_ratio = float(peak_force.max() / actuator.max_force)
     stroke_ratio = float(used.max() / actuator.stroke)
-    speed_ok, force_ok, stroke_ok = speed_ratio <= 1.0, force_ratio <= 1.0, stroke_ratio <= 1.0
+    speed_ok, force_ok, stroke_ok = speed_ratio <= speed_limit, force_ratio <= 1.0, stroke_ratio <= 1.0
     length_ok = bool(np.all(d_min >= lo) and np.all(d_max <= hi))
 
     def _t(a: np.ndarray) -> tuple[float, float, float]:

@@ -188,7 +188,9 @@ def reference_pd_step(
     desired, omega_d, omega_dot_d = _desired(model, ref)
     enforce = model.actuators == "enforce"
     if enforce:
-        command = _enforced_command(model, pose, omega, desired, omega_d, omega_dot_d)
+        free_now = twist_locked_axes(geometry, beta_m, gamma)[:2].T
+        gamma_rate = geometry.rotation_fixed[:, 2] * ref.gamma_dot
+        command = _enforced_command(model, pose, omega, desired, omega_d, omega_dot_d, free_now, gamma_rate)
     else:
         command = (
             limb_accelerations(desired, omega_d, omega_dot_d)
@@ -223,19 +225,31 @@ def reference_pd_step(
     return _output(rates_out, loads, beta, ref.beta, gamma, pose, desired, omega, fin_force, fin_moment)
 
 
-def _enforced_command(model: Any, pose: Any, omega, desired: Any, omega_d, omega_dot_d) -> np.ndarray:
-    """Eq. 28 as f' = d_ddot_D + kv (v_c - d_dot), v_c = d_dot_D + (kp / kv) e, rate-limited.
+def _enforced_command(
+    model: Any, pose: Any, omega, desired: Any, omega_d, omega_dot_d, free, gamma_rate
+) -> np.ndarray:
+    """Eq. 28 as f' = d_ddot_D + kv (w - d_dot), w = d_dot_D + (kp / kv) e, rate-limited.
 
-    When the largest |v_c| exceeds the rated speed, v_c is scaled onto it (one factor for the
-    three limbs) and the feed-forward d_ddot_D is dropped (docs/model.md, "Enforced actuators").
+    w is the limb rates of a platform rate q_dot_c (least squares in J U) plus those of the
+    imposed gamma_dot (g); when a limb's |w| would exceed the rated speed, q_dot_c is scaled
+    down until none does; the feed-forward d_ddot_D is kept only while w + d_ddot_D / kv
+    stays within the rating too (docs/model.md, "Enforced actuators (issue 20, item 4)").
     """
+    ju = pose.jacobian @ free
+    g = pose.jacobian @ gamma_rate
     rate_command = limb_rates(desired, omega_d) + model.kp / model.kv * (desired.lengths - pose.lengths)
-    peak = float(np.max(np.abs(rate_command)))
+    h = ju @ solve2(ju.T @ ju, ju.T @ (rate_command - g))
+    scale = 1.0
+    for g_i, h_i in zip(g.tolist(), h.tolist(), strict=True):
+        if abs(g_i + h_i) > model.max_speed and h_i == 0.0:
+            scale = 0.0
+        elif abs(g_i + h_i) > model.max_speed:
+            bound = math.copysign(model.max_speed, h_i)
+            scale = min(scale, max(0.0, (bound - g_i) / h_i))
     feedforward = limb_accelerations(desired, omega_d, omega_dot_d)
-    if peak > model.max_speed:
-        rate_command = rate_command * (model.max_speed / peak)
+    if not (scale == 1.0 and np.all(np.abs(g + h + feedforward / model.kv) <= model.max_speed)):
         feedforward = np.zeros(3)
-    return feedforward + model.kv * (rate_command - limb_rates(pose, omega))
+    return feedforward + model.kv * (g + scale * h - limb_rates(pose, omega))
 
 
 def _output(rates, loads, beta, beta_desired, gamma, pose, desired, omega, fin_force, fin_moment) -> dict:

@@ -55,11 +55,12 @@ from bauv_cli.propulsion.kernels import (
 )  # fmt: skip
 
 #: Work buffer of a step: actual pose, desired pose, fin-load terms, 3-vector scratch.
-WORK_SIZE = 2 * POSE_SIZE + 24 + 18
+WORK_SIZE = 2 * POSE_SIZE + 24 + 18 + 9
 _DESIRED = POSE_SIZE
 _TERMS = 2 * POSE_SIZE
 _SCRATCH = 2 * POSE_SIZE + 24  # 12 for the fin load's vectors
 _JU = _SCRATCH + 12  # rows (p_i, q_i) of J U
+_LIMIT = _JU + 6  # enforced actuators: limb rates of gamma_dot and of q_dot_c, d_ddot_D
 
 
 @njit(**KERNEL_OPTIONS)
@@ -300,42 +301,70 @@ def _limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, 
 
 
 @njit(**KERNEL_OPTIONS)
-def _enforced_limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, ju):
+def _rate_scale(g, h, v_max):
+    """Largest s in [0, 1] with |g_i + s h_i| <= v_max for every limb (0 if g alone exceeds it)."""
+    scale = 1.0
+    for i in range(3):
+        if abs(g[i] + h[i]) <= v_max:
+            continue
+        if h[i] == 0.0:
+            return 0.0
+        bound = v_max if h[i] > 0.0 else -v_max
+        scale = min(scale, max(0.0, (bound - g[i]) / h[i]))
+    return scale
+
+
+@njit(**KERNEL_OPTIONS)
+def _enforced_limb_commands(
+    mech, pose, desired, omega, bias, u_y, des_omega, des_accel, gamma_rate, work, status, info
+):
     """:func:`_limb_commands` with the commanded limb rates held within the rated speed.
 
-    Eq. 28 as a cascade, f' = d_ddot_D + kv (v_c - d_dot) with v_c = d_dot_D + (kp / kv) e;
-    when a limb's |v_c| exceeds max_speed the three v_c are scaled by one factor (the
-    direction of the platform's motion kept) and the feed-forward d_ddot_D is dropped
-    (docs/model.md, "Enforced actuators (issue 20, item 4)").
+    Eq. 28 as a cascade, f' = d_ddot_D + kv (w - d_dot), w = d_dot_D + (kp / kv) e: the
+    commanded rates w are those of a platform rate q_dot_c (least squares in J U, plus the
+    imposed gamma_dot's share g); when a limb's |w| would exceed max_speed, q_dot_c is scaled
+    down (its direction kept) until none does; the feed-forward d_ddot_D is kept only while
+    w + d_ddot_D / kv stays within the rating too (docs/model.md, "Enforced actuators (issue
+    20, item 4)"). Unsaturated with a feasible feed-forward, this is Eq. 28.
     """
     kp, kv, v_max = mech[M_KP], mech[M_KV], mech[M_MAX_SPEED]
     wx, wy, wz = omega
     dwx, dwy, dwz = des_omega
     dax, day, daz = des_accel
-    v_peak = 0.0
-    for i in range(3):
-        o = 9 + 16 * i
-        jdx, jdy, jdz = desired[o + 12], desired[o + 13], desired[o + 14]
-        v_c = jdx * dwx + jdy * dwy + jdz * dwz + kp / kv * (desired[o + 15] - pose[o + 15])
-        v_peak = max(v_peak, abs(v_c))
-    scale = 1.0 if v_peak <= v_max else v_max / v_peak
-    r0 = r1 = 0.0
+    ju, g, h = work[_JU : _JU + 6], work[_LIMIT : _LIMIT + 3], work[_LIMIT + 3 : _LIMIT + 6]
+    feedforward = work[_LIMIT + 6 : _LIMIT + 9]
+    s0 = s1 = 0.0
     for i in range(3):
         o = 9 + 16 * i
         jx, jy, jz = pose[o + 12], pose[o + 13], pose[o + 14]
         jdx, jdy, jdz = desired[o + 12], desired[o + 13], desired[o + 14]
-        c = _velocity_term(pose, o, wx, wy, wz)
+        ju[2 * i] = jx * pose[0] + jy * pose[3] + jz * pose[6]  # row of J U
+        ju[2 * i + 1] = jx * u_y[0] + jy * u_y[1] + jz * u_y[2]
+        g[i] = jx * gamma_rate[0] + jy * gamma_rate[1] + jz * gamma_rate[2]
+        feedforward[i] = jdx * dax + jdy * day + jdz * daz + _velocity_term(desired, o, dwx, dwy, dwz)
         v_c = jdx * dwx + jdy * dwy + jdz * dwz + kp / kv * (desired[o + 15] - pose[o + 15])
-        feedforward = jdx * dax + jdy * day + jdz * daz + _velocity_term(desired, o, dwx, dwy, dwz)
-        if scale < 1.0:
-            feedforward = 0.0
-        command = feedforward + kv * (scale * v_c - (jx * wx + jy * wy + jz * wz))
-        p = jx * pose[0] + jy * pose[3] + jz * pose[6]  # row of J U
-        q = jx * u_y[0] + jy * u_y[1] + jz * u_y[2]
-        rest = command - (jx * bias[0] + jy * bias[1] + jz * bias[2]) - c
-        r0 += p * rest
-        r1 += q * rest
-        ju[2 * i], ju[2 * i + 1] = p, q
+        s0 += ju[2 * i] * (v_c - g[i])
+        s1 += ju[2 * i + 1] * (v_c - g[i])
+    a = ju[0] * ju[0] + ju[2] * ju[2] + ju[4] * ju[4]
+    b = ju[0] * ju[1] + ju[2] * ju[3] + ju[4] * ju[5]
+    d = ju[1] * ju[1] + ju[3] * ju[3] + ju[5] * ju[5]
+    qd0, qd1 = solve2_kernel(a, b, b, d, s0, s1, status, info)
+    for i in range(3):
+        h[i] = ju[2 * i] * qd0 + ju[2 * i + 1] * qd1
+    scale = _rate_scale(g, h, v_max)
+    keep = scale == 1.0  # the feed-forward, if it keeps the rates within the rating for 1 / kv
+    for i in range(3):
+        keep = keep and abs(g[i] + h[i] + feedforward[i] / kv) <= v_max
+    r0 = r1 = 0.0
+    for i in range(3):
+        o = 9 + 16 * i
+        jx, jy, jz = pose[o + 12], pose[o + 13], pose[o + 14]
+        command = (feedforward[i] if keep else 0.0) + kv * (
+            g[i] + scale * h[i] - (jx * wx + jy * wy + jz * wz)
+        )
+        rest = command - (jx * bias[0] + jy * bias[1] + jz * bias[2]) - _velocity_term(pose, o, wx, wy, wz)
+        r0 += ju[2 * i] * rest
+        r1 += ju[2 * i + 1] * rest
     return r0, r1
 
 
@@ -414,7 +443,13 @@ def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info
     ju = work[_JU : _JU + 6]
     enforce = mech[M_ENFORCE] != 0.0
     if enforce:
-        r0, r1 = _enforced_limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, ju)
+        f = mech[M_ROT : M_ROT + 9]
+        gamma_rate = (f[2] * ref[4], f[5] * ref[4], f[8] * ref[4])  # omega of gamma_dot alone
+        r0, r1 = _enforced_limb_commands(
+            mech, pose, desired, omega, bias, u_y, des_omega, des_accel, gamma_rate, work, status, info
+        )
+        if status[0] != 0:
+            return
     else:
         r0, r1 = _limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, ju)
     gram = free_axis_gram_kernel(ju, alpha, beta_m, gamma, status, info)
