@@ -265,6 +265,8 @@ def test_summary_carries_the_setting_and_the_saturated_times(tmp_path):
     for key in ("speed_saturated_time", "force_saturated_time"):
         assert len(block[key]) == 3 and all(0.0 <= v <= 1.2 + 1e-9 for v in block[key])
     assert block["stroke_used"] and block["length_range"]  # the length range against the stroke
+    shown = run_bauv(["report", str(out)], cwd=tmp_path)
+    assert shown.returncode == 0 and "at rated speed, limb" in shown.stdout
 
 
 @pytest.mark.parametrize(

@@ -90,4 +90,17 @@ def actuator_table(block: dict[str, Any]) -> Table:
         "limb lengths (m)", f"{min(block['min_length']):.4g}-{max(block['max_length']):.4g}",
         f"{lo:.4g}-{hi:.4g}", "", _fmt(block["length_ok"]),
     )  # fmt: skip
+    if block.get("actuators") == "enforce":  # issue 20, item 4: the limbs were saturated
+        _saturation_rows(table, block)
     return table
+
+
+def _saturation_rows(table: Table, block: dict[str, Any]) -> None:
+    """Worst limb's time at its rated speed and force (``simulation.actuators: enforce``)."""
+    for kind in ("speed", "force"):
+        seconds, fraction = block.get(f"{kind}_saturated_time"), block[f"{kind}_saturated_fraction"]
+        worst = max(range(3), key=lambda i: fraction[i])
+        needed = f"{seconds[worst]:.4g}" if seconds is not None else "-"
+        table.add_row(
+            f"at rated {kind}, limb {worst + 1} (s)", needed, "", f"{100 * fraction[worst]:.0f} %", "enforced"
+        )
