@@ -17,13 +17,13 @@ import numpy as np
 from bauv_cli.config.schema import Actuator
 
 #: A sample counts as saturated when |d_dot| or |F| is at least this fraction of the rating:
-#: enforced limbs settle on the rating from below through the limb loop (docs/model.md,
+#: enforced limbs settle on the rating through the limb loop (docs/model.md,
 #: "Enforced actuators (issue 20, item 4)"); unlimited ones (report) pass it.
 SATURATION_LEVEL = 0.95
 #: With ``enforce`` the commanded limb rates stay within the rating and the limbs follow them
 #: through the limb loop, which does not know the fin's water load: the achieved speed may
 #: pass the rating by the loop's tracking error. Up to this fraction over the rating the
-#: speed check passes (measured: at most 0.03 % over at 2 Hz; docs/model.md).
+#: speed check passes (measured: at most 0.04 % over; docs/model.md).
 ENFORCED_SPEED_TOLERANCE = 1e-3
 
 
