@@ -186,11 +186,17 @@ def reference_pd_step(
     omega = platform_angular_velocity(geometry, angles, rates)
     bias = platform_angular_acceleration(geometry, angles, rates, np.array([0.0, 0.0, ref.gamma_ddot]))
     desired, omega_d, omega_dot_d = _desired(model, ref)
-    command = (
-        limb_accelerations(desired, omega_d, omega_dot_d)
-        + model.kp * (desired.lengths - pose.lengths)
-        + model.kv * (limb_rates(desired, omega_d) - limb_rates(pose, omega))
-    )  # Eq. 28
+    enforce = model.actuators == "enforce"
+    if enforce:
+        free_now = twist_locked_axes(geometry, beta_m, gamma)[:2].T
+        gamma_rate = geometry.rotation_fixed[:, 2] * ref.gamma_dot
+        command = _enforced_command(model, pose, omega, desired, omega_d, omega_dot_d, free_now, gamma_rate)
+    else:
+        command = (
+            limb_accelerations(desired, omega_d, omega_dot_d)
+            + model.kp * (desired.lengths - pose.lengths)
+            + model.kv * (limb_rates(desired, omega_d) - limb_rates(pose, omega))
+        )  # Eq. 28
     ju = pose.jacobian @ free
     gram = ju.T @ ju
     cond = gram_condition(gram[0, 0], gram[0, 1], gram[1, 1])
@@ -204,6 +210,8 @@ def reference_pd_step(
     if model.feedforward_fin_load:
         moment = moment - (m_a + k_m @ free @ q_cmd)
     forces, _ = limb_forces_cardan(pose, axes, moment)
+    if enforce:
+        forces = np.clip(forces, -model.max_force, model.max_force)
     plant = free.T @ (inertia - k_m) @ free
     plant_rhs = free.T @ (m_a - cross(omega, inertia @ omega) - inertia @ bias + pose.jacobian.T @ forces)
     q_ddot = solve2(plant, plant_rhs)
@@ -215,6 +223,33 @@ def reference_pd_step(
     rates_out = np.array([alpha_dot, beta_m_dot, *q_ddot.tolist()])
     beta = ref.beta_sign * beta_m
     return _output(rates_out, loads, beta, ref.beta, gamma, pose, desired, omega, fin_force, fin_moment)
+
+
+def _enforced_command(
+    model: Any, pose: Any, omega, desired: Any, omega_d, omega_dot_d, free, gamma_rate
+) -> np.ndarray:
+    """Eq. 28 as f' = d_ddot_D + kv (w - d_dot), w = d_dot_D + (kp / kv) e, rate-limited.
+
+    w is the limb rates of a platform rate q_dot_c (least squares in J U) plus those of the
+    imposed gamma_dot (g); when a limb's |w| would exceed the rated speed, q_dot_c is scaled
+    down until none does; the feed-forward d_ddot_D is kept only while w + d_ddot_D / kv
+    stays within the rating too (docs/model.md, "Enforced actuators (issue 20, item 4)").
+    """
+    ju = pose.jacobian @ free
+    g = pose.jacobian @ gamma_rate
+    rate_command = limb_rates(desired, omega_d) + model.kp / model.kv * (desired.lengths - pose.lengths)
+    h = ju @ solve2(ju.T @ ju, ju.T @ (rate_command - g))
+    scale = 1.0
+    for g_i, h_i in zip(g.tolist(), h.tolist(), strict=True):
+        if abs(g_i + h_i) > model.max_speed and h_i == 0.0:
+            scale = 0.0
+        elif abs(g_i + h_i) > model.max_speed:
+            bound = math.copysign(model.max_speed, h_i)
+            scale = min(scale, max(0.0, (bound - g_i) / h_i))
+    feedforward = limb_accelerations(desired, omega_d, omega_dot_d)
+    if not (scale == 1.0 and np.all(np.abs(g + h + feedforward / model.kv) <= model.max_speed)):
+        feedforward = np.zeros(3)
+    return feedforward + model.kv * (g + scale * h - limb_rates(pose, omega))
 
 
 def _output(rates, loads, beta, beta_desired, gamma, pose, desired, omega, fin_force, fin_moment) -> dict:
