@@ -159,6 +159,14 @@ SWIM_OUTPUT_NAMES: tuple[str, ...] = (
 MISSION_OUTPUT_NAMES: tuple[str, ...] = ("waypoint", "psi_d", "heading_error", "E_d")
 #: The appended path-length state s [m] of a mission (Eq. 54), last column of its trajectory.
 PATH_STATE = "path_length"
+#: The appended energy states of a swimming run (issue 20; docs/model.md, "Energy and power"):
+#: the positive limb work, integral of sum_i max(F_i d_dot_i, 0) dt, and the net limb work,
+#: integral of sum_i F_i d_dot_i dt [J]. They follow the path length (missions) or the
+#: propulsion states (open-loop runs).
+ENERGY_STATES: tuple[str, ...] = ("limb_work", "limb_work_net")
+#: Power columns appended to trajectory.csv after every other column: the limbs' power
+#: sum_i F_i d_dot_i and the propulsion wrench's power on the hull tau . nu [W].
+POWER_OUTPUT_NAMES: tuple[str, ...] = ("limb_power", "hull_power")
 
 
 # -- result files: the schema tag each summary document carries (``schema``) -----------------------
@@ -194,6 +202,7 @@ SAMPLE_UNITS: dict[str, str] = {
     **dict.fromkeys(("d_dot_1", "d_dot_2", "d_dot_3"), "m/s"), **dict.fromkeys(("F_1", "F_2", "F_3"), "N"),
     "fin_axial_flow": "m/s", "gamma": "rad",
     "waypoint": "-", "psi_d": "rad", "heading_error": "rad", "E_d": "m", PATH_STATE: "m",
+    "limb_work": "J", "limb_work_net": "J", "limb_power": "W", "hull_power": "W",
 }  # fmt: skip
 
 # -- mission legs: the metrics beyond the paper (docs/model.md, "Leg metrics beyond the paper") --

@@ -23,7 +23,8 @@ the end of the coast. Everything that changes it is an event of the integrator
 * ``max_time`` ends a mission that has not reached every waypoint.
 
 The state carries, after the vehicle's and the propulsion's, the path length s with
-ds/dt = |d(x, y, z)/dt| (Eq. 54), so that R_D is integrated with the states.
+ds/dt = |d(x, y, z)/dt| (Eq. 54), so that R_D is integrated with the states, then the positive
+and the net limb work (``ENERGY_STATES``, issue 20), so that each leg's energy is too.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ import numpy as np
 
 from bauv_cli.config.errors import SimulationError
 from bauv_cli.config.mission import Mission
-from bauv_cli.config.nomenclature import DORSOVENTRAL, SIDEWAYS, SURFACED_DEPTH
+from bauv_cli.config.nomenclature import DORSOVENTRAL, ENERGY_STATES, SIDEWAYS, SURFACED_DEPTH
 
 #: Mission columns sampled after the swimming outputs (interface contract).
 from bauv_cli.config.nomenclature import MISSION_OUTPUT_NAMES as MISSION_OUTPUT_NAMES
@@ -291,7 +292,7 @@ class _Mission:
         self.max_time = max_time
         self.coast_time = coast_time
         self.n_vehicle = model.n_states  # the path length comes after these
-        self.swim = swim_rhs(model, current)
+        self.swim = swim_rhs(model, current, energy=True)
         self.current = tuple(float(v) for v in current)  # (v_x, v_y, dv_x/dz, dv_y/dz): pack_current
         self.sampled = swim_outputs(model)
         # event times are step ends: compare them with the integrator's tolerance
@@ -300,10 +301,12 @@ class _Mission:
     # -- right-hand side (reference path) ---------------------------------------------------
     def rhs(self, t: float, x: np.ndarray, state: MissionState) -> np.ndarray:
         n = self.n_vehicle
-        out = np.empty(n + 1)
-        out[:n] = self.swim(t, x[:n], state.generator)
+        out = np.empty(n + 1 + len(ENERGY_STATES))
+        rates = self.swim(t, x[:n], state.generator)  # the limb work's rates after the vehicle's
+        out[:n] = rates[:n]
         vx, vy, vz = out[:3].tolist()
         out[n] = math.sqrt(vx * vx + vy * vy + vz * vz)  # Eq. 54
+        out[n + 1 :] = rates[n:]
         return out
 
     def outputs(self, t: float, x: np.ndarray, state: MissionState) -> list[float]:
@@ -641,13 +644,15 @@ def run_mission(
     eta0, nu0 = mission.initial_state.eta, mission.initial_state.velocity  # nu: through the water
     probe_state = np.concatenate((np.asarray(eta0, float), np.asarray(nu0, float)))
     state0 = flight.initial(0.0, probe_state)
-    x0 = np.append(initial_swim_state(model, state0.generator, eta0, nu0), 0.0)
+    x0 = np.append(initial_swim_state(model, state0.generator, eta0, nu0), np.zeros(1 + len(ENERGY_STATES)))
     compiled = None
     if use_compiled:
-        compiled = compiled_swim(model, path_length=True, generator_of=_generator, current=current)
+        compiled = compiled_swim(
+            model, path_length=True, generator_of=_generator, current=current, energy=True
+        )  # fmt: skip
     result = simulate(
         flight.rhs, x0, sim.settings(), params=state0,
-        state_names=(*model.state_names, PATH_STATE), state_events=flight.events(),
+        state_names=(*model.state_names, PATH_STATE, *ENERGY_STATES), state_events=flight.events(),
         outputs=flight.outputs, output_names=SWIM_OUTPUT_NAMES, progress=progress,
         compiled=compiled,
     )  # fmt: skip

@@ -100,6 +100,8 @@ class CompiledSwim:
         Propulsion states after the vehicle's 12 (4 pd, 0 ideal).
     path_length
         A path-length state (Eq. 54) follows the propulsion states.
+    energy
+        The positive and the net limb work follow them (issue 20, ``ENERGY_STATES``).
     generator_of
         The flapping generator in force for the integrator's ``params``.
     current
@@ -117,12 +119,13 @@ class CompiledSwim:
     generator_of: Callable[[Any], FlappingGenerator]
     current: np.ndarray = field(default_factory=lambda: STILL_WATER)
     min_fraction: float = 0.0
+    energy: bool = False
     _packed: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def n_states(self) -> int:
         """Length of the state vector."""
-        return 12 + self.n_propulsion + (1 if self.path_length else 0)
+        return 12 + self.n_propulsion + (1 if self.path_length else 0) + (2 if self.energy else 0)
 
     def generator_table(self, params: Any) -> np.ndarray:
         """The packed generator of ``params`` (each generator packs itself once, ``.packed``)."""
@@ -168,7 +171,7 @@ class CompiledSwim:
         times, samples, outputs = sampled
         done, count = advance_kernel(
             self.plant, self.slices, self.mech, self.fin, self.generator_table(params), self.current,
-            self.n_propulsion, self.path_length, x, x_prev, clock, watch, bounds, self.min_fraction,
+            self.n_propulsion, self.path_length, self.energy, x, x_prev, clock, watch, bounds, self.min_fraction,
             times, samples, outputs, count, status, info,
         )  # fmt: skip
         if status[0] == SURFACED:

@@ -56,12 +56,14 @@ WATCH_MARGIN = 1e-9
 
 
 @njit(**KERNEL_OPTIONS)
-def swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, t, x, out, scratch, status, info):
+def swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, energy, t, x, out, scratch, status, info):
     """dx/dt of the swimming vehicle into ``out`` (Eqs. 7-9, 50 with the propulsion wrench).
 
     ``current``: the water's motion (the state's nu is relative to the water, as the fin load
     needs it); ``n_p``: propulsion states after the vehicle's 12 (4 pd, 0 ideal); ``path``: a
-    path-length state follows them. ``scratch``: the propulsion's result and work buffers and
+    path-length state follows them; ``energy``: then the positive and the net limb work,
+    d/dt = sum_i max(F_i d_dot_i, 0) and sum_i F_i d_dot_i (the limbs' forces and speeds of
+    this evaluation). ``scratch``: the propulsion's result and work buffers and
     six zeros (the fin load's vehicle acceleration, left out). The plant's lateral added mass
     and its cross terms follow the step's platform angle gamma (``res[R_GAMMA]``): exactly
     Table A2-A4's when sin(gamma) = 0 (docs/model.md, "Dorsoventral physics").
@@ -77,6 +79,22 @@ def swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, t, x, out
         out[12 + i] = res[i]
     if path:
         out[12 + n_p] = math.sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2])
+    if energy:
+        k = 12 + n_p + (1 if path else 0)
+        positive, net = limb_powers(res)
+        out[k], out[k + 1] = positive, net
+
+
+@njit(**KERNEL_OPTIONS)
+def limb_powers(res):
+    """(sum_i max(F_i d_dot_i, 0), sum_i F_i d_dot_i) of a propulsion result [W]."""
+    positive, net = 0.0, 0.0
+    for i in range(3):
+        power = res[R_FORCES + i] * res[R_SPEEDS + i]
+        net += power
+        if power > 0.0:
+            positive += power
+    return positive, net
 
 
 @njit(**KERNEL_OPTIONS)
@@ -119,7 +137,7 @@ def _check_state(x, bounds, status, info):
 
 @njit(**KERNEL_OPTIONS)
 def rk4_step_kernel(
-    plant, slices, mech, fin, gen, current, n_p, path, t, h, x, x_prev, stages, scratch, status, info
+    plant, slices, mech, fin, gen, current, n_p, path, energy, t, h, x, x_prev, stages, scratch, status, info
 ):
     """One classical RK4 step of size ``h`` from (t, x), in place (x_prev: the state before).
 
@@ -130,15 +148,16 @@ def rk4_step_kernel(
     k1, k2, k3, k4, stage = stages[0], stages[1], stages[2], stages[3], stages[4]
     n = x.shape[0]
     half = 0.5 * h
-    swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, t, x, k1, scratch, status, info)
+    swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, energy, t, x, k1, scratch, status, info)
     for k, previous, factor in ((k2, k1, half), (k3, k2, half), (k4, k3, h)):
         if status[0] != 0:
             return
         for i in range(n):
             stage[i] = x[i] + factor * previous[i]
         swim_rhs_kernel(
-            plant, slices, mech, fin, gen, current, n_p, path, t + factor, stage, k, scratch, status, info
-        )
+            plant, slices, mech, fin, gen, current, n_p, path, energy, t + factor, stage, k, scratch,
+            status, info,
+        )  # fmt: skip
     if status[0] != 0:
         return
     scale = h / 6.0
@@ -190,7 +209,7 @@ def _check_submerged(plant, slices, x, min_fraction, status, info):
 
 @njit(**KERNEL_OPTIONS)
 def advance_kernel(
-    plant, slices, mech, fin, gen, current, n_p, path, x, x_prev, clock, watch, bounds,
+    plant, slices, mech, fin, gen, current, n_p, path, energy, x, x_prev, clock, watch, bounds,
     min_fraction, times, samples, outputs, count, status, info,
 ):  # fmt: skip
     """Up to ``clock[3]`` RK4 steps from ``x`` (updated in place); returns (steps, count).
@@ -212,8 +231,8 @@ def advance_kernel(
         h = dt if step < n_full else remainder
         t_end = t_start + (step + 1) * dt if step < n_full else t_start + duration
         rk4_step_kernel(
-            plant, slices, mech, fin, gen, current, n_p, path, t_start + step * dt, h, x, x_prev,
-            stages, scratch, status, info,
+            plant, slices, mech, fin, gen, current, n_p, path, energy, t_start + step * dt, h, x,
+            x_prev, stages, scratch, status, info,
         )  # fmt: skip
         if status[0] != 0:
             return j, count

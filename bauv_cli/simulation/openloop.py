@@ -62,7 +62,7 @@ def run_open_loop(
     current = current_array(scenario.environment.current)
     eta0, nu0 = scenario.initial_state.eta, scenario.initial_state.velocity  # nu: through the water
     result = run_swim(
-        model, eta0, nu0, schedule, sim.settings(), progress=progress, current=current
+        model, eta0, nu0, schedule, sim.settings(), progress=progress, current=current, energy=True
     )  # fmt: skip
     actuator, tracking = limb_reports(vehicle, result.output)
     return OpenLoopResult(

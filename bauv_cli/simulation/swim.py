@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.config.nomenclature import ENERGY_STATES
 from bauv_cli.config.nomenclature import PROPULSION_STATE_NAMES as PROPULSION_STATE_NAMES
 from bauv_cli.config.scenario import Current
 from bauv_cli.config.schema import Vehicle
@@ -161,11 +162,13 @@ def compiled_swim(
     path_length: bool = False,
     generator_of: Callable[[Any], FlappingGenerator] = _identity,
     current: np.ndarray = STILL_WATER,
+    energy: bool = False,
 ) -> CompiledSwim | None:
     """The swimming vehicle packed for the compiled kernels, or ``None`` if they cannot run it.
 
     ``generator_of`` maps the integrator's ``params`` to the flapping generator (default: the
-    params are the generator); ``path_length`` appends the path length s (Eq. 54). Hand-made
+    params are the generator); ``path_length`` appends the path length s (Eq. 54), ``energy``
+    then the positive and the net limb work (:data:`ENERGY_STATES`). Hand-made
     fin loads and the spherical joint run on the reference path
     (:func:`~bauv_cli.propulsion.packing.compilable`).
     """
@@ -177,30 +180,48 @@ def compiled_swim(
         plant=plant, slices=slices, mech=propulsion.packed,
         fin=propulsion.fin_load.model.packed, n_propulsion=propulsion.n_states,
         path_length=path_length, generator_of=generator_of, current=current,
-        min_fraction=MIN_SUBMERGED_FRACTION,
+        min_fraction=MIN_SUBMERGED_FRACTION, energy=energy,
     )  # fmt: skip
 
 
+def limb_power_rates(forces: np.ndarray, speeds: np.ndarray) -> tuple[float, float]:
+    """(sum_i max(F_i d_dot_i, 0), sum_i F_i d_dot_i) [W]: the rates of :data:`ENERGY_STATES`.
+
+    The reference path's twin of :func:`~bauv_cli.simulation.kernels.limb_powers` (the same
+    products summed in the same order).
+    """
+    positive, net = 0.0, 0.0
+    for force, speed in zip(forces.tolist(), speeds.tolist(), strict=True):
+        power = force * speed
+        net += power
+        if power > 0.0:
+            positive += power
+    return positive, net
+
+
 def swim_rhs(
-    model: SwimModel, current: np.ndarray = STILL_WATER
+    model: SwimModel, current: np.ndarray = STILL_WATER, *, energy: bool = False
 ) -> Callable[[float, np.ndarray, FlappingGenerator], np.ndarray]:
     """dx/dt of the swimming vehicle by the matrix-form reference (the reference path).
 
     :func:`~bauv_cli.propulsion.controller.reference_step` gives the propulsion's rates and
     wrench, :func:`~bauv_cli.dynamics.reference.reference_vehicle_derivatives` the plant
     (Eqs. 7-9, 50). Slow and readable: runs take their steps in the compiled kernels
-    (:func:`compiled_swim`), which the tests hold to this.
+    (:func:`compiled_swim`), which the tests hold to this. ``energy`` appends the rates of the
+    positive and the net limb work (:func:`limb_power_rates`) after the propulsion's.
     """
     plant, propulsion = model.plant, model.propulsion
     n_p = propulsion.n_states
 
     def rhs(t: float, x: np.ndarray, generator: FlappingGenerator) -> np.ndarray:
-        step = reference_step(propulsion, t, x[12:], x[6:12], generator)
-        x_dot = np.empty(12 + n_p)
+        step = reference_step(propulsion, t, x[12 : 12 + n_p], x[6:12], generator)
+        x_dot = np.empty(12 + n_p + (2 if energy else 0))
         x_dot[:12] = reference_vehicle_derivatives(
             plant, x[:6], x[6:12], step["wrench"], current, plane_angle=step["gamma"]
         )
-        x_dot[12:] = step["state_derivative"]
+        x_dot[12 : 12 + n_p] = step["state_derivative"]
+        if energy:
+            x_dot[12 + n_p :] = limb_power_rates(step["limb_forces"], step["limb_speeds"])
         return x_dot
 
     return rhs
@@ -219,7 +240,8 @@ def swim_outputs(model: SwimModel) -> Callable[[float, np.ndarray, FlappingGener
     """Sampled outputs by the reference: fin angle, wrench and limb lengths, speeds and forces."""
 
     def outputs(t: float, x: np.ndarray, generator: FlappingGenerator) -> list[float]:
-        step = reference_step(model.propulsion, t, x[12:], x[6:12], generator)
+        n_p = model.propulsion.n_states
+        step = reference_step(model.propulsion, t, x[12 : 12 + n_p], x[6:12], generator)
         return output_row(model.propulsion, PropulsionOutput(**step), x[6:12])
 
     return outputs
@@ -262,6 +284,7 @@ def run_swim(
     progress: Callable[[float], None] | None = None,
     use_compiled: bool = True,
     current: np.ndarray = STILL_WATER,
+    energy: bool = False,
 ) -> SimulationResult:
     """Integrate the swimming vehicle from (eta0, nu0) under a flapping schedule.
 
@@ -287,20 +310,24 @@ def run_swim(
     current
         The water's motion (:func:`current_array`); ``nu0`` and the state's nu are then
         relative to the water (docs/model.md, "Currents").
+    energy
+        Append the positive and the net limb work (:data:`ENERGY_STATES`, from 0 J) to the
+        states; the other states are unchanged by them, bit for bit.
     """
     if not schedule:
         raise ValueError("a swimming run needs at least one schedule entry")
     check_step(model.propulsion, settings.dt)
     t0, first = schedule[0]
     generator = FlappingGenerator.start(first, t0)
-    compiled = compiled_swim(model, current=current) if use_compiled else None
+    compiled = compiled_swim(model, current=current, energy=energy) if use_compiled else None
+    x0 = initial_swim_state(model, generator, eta0, nu0)
     return simulate(
-        swim_rhs(model, current) if compiled is None else None,
-        initial_swim_state(model, generator, eta0, nu0),
+        swim_rhs(model, current, energy=energy) if compiled is None else None,
+        np.append(x0, np.zeros(len(ENERGY_STATES))) if energy else x0,
         settings,
         params=generator,
         t_start=t0,
-        state_names=model.state_names,
+        state_names=(*model.state_names, *ENERGY_STATES) if energy else model.state_names,
         periodic_events=periodic_events,
         state_events=state_events,
         timed_events=schedule_events(schedule),
