@@ -221,6 +221,9 @@ class MissionRun:
     #: Time the vehicle surfaced after the last waypoint [s] (``depth.surface_at_end``; None
     #: when it did not surface or was not asked to).
     surfaced_at: float | None = None
+    #: The vehicle's weight W [N] and surge drag X_u|u| [kg/m] (the energy block's constants).
+    weight: float = math.nan
+    surge_drag: float = math.nan
 
     @property
     def path_length(self) -> np.ndarray:
@@ -673,6 +676,7 @@ def run_mission(
         schedule=tuple(flown_schedule(result, state0.command)),
         current=mission.environment.current, steady_radius=measured_steady_radius(vehicle),
         missed_passes=missed_passes(result), depth=depth, surfaced_at=_surfaced_at(result),
+        weight=model.plant.weight, surge_drag=float(model.plant.coefficients["X_uu"]),
     )  # fmt: skip
 
 

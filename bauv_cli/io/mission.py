@@ -10,12 +10,21 @@ from typing import Any
 import numpy as np
 from rich.table import Table
 
-from bauv_cli.config.nomenclature import LEG_METRIC_UNITS, SAMPLE_UNITS, SCHEMA_MISSION
+from bauv_cli.config.nomenclature import LEG_METRIC_UNITS, POWER_OUTPUT_NAMES, SAMPLE_UNITS, SCHEMA_MISSION
 from bauv_cli.guidance.mission import MISSION_OUTPUT_NAMES, PATH_STATE, MissionRun
 from bauv_cli.guidance.rules import GuidanceSettings
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import literal
-from bauv_cli.io.trajectory import CONTRACT_OUTPUTS, EXTRA_OUTPUTS, UNITS, sample_columns, swim_blocks
+from bauv_cli.io.trajectory import (
+    CONTRACT_OUTPUTS,
+    ENERGY_UNITS,
+    EXTRA_OUTPUTS,
+    UNITS,
+    power_columns,
+    sample_columns,
+    swim_blocks,
+)
+from bauv_cli.metrics.energy import LIMB_WORK, energy_block
 from bauv_cli.metrics.legs import LegTable, leg_table, paper_legs
 
 MISSION_SCHEMA = SCHEMA_MISSION
@@ -24,14 +33,24 @@ MISSION_UNITS = {
     "ideal_distance": "m", "real_distance": "m", "efficiency": "%", "accuracy": "m",
     "accuracy_at_switch": "m", "accuracy_after_coast": "m", "arrival_time": "s",
     "sim_time": "s", "wall_time": "s", "steady_radius": "m", **LEG_METRIC_UNITS,
-    "net_buoyancy": "N", "authority": "N", "surface_layer": "m",
+    "net_buoyancy": "N", "authority": "N", "surface_layer": "m", **ENERGY_UNITS,
 }  # fmt: skip
 
 
 def mission_columns(run: MissionRun) -> tuple[tuple[str, ...], np.ndarray]:
     """Header and rows of a mission's trajectory.csv (SI, angles in rad)."""
     header, columns = sample_columns(run.result, (*CONTRACT_OUTPUTS, *MISSION_OUTPUT_NAMES, *EXTRA_OUTPUTS))
-    return (*header, PATH_STATE), np.column_stack([*columns, run.path_length[:, None]])
+    return (*header, PATH_STATE, *POWER_OUTPUT_NAMES), np.column_stack(
+        [*columns, run.path_length[:, None], *power_columns(run.result)]
+    )
+
+
+def mission_energy(run: MissionRun) -> dict[str, Any]:
+    """``{"energy": ...}`` of a mission whose states carry the limb work (else nothing)."""
+    if LIMB_WORK not in run.result.state_names:
+        return {}
+    distance = float(run.path_length[-1] - run.path_length[0])
+    return {"energy": energy_block(run.result, run.weight, run.surge_drag, distance).as_dict()}
 
 
 def guidance_block(run: MissionRun) -> dict[str, Any]:
@@ -128,6 +147,7 @@ def mission_document(
         "depth": depth_control_block(run),
         "paper": paper_legs(run.start, run.waypoints),
         **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
+        **mission_energy(run),
         "environment": {"current": run.current.model_dump()},
         **extra,
         "units": MISSION_UNITS,
@@ -208,6 +228,7 @@ LEG_METRIC_COLUMNS = (
     ("XTE max m", "cross_track_max", 3), ("XTE rms m", "cross_track_rms", 3),
     ("TL dist m", "turn_limited_distance", 3), ("TL eff %", "turn_limited_efficiency", 1),
     ("SMG m/s", "speed_made_good", 3), ("Δz m", "depth_error", 3),
+    ("work J", "limb_work", 2), ("COT", "cost_of_transport", 4),
 )  # fmt: skip
 #: Its caption.
 LEG_METRIC_CAPTION = (
@@ -215,7 +236,8 @@ LEG_METRIC_CAPTION = (
     "TL: the turn-limited distance (arc on the steady turning circle, then a straight line to the "
     "waypoint's circle; a lower bound) and 100 x TL / R_D. SMG: I_D / leg time. Δz: the depth "
     "error, z at the closest approach minus the waypoint's z (+ below it); the mission's: the "
-    "largest |Δz|."
+    "largest |Δz|. work: the positive limb work on the leg (the last leg to the end of the run), "
+    "COT: it over (W R_D)."
 )
 
 
@@ -226,6 +248,12 @@ def _number(value: Any, digits: int) -> str:
 def _depth_cell(largest: Any) -> str:
     """The mission's largest |depth error| (blank in summaries written before it existed)."""
     return "" if largest is None else f"{_number(largest, 3)} (max)"
+
+
+def _energy_cell(document: dict[str, Any], key: str, digits: int) -> str:
+    """The mission's energy value (blank in summaries written before it existed)."""
+    value = (document.get("energy") or {}).get(key)
+    return "" if value is None else _number(value, digits)
 
 
 def leg_metrics_table(document: dict[str, Any]) -> Table | None:
@@ -250,7 +278,8 @@ def leg_metrics_table(document: dict[str, Any]) -> Table | None:
     table.add_row(
         "mission", "", f"{_number(mission['cross_track_rms'], 3)} (max)", "",
         _number(mission["turn_limited_efficiency"], 1), _number(mission["speed_made_good"], 3),
-        _depth_cell(mission["depth_error"]), end_section=True,
+        _depth_cell(mission["depth_error"]), _energy_cell(document, "limb_work", 2),
+        _energy_cell(document, "cost_of_transport", 4), end_section=True,
     )  # fmt: skip
     return table
 

@@ -11,10 +11,17 @@ import numpy as np
 from rich.markup import escape
 from rich.table import Table
 
-from bauv_cli.config.nomenclature import SAMPLE_UNITS, SCHEMA_OPENLOOP, WRENCH_NAMES
+from bauv_cli.config.nomenclature import (
+    ENERGY_STATES,
+    POWER_OUTPUT_NAMES,
+    SAMPLE_UNITS,
+    SCHEMA_OPENLOOP,
+    WRENCH_NAMES,
+)
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES
 from bauv_cli.io.files import write_series_and_summary
 from bauv_cli.io.text import visible
+from bauv_cli.metrics.energy import energy_block, hull_power, limb_power
 from bauv_cli.propulsion.actuator import ActuatorReport
 from bauv_cli.propulsion.controller import TrackingReport
 from bauv_cli.propulsion.fin_load import FinFlowReport
@@ -28,6 +35,17 @@ EXTRA_OUTPUTS = ("beta_desired", "d_1", "d_2", "d_3", "d_dot_1", "d_dot_2", "d_d
                  "F_1", "F_2", "F_3", "fin_axial_flow", "gamma")  # fmt: skip
 #: The units block of a summary: the states' and the fin flow's (nomenclature.SAMPLE_UNITS).
 UNITS = {name: SAMPLE_UNITS[name] for name in (*VEHICLE_STATE_NAMES, "fin_axial_flow")}
+#: The units of the ``energy`` block (metrics.energy.Energy) and the power columns.
+ENERGY_UNITS = {
+    **{name: SAMPLE_UNITS[name] for name in (*ENERGY_STATES, *POWER_OUTPUT_NAMES)},
+    "mean_power": "W", "peak_power": "W", "propulsive_efficiency": "-", "cost_of_transport": "-",
+    "mean_speed": "m/s", "drag_power": "W",
+}  # fmt: skip
+
+
+def power_columns(result: SimulationResult) -> list[np.ndarray]:
+    """trajectory.csv's last columns, :data:`POWER_OUTPUT_NAMES`: limb power and hull power [W]."""
+    return [limb_power(result)[:, None], hull_power(result)[:, None]]
 
 
 def sample_columns(
@@ -43,7 +61,7 @@ def sample_columns(
 def trajectory_columns(run: OpenLoopResult) -> tuple[tuple[str, ...], np.ndarray]:
     """Header and rows of trajectory.csv (SI, angles in rad)."""
     header, columns = sample_columns(run.result, CONTRACT_OUTPUTS + EXTRA_OUTPUTS)
-    return header, np.column_stack(columns)
+    return (*header, *POWER_OUTPUT_NAMES), np.column_stack([*columns, *power_columns(run.result)])
 
 
 def swim_blocks(
@@ -65,6 +83,13 @@ def path_length(run: OpenLoopResult) -> float:
     return float(np.sum(np.linalg.norm(np.diff(xyz, axis=0), axis=1)))
 
 
+def openloop_energy(run: OpenLoopResult) -> dict[str, Any]:
+    """``{"energy": ...}`` of a run whose states carry the limb work (else nothing)."""
+    if ENERGY_STATES[0] not in run.result.state_names:
+        return {}
+    return {"energy": energy_block(run.result, run.weight, run.surge_drag, path_length(run)).as_dict()}
+
+
 def openloop_document(run: OpenLoopResult, wall_time: float, vehicle_name: str) -> dict[str, Any]:
     """The ``summary.json`` document of an open-loop run (interface contract)."""
     return {
@@ -75,8 +100,9 @@ def openloop_document(run: OpenLoopResult, wall_time: float, vehicle_name: str) 
         "wall_time": wall_time,
         "distance_travelled": path_length(run),
         **swim_blocks(run.result, run.actuator, run.tracking, run.fin_flow),
+        **openloop_energy(run),
         "environment": {"current": run.current.model_dump()},
-        "units": UNITS,
+        "units": {**UNITS, **ENERGY_UNITS},
     }
 
 

@@ -31,7 +31,10 @@ Beyond the paper (docs/model.md, "Leg metrics beyond the paper"):
 * ``depth_error`` = z of the vehicle at the leg's ``accuracy`` instant (the closest approach
   of the arrival pass; the end of the run for a leg not reached) minus the waypoint's z [m],
   signed: + below the waypoint (z down). The table's ``max_depth_error`` is the largest
-  |depth_error| over every leg listed.
+  |depth_error| over every leg listed;
+* ``limb_work``, ``cost_of_transport``: the positive limb work over the leg's window (the run
+  partitioned at the arrivals, the last leg listed to the end of the run: the legs sum to the
+  mission's) and it over (W R_D) (:mod:`bauv_cli.metrics.energy`).
 """
 
 from __future__ import annotations
@@ -46,6 +49,7 @@ import numpy as np
 from bauv_cli.config.nomenclature import VEHICLE_STATE_NAMES
 from bauv_cli.guidance.mission import MissionRun
 from bauv_cli.guidance.mission_log import Arrival
+from bauv_cli.metrics.energy import LIMB_WORK, leg_works
 from bauv_cli.metrics.turn_limited import turn_limited_distance
 
 #: Columns of x, y, z and psi in a state vector.
@@ -93,6 +97,8 @@ class Leg:
     turn_limited_efficiency: float | None = None
     speed_made_good: float | None = None
     depth_error: float | None = None
+    limb_work: float | None = None
+    cost_of_transport: float | None = None
 
 
 @dataclass(frozen=True)
@@ -226,7 +232,25 @@ def leg_table(run: MissionRun) -> LegTable:
         )
         depart_time, depart_path = arrival.time, arrival.path_length
         depart_state = np.asarray(arrival.state, dtype=float)
-    return _with_means(tuple(legs))
+    return _with_means(_with_energy(run, legs))
+
+
+def _with_energy(run: MissionRun, legs: list[Leg]) -> tuple[Leg, ...]:
+    """The legs with their limb work and cost of transport (:mod:`bauv_cli.metrics.energy`)."""
+    if LIMB_WORK not in run.result.state_names:
+        return tuple(legs)
+    arrivals = [leg.arrival_time for leg in legs if leg.arrival_time is not None]
+    works = leg_works(run.result, arrivals, len(legs))
+    return tuple(
+        replace(leg, limb_work=work, cost_of_transport=_cost(work, run.weight, leg.real_distance))
+        for leg, work in zip(legs, works, strict=True)
+    )
+
+
+def _cost(work: float, weight: float, distance: float) -> float | None:
+    """limb work / (W distance), None over no distance (or an unknown weight)."""
+    value = work / (weight * distance) if distance > 0.0 else None
+    return value if value is not None and math.isfinite(value) else None
 
 
 def _with_means(legs: tuple[Leg, ...]) -> LegTable:

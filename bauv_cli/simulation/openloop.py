@@ -2,11 +2,13 @@
 
 ``run_open_loop(vehicle, scenario)`` is a pure function of its inputs: it builds the swimming
 model once, turns the schedule into flapping requests (each taking effect at the next neutral
-position of the running law) and integrates from the scenario's initial state.
+position of the running law) and integrates from the scenario's initial state. The state carries the positive and the net
+limb work after the vehicle's and the propulsion's (``ENERGY_STATES``, issue 20).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -36,6 +38,9 @@ class OpenLoopResult:
     tracking: TrackingReport
     fin_flow: FinFlowReport
     current: Current = field(default_factory=Current)
+    #: The vehicle's weight W [N] and surge drag X_u|u| [kg/m] (the energy block's constants).
+    weight: float = math.nan
+    surge_drag: float = math.nan
 
 
 def schedule_parameters(entry: ScheduleEntry) -> FlappingParameters:
@@ -68,5 +73,6 @@ def run_open_loop(
     return OpenLoopResult(
         name=scenario.name, result=result, actuator=actuator, tracking=tracking,
         fin_flow=fin_flow_report(result.output("fin_axial_flow")),
-        current=scenario.environment.current,
+        current=scenario.environment.current, weight=model.plant.weight,
+        surge_drag=float(model.plant.coefficients["X_uu"]),
     )  # fmt: skip
