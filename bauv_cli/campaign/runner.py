@@ -160,18 +160,31 @@ def mission_columns(run: Any) -> dict[str, Any]:
         "sim_time": float(run.result.final_time),
         "distance_travelled": float(run.path_length[-1]),
         **_limb_columns(run.actuator, run.tracking, run.result.final_state),
+        **energy_columns(run, float(run.path_length[-1])),
     }
 
 
 def openloop_columns(run: Any) -> dict[str, Any]:
     """The row's metrics of a finished open-loop run."""
     xyz = run.result.states[:, :3]
+    distance = float(np.sum(np.linalg.norm(np.diff(xyz, axis=0), axis=1)))
     return {
         "status": COMPLETED,
         "sim_time": float(run.result.final_time),
-        "distance_travelled": float(np.sum(np.linalg.norm(np.diff(xyz, axis=0), axis=1))),
+        "distance_travelled": distance,
         **_limb_columns(run.actuator, run.tracking, run.result.final_state),
+        **energy_columns(run, distance),
     }
+
+
+def energy_columns(run: Any, distance: float) -> dict[str, Any]:
+    """The row's ``limb_work`` [J] and ``cost_of_transport`` [-] (bauv_cli.metrics.energy)."""
+    from bauv_cli.metrics.energy import LIMB_WORK, energy_block
+
+    if LIMB_WORK not in run.result.state_names:
+        return {"limb_work": None, "cost_of_transport": None}
+    block = energy_block(run.result, run.weight, run.surge_drag, distance)
+    return {"limb_work": block.limb_work, "cost_of_transport": _number(block.cost_of_transport)}
 
 
 def trajectory_columns(result: Any) -> dict[str, np.ndarray]:

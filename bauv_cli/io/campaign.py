@@ -73,16 +73,17 @@ ROW_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
     ("leg_cross_track_max", _LIST), ("leg_cross_track_rms", _LIST), ("leg_turn_limited_distance", _LIST),
     ("leg_turn_limited_efficiency", _LIST), ("leg_speed_made_good", _LIST),
     ("max_depth_error", _FLOAT), ("leg_depth_error", _LIST),
+    ("limb_work", _FLOAT), ("cost_of_transport", _FLOAT),
     ("wall_time", _FLOAT), ("worker", pa.string()),
 )  # fmt: skip
 #: Row columns added after campaigns were first written (issue 18's leg metrics, issue 19's
-#: depth errors): rows stored without them read back with empty cells; any other missing column
-#: marks a damaged part.
+#: depth errors, issue 20's energy): rows stored without them read back with empty cells; any
+#: other missing column marks a damaged part.
 LATER_COLUMNS = frozenset({
     "mean_turn_limited_efficiency", "min_turn_limited_efficiency", "speed_made_good",
     "max_cross_track_rms", "go_arounds", "leg_cross_track_max", "leg_cross_track_rms",
     "leg_turn_limited_distance", "leg_turn_limited_efficiency", "leg_speed_made_good",
-    "max_depth_error", "leg_depth_error",
+    "max_depth_error", "leg_depth_error", "limb_work", "cost_of_transport",
 })  # fmt: skip
 UNITS = {
     "mean_efficiency": "%", "leg_efficiency": "%", "mean_accuracy": "m", "final_accuracy": "m",
@@ -93,7 +94,7 @@ UNITS = {
     "mean_turn_limited_efficiency": "%", "min_turn_limited_efficiency": "%", "speed_made_good": "m/s",
     "max_cross_track_rms": "m", "go_arounds": "-", "leg_cross_track_max": "m", "leg_cross_track_rms": "m",
     "leg_turn_limited_distance": "m", "leg_turn_limited_efficiency": "%", "leg_speed_made_good": "m/s",
-    "max_depth_error": "m", "leg_depth_error": "m",
+    "max_depth_error": "m", "leg_depth_error": "m", "limb_work": "J", "cost_of_transport": "-",
 }  # fmt: skip
 
 

@@ -56,7 +56,9 @@ WATCH_MARGIN = 1e-9
 
 
 @njit(**KERNEL_OPTIONS)
-def swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, energy, t, x, out, scratch, status, info):
+def swim_rhs_kernel(
+    plant, slices, mech, fin, gen, current, n_p, path, energy, t, x, out, scratch, status, info
+):
     """dx/dt of the swimming vehicle into ``out`` (Eqs. 7-9, 50 with the propulsion wrench).
 
     ``current``: the water's motion (the state's nu is relative to the water, as the fin load
@@ -148,7 +150,9 @@ def rk4_step_kernel(
     k1, k2, k3, k4, stage = stages[0], stages[1], stages[2], stages[3], stages[4]
     n = x.shape[0]
     half = 0.5 * h
-    swim_rhs_kernel(plant, slices, mech, fin, gen, current, n_p, path, energy, t, x, k1, scratch, status, info)
+    swim_rhs_kernel(
+        plant, slices, mech, fin, gen, current, n_p, path, energy, t, x, k1, scratch, status, info
+    )
     for k, previous, factor in ((k2, k1, half), (k3, k2, half), (k4, k3, h)):
         if status[0] != 0:
             return
