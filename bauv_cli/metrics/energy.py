@@ -22,6 +22,7 @@ to the mission's ``limb_work``.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
@@ -72,7 +73,7 @@ def positive_limb_power(result: SimulationResult) -> np.ndarray:
 
 
 def hull_power(result: SimulationResult) -> np.ndarray:
-    """tau . nu at every sample: the propulsion wrench's power on the hull [W]."""
+    """The propulsion wrench's power on the hull tau . nu at every sample [W]."""
     wrench = np.column_stack([result.output(name) for name in WRENCH_NAMES])
     return np.sum(wrench * result.states[:, NU], axis=1)
 
@@ -141,4 +142,4 @@ def leg_works(result: SimulationResult, arrival_times: Sequence[float], n_legs: 
     index = result.state_names.index(LIMB_WORK)
     start, end = float(result.states[0, index]), float(result.final_state[index])
     bounds = [start, *limb_work_at_events(result, arrival_times[: n_legs - 1]), end]
-    return [b - a for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+    return [b - a for a, b in itertools.pairwise(bounds)]

@@ -248,7 +248,7 @@ def _with_energy(run: MissionRun, legs: list[Leg]) -> tuple[Leg, ...]:
 
 
 def _cost(work: float, weight: float, distance: float) -> float | None:
-    """limb work / (W distance), None over no distance (or an unknown weight)."""
+    """The limb work over (W distance), None over no distance (or an unknown weight)."""
     value = work / (weight * distance) if distance > 0.0 else None
     return value if value is not None and math.isfinite(value) else None
 

@@ -171,8 +171,8 @@ class CompiledSwim:
         times, samples, outputs = sampled
         done, count = advance_kernel(
             self.plant, self.slices, self.mech, self.fin, self.generator_table(params), self.current,
-            self.n_propulsion, self.path_length, self.energy, x, x_prev, clock, watch, bounds, self.min_fraction,
-            times, samples, outputs, count, status, info,
+            self.n_propulsion, self.path_length, self.energy, x, x_prev, clock, watch, bounds,
+            self.min_fraction, times, samples, outputs, count, status, info,
         )  # fmt: skip
         if status[0] == SURFACED:
             info[1] = self.min_fraction

@@ -2,8 +2,9 @@
 
 ``run_open_loop(vehicle, scenario)`` is a pure function of its inputs: it builds the swimming
 model once, turns the schedule into flapping requests (each taking effect at the next neutral
-position of the running law) and integrates from the scenario's initial state. The state carries the positive and the net
-limb work after the vehicle's and the propulsion's (``ENERGY_STATES``, issue 20).
+position of the running law) and integrates from the scenario's initial state. The state
+carries the positive and the net limb work after the vehicle's and the propulsion's
+(``ENERGY_STATES``, issue 20).
 """
 
 from __future__ import annotations
