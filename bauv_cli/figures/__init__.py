@@ -40,6 +40,8 @@ def draw_result(result: ResultSet, fmt: str = "png") -> dict[str, bytes]:
         builders = maneuver.figures_of(result)
     elif result.kind == "mission":
         builders = mission.figures_of(result)
+    elif result.kind == "openloop":
+        builders = openloop.figures_of(result)
     else:
         builders = FIGURES[result.kind]
     return {

@@ -26,6 +26,7 @@ from bauv_cli.figures.panels import (
     wire_sphere,
     wrench_grid,
 )
+from bauv_cli.figures.power import has_power, power
 from bauv_cli.figures.style import (
     DESIRED,
     MARK,
@@ -285,5 +286,12 @@ DEPTH_FIGURES = {
 
 
 def figures_of(result: ResultSet) -> dict[str, Callable[[ResultSet], Figure]]:
-    """The figures of a mission directory: :data:`FIGURES`, and the depth figures if it dives."""
-    return {**FIGURES, **DEPTH_FIGURES} if leaves_surface(result) else dict(FIGURES)
+    """The figures of a mission directory, by file name.
+
+    :data:`FIGURES`, the depth figures if it dives, the power figure if its trajectory has
+    the power columns.
+    """
+    builders = {**FIGURES, **DEPTH_FIGURES} if leaves_surface(result) else dict(FIGURES)
+    if has_power(result):
+        builders["mission_power"] = power
+    return builders

@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from bauv_cli.figures.panels import LABELS, horizontal_path, path_3d, stacked, wrench_grid, zoom_window
+from bauv_cli.figures.power import has_power, power
 from bauv_cli.figures.style import PATH, new_figure, plot_series, set_title
 from bauv_cli.io.results import ResultSet
 
@@ -86,3 +87,8 @@ FIGURES = {
     "openloop_beta": beta,
     "openloop_wrench": wrench,
 }
+
+
+def figures_of(result: ResultSet) -> dict:
+    """The figures of an open-loop directory: :data:`FIGURES`, and the power figure if it has one."""
+    return {**FIGURES, "openloop_power": power} if has_power(result) else dict(FIGURES)

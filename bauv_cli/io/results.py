@@ -27,7 +27,7 @@ from typing import IO, Any
 import numpy as np
 
 from bauv_cli.config.errors import InputError
-from bauv_cli.config.nomenclature import RESULT_KINDS, SCHEMA_CAMPAIGN, SCHEMA_SWEEP
+from bauv_cli.config.nomenclature import POWER_OUTPUT_NAMES, RESULT_KINDS, SCHEMA_CAMPAIGN, SCHEMA_SWEEP
 from bauv_cli.io.files import read_json
 from bauv_cli.io.reading import MAX_MAGNITUDE, describe_file_type, open_result_file
 
@@ -287,8 +287,10 @@ def _check_columns(path: Path, table: np.ndarray, required: Sequence[str]) -> No
             raise InputError(path, name, f"holds a value beyond ±{bound:g}, outside what a run can produce")
 
 
-def read_series(path: Path, required: Sequence[str], expected: int | None = None) -> dict[str, np.ndarray]:
-    """The ``required`` columns of a bauv CSV time series, checked.
+def read_series(
+    path: Path, required: Sequence[str], expected: int | None = None, optional: Sequence[str] = ()
+) -> dict[str, np.ndarray]:
+    """The ``required`` columns of a bauv CSV time series, checked (and the ``optional`` present).
 
     The file is opened under the rules of :func:`~bauv_cli.io.reading.open_result_file`
     (a regular file inside its folder, of the recorded size ``expected`` when given, at most
@@ -311,6 +313,7 @@ def read_series(path: Path, required: Sequence[str], expected: int | None = None
             missing = [name for name in required if name not in header]
             if missing:
                 raise InputError(path, "", f"no column {', '.join(missing)} (not a bauv time series)")
+            required = [*required, *(name for name in optional if name in header)]
             columns = [header.index(name) for name in required]
             table = np.loadtxt(lines, delimiter=",", usecols=columns, ndmin=2, max_rows=MAX_SAMPLES + 1)
     except (OSError, UnicodeDecodeError) as exc:
@@ -576,7 +579,10 @@ def _swim_result(directory: Path, summary: Path) -> ResultSet:
     mission = _mission_fields(fields) if kind == "mission" else None
     maneuver = _maneuver_fields(fields) if kind == "maneuver" else None
     columns = MISSION_COLUMNS if kind == "mission" else SWIM_COLUMNS
-    series = read_series(directory / "trajectory.csv", columns, recorded_size(document, "trajectory.csv"))
+    series = read_series(
+        directory / "trajectory.csv", columns, recorded_size(document, "trajectory.csv"),
+        optional=POWER_OUTPUT_NAMES,
+    )  # fmt: skip
     return ResultSet(kind, name, directory, series, mission=mission, maneuver=maneuver)
 
 
