@@ -82,7 +82,8 @@ def test_openloop_command_writes_the_contract_files(tmp_path, short_scenario):
     # from rest the flow along the fin is the vehicle's own, forward: never reversed in 2 s
     assert doc["fin_flow"]["reversed_fraction"] == 0.0 and doc["fin_flow"]["mean_axial_flow"] > 0
     rows = list(csv.reader((out / "trajectory.csv").open()))
-    assert rows[0][-2:] == ["fin_axial_flow", "gamma"]
+    # issue 20 appends the power columns after every earlier one
+    assert rows[0][-4:] == ["fin_axial_flow", "gamma", "limb_power", "hull_power"]
     assert rows[0][:20] == ["t", *states, "beta", "F_X", "F_Y", "F_Z", "K", "M", "N"]
     times = [float(r[0]) for r in rows[1:]]
     assert times[0] == 0.0 and times[-1] == pytest.approx(2.0)

@@ -237,7 +237,7 @@ def leg_table(run: MissionRun) -> LegTable:
 
 def _with_energy(run: MissionRun, legs: list[Leg]) -> tuple[Leg, ...]:
     """The legs with their limb work and cost of transport (:mod:`bauv_cli.metrics.energy`)."""
-    if LIMB_WORK not in run.result.state_names:
+    if LIMB_WORK not in getattr(run.result, "state_names", ()):  # a run without the energy states
         return tuple(legs)
     arrivals = [leg.arrival_time for leg in legs if leg.arrival_time is not None]
     works = leg_works(run.result, arrivals, len(legs))
