@@ -65,7 +65,8 @@ def test_a_mission_below_the_surface_gets_the_depth_figures(deep_dir):
 
 
 def test_a_planar_mission_keeps_its_figure_set(planar_dir):
-    assert _written(planar_dir) == set(mission_figures.FIGURES)
+    # issue 20 adds the power figure to every mission whose trajectory has the power columns
+    assert _written(planar_dir) == {*mission_figures.FIGURES, "mission_power"}
 
 
 def _fake(waypoints, z) -> SimpleNamespace:
