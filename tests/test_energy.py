@@ -156,7 +156,9 @@ def test_a_missions_limb_work_matches_its_trajectory(table5):
 
 def test_the_leg_table_shows_the_energy(table5):
     _, _, stdout = table5
-    assert "work J" in stdout and "COT" in stdout
+    assert "W+ J" in stdout and "COT" in stdout
+    table = stdout.split("Legs beyond")[1]
+    assert "mission" in table and "missi…" not in table  # the 200-column runner shows it whole
 
 
 # -- bookkeeping: the extra states change no other state ---------------------------------------

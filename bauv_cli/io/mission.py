@@ -227,8 +227,8 @@ def leg_rich_table(document: dict[str, Any]) -> Table:
 LEG_METRIC_COLUMNS = (
     ("XTE max m", "cross_track_max", 3), ("XTE rms m", "cross_track_rms", 3),
     ("TL dist m", "turn_limited_distance", 3), ("TL eff %", "turn_limited_efficiency", 1),
-    ("SMG m/s", "speed_made_good", 3), ("Δz m", "depth_error", 3),
-    ("work J", "limb_work", 2), ("COT", "cost_of_transport", 4),
+    ("SMG m/s", "speed_made_good", 3), ("W+ J", "limb_work", 1), ("COT", "cost_of_transport", 3),
+    ("Δz m", "depth_error", 3),
 )  # fmt: skip
 #: Its caption.
 LEG_METRIC_CAPTION = (
@@ -236,7 +236,7 @@ LEG_METRIC_CAPTION = (
     "TL: the turn-limited distance (arc on the steady turning circle, then a straight line to the "
     "waypoint's circle; a lower bound) and 100 x TL / R_D. SMG: I_D / leg time. Δz: the depth "
     "error, z at the closest approach minus the waypoint's z (+ below it); the mission's: the "
-    "largest |Δz|. work: the positive limb work on the leg (the last leg to the end of the run), "
+    "largest |Δz|. W+: the positive limb work on the leg (the last leg to the end of the run), "
     "COT: it over (W R_D)."
 )
 
@@ -263,8 +263,8 @@ def leg_metrics_table(document: dict[str, Any]) -> Table | None:
         return None
     radius = document.get("steady_radius")
     about = "" if radius is None else f" (steady turning radius {radius:.3f} m)"
-    table = Table(title=f"Legs beyond the paper{about}", caption=LEG_METRIC_CAPTION)
-    table.add_column("leg", justify="right")
+    table = Table(title=f"Legs beyond the paper{about}", caption=LEG_METRIC_CAPTION, pad_edge=False)
+    table.add_column("leg", justify="right", min_width=len("mission"))  # its last row's label
     for header, _, _ in LEG_METRIC_COLUMNS:
         table.add_column(header, justify="right")
     for leg in legs:
@@ -278,8 +278,8 @@ def leg_metrics_table(document: dict[str, Any]) -> Table | None:
     table.add_row(
         "mission", "", f"{_number(mission['cross_track_rms'], 3)} (max)", "",
         _number(mission["turn_limited_efficiency"], 1), _number(mission["speed_made_good"], 3),
-        _depth_cell(mission["depth_error"]), _energy_cell(document, "limb_work", 2),
-        _energy_cell(document, "cost_of_transport", 4), end_section=True,
+        _energy_cell(document, "limb_work", 1), _energy_cell(document, "cost_of_transport", 3),
+        _depth_cell(mission["depth_error"]), end_section=True,
     )  # fmt: skip
     return table
 

@@ -168,6 +168,11 @@ def final_state_table(document: dict[str, Any]) -> Table:
     notes = [f"{document['distance_travelled']:.2f} m travelled", f"wall time {document['wall_time']:.1f} s"]
     if wrapped:
         notes += ["phi, psi wrapped to (-180°, 180°];", "summary.json keeps the raw angles"]
+    energy = document.get("energy")
+    if energy:  # summaries written before issue 20 have none
+        notes.append(f"limb work {energy['limb_work']:.2f} J, mean {energy['mean_power']:.3f} W")
+        if energy.get("cost_of_transport") is not None:
+            notes.append(f"cost of transport {energy['cost_of_transport']:.4f}")
     table = Table(title=escape(title), caption="\n".join(notes))
     value_width = max(len("value"), *(len(row[1]) for row in rows))
     natural = 4 + (len("theta") + 2) + (value_width + 2) + (len("unit") + 2)  # borders and padding
