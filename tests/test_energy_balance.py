@@ -16,6 +16,10 @@ RK4 step (250 Hz), the integrals by the trapezoid rule over those samples:
   the fin load's power in the hull's own motion, F_fin . v_P + M_fin . omega_b: the mechanism's
   dynamics leave out the hull's motion (the moving part's inertia in the moving hull frame and
   the fin's added mass from the vehicle's acceleration, docs/model.md "Energy and power").
+* the fin: its work on the water = the change of E = (1/2) integral m_v w^2 dsigma + the wake's
+  integral (1/2) m_v w_TE^2 (-u) dt + the plate drag's integral k integral |w|^3 dsigma dt, to
+  1e-4, for the fin load evaluated with the vehicle's acceleration; the run's load leaves that
+  term out and does 6 % more work on the water.
 """
 
 from __future__ import annotations
@@ -34,13 +38,17 @@ from bauv_cli.propulsion.controller import reference_step
 from bauv_cli.propulsion.flapping import FlappingGenerator, flapping_case
 from bauv_cli.propulsion.mechanism import mechanism_pose, platform_angular_velocity
 from bauv_cli.propulsion.transmission import inertia_in_body
-from bauv_cli.simulation.swim import build_swim_model, run_swim
+from bauv_cli.simulation.swim import build_swim_model, run_swim, swim_rhs
 
 #: Stated tolerances, as fractions of the limb work (hull: of the hull's work).
 HULL_TOLERANCE = 1e-3
 MECHANISM_TOLERANCE = 1e-3
 #: The whole system's residual is the mechanism's frame term (module docstring), 1.4 %.
 WHOLE_SYSTEM_TOLERANCE = 0.02
+#: The fin's power split (Lighthill's energy balance, docs/model.md F-checks), of the fin's work.
+FIN_SPLIT_TOLERANCE = 1e-3
+#: Points of the span quadrature of the plate's energy and drag dissipation.
+SPAN_POINTS = 401
 
 
 def _integral(t: np.ndarray, y: np.ndarray) -> float:
@@ -61,6 +69,9 @@ def balance():
     coefficients, mass = plant.plane_coefficients(0.0), plant.plane_mass_matrix(0.0)
     generator = FlappingGenerator.start(law, 0.0)
     geometry, pivot = propulsion.geometry, np.asarray(propulsion.geometry.pivot)
+    fin = propulsion.fin_load.model
+    span = np.linspace(fin.root, fin.length, SPAN_POINTS)
+    rates = swim_rhs(model)
     rows = []
     for k in range(len(t)):
         alpha, beta_m, alpha_dot, beta_m_dot = x[k, 12:16]
@@ -72,12 +83,24 @@ def balance():
         step = reference_step(propulsion, float(t[k]), x[k, 12:16], nu[k], generator)
         force, moment = step["fin_force"], step["fin_moment"]
         v, w = nu[k, :3], nu[k, 3:]
+        e, n = pose.rotation[:, 2], pose.rotation[:, 0]  # the fin load's axes (fin axis, plate normal)
+        pivot_velocity, spin = nu[k, :3] + np.cross(nu[k, 3:], pivot), nu[k, 3:] + omega
+        normal = pivot_velocity @ n + span * (spin @ np.cross(e, n))  # w(sigma), F2
+        axial = pivot_velocity @ e
+        nu_dot = rates(float(t[k]), x[k, :16], generator)[6:12]
+        full = reference_step(propulsion, float(t[k]), x[k, 12:16], nu[k], generator, nu_dot)
+        split = (
+            0.5 * fin.virtual_mass * np.trapezoid(normal**2, span),  # E
+            0.5 * fin.virtual_mass * normal[-1] ** 2 * (-axial),  # the wake's
+            fin.drag_per_length * np.trapezoid(np.abs(normal) ** 3, span),  # the plate drag's
+            full["fin_force"] @ pivot_velocity + full["fin_moment"] @ spin,  # with the hull's acceleration
+        )
         rows.append((
             0.5 * nu[k] @ mass @ nu[k], 0.5 * omega @ inertia @ omega,
             nu[k] @ hydrodynamic_force(coefficients, nu[k]), nu[k] @ reference_restoring_force(plant, eta[k]),
             nu[k] @ reference_radiation_force(plant, eta[k], nu[k]), moment @ omega,
             force @ (v + np.cross(w, pivot)) + moment @ (w + omega),
-            force @ (v + np.cross(w, pivot)) + moment @ w,
+            force @ (v + np.cross(w, pivot)) + moment @ w, *split,
         ))  # fmt: skip
     c = np.array(rows)
     integral = lambda y: _integral(t, y)  # noqa: E731
@@ -86,7 +109,8 @@ def balance():
         "hull_in": integral(hull_power(run)), "ke_hull": c[-1, 0] - c[0, 0], "ke_moving": c[-1, 1] - c[0, 1],
         "hydro": integral(c[:, 2]), "static": integral(c[:, 3]), "radiation": integral(c[:, 4]),
         "fin_relative": integral(c[:, 5]), "fin_on_fin": integral(c[:, 6]),
-        "fin_in_hull_motion": integral(c[:, 7]),
+        "fin_in_hull_motion": integral(c[:, 7]), "fin_energy": c[-1, 8] - c[0, 8],
+        "wake": integral(c[:, 9]), "plate_drag": integral(c[:, 10]), "fin_on_fin_full": integral(c[:, 11]),
     }  # fmt: skip
 
 
@@ -125,3 +149,19 @@ def test_the_whole_system_balance_and_its_residual(balance):
     frame_term = b["fin_in_hull_motion"] - b["hull_in"]
     assert residual == pytest.approx(frame_term, abs=MECHANISM_TOLERANCE * b["limb"])
     assert abs(residual) > 1e-3 * b["limb"]  # it is there: reported, not hidden
+
+
+def test_the_fins_work_splits_into_wake_and_plate_drag(balance):
+    """Lighthill's balance: the fin's work on the water = change of E + the wake's + the drag's.
+
+    It holds for the fin load with the vehicle's acceleration in it (F6's a_O); the run's own
+    load leaves that added-mass term out (docs/model.md), and its work differs by 6 %.
+    """
+    b = balance
+    on_water = -b["fin_on_fin_full"]
+    split = b["fin_energy"] + b["wake"] + b["plate_drag"]
+    assert b["wake"] > 0.0 and b["plate_drag"] > 0.0
+    assert abs(on_water - split) < FIN_SPLIT_TOLERANCE * on_water, (on_water, split)
+    assert b["plate_drag"] > b["wake"]  # the plate drag takes the larger share at 2 Hz
+    left_out = -b["fin_on_fin"] - on_water  # what the vehicle-acceleration term would change
+    assert 0.03 * on_water < left_out < 0.1 * on_water
