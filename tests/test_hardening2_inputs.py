@@ -27,8 +27,15 @@ def _fake_module(tmp_path: Path) -> Path:
 
 
 def _write_kernel_cache(folder: Path, stem: str) -> tuple[Path, Path]:
-    """An index (two pickles) and one data file (one pickle), as numba writes them."""
+    """An index (two pickles) and one data file (one pickle), as numba writes them.
+
+    The module's stamp says they were built from today's sources (else they are stale).
+    """
+    from bauv_cli.simulation.cache import STAMP_SUFFIX, sources_fingerprint
+
     folder.mkdir(parents=True, exist_ok=True)
+    module = stem.split(".", 1)[0]
+    (folder / f"{module}{STAMP_SUFFIX}").write_text(sources_fingerprint() + "\n", encoding="ascii")
     index, data = folder / f"{stem}.nbi", folder / f"{stem}.1.nbc"
     index.write_bytes(pickle.dumps("0.68.1") + pickle.dumps((b"stamp", {"key": data.name})))
     data.write_bytes(pickle.dumps((b"object code" * 100, {"name": stem})))
@@ -473,3 +480,33 @@ def test_a_read_only_cache_folder_is_left_alone(tmp_path, monkeypatch):
     monkeypatch.setattr(cache.os, "access", lambda p, mode: False if Path(p) == folder else writable(p, mode))
     assert cache.repair_kernel_cache([module]).notice() is None
     assert index.exists()
+
+
+def test_kernels_built_from_other_sources_are_removed_silently(tmp_path, monkeypatch):
+    """numba checks only a kernel's own module: a change elsewhere must still recompile it."""
+    from bauv_cli.simulation.cache import STAMP_SUFFIX, repair_kernel_cache, sources_fingerprint
+
+    module = _fake_module(tmp_path)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
+    folder = _mirrored_folder(tmp_path / "cache", module)
+    files = _write_kernel_cache(folder, "kernels.rates_kernel-12.py311")
+    stamp = folder / f"kernels{STAMP_SUFFIX}"
+    stamp.write_text("the sources of an older bauv\n", encoding="ascii")
+    repair = repair_kernel_cache([module])
+    assert not any(path.exists() for path in files)
+    assert repair.notice() is None  # not damage: no notice
+    assert set(repair.stale) == {folder} and set(repair.stale[folder]) == set(files)
+    assert stamp.read_text(encoding="ascii").strip() == sources_fingerprint()  # today's, now
+    again = _write_kernel_cache(folder, "kernels.rates_kernel-12.py311")
+    assert repair_kernel_cache([module]).stale == {} and all(path.exists() for path in again)
+    stamp.unlink()  # a cache from before the stamps existed is stale too
+    stale = repair_kernel_cache([module]).stale
+    assert set(stale) == {folder} and set(stale[folder]) == set(again)
+
+
+def test_the_fingerprint_follows_every_kernel_source():
+    from bauv_cli.simulation.cache import KERNEL_MODULES, SOURCE_MODULES, sources_fingerprint
+
+    assert set(KERNEL_MODULES) <= set(SOURCE_MODULES)
+    assert sources_fingerprint() == sources_fingerprint()
+    assert sources_fingerprint(SOURCE_MODULES[:-1]) != sources_fingerprint()

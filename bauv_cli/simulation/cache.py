@@ -10,6 +10,12 @@ the kernel module, the user-wide cache), and removes each damaged kernel's files
 compiles that kernel again. The check only walks the pickles' opcodes
 (:func:`pickletools.genops`): nothing is unpickled, nothing is executed.
 
+numba checks a cached kernel against its own module's source stamp only, so a kernel that
+inlines a kernel of another module (the swim step calls the propulsion and plant kernels) is
+served stale after that other module changes. :func:`repair_kernel_cache` therefore also keeps
+a stamp of every kernel module's source (:data:`SOURCE_MODULES`) beside each module's cache
+files, and removes the module's cached kernels when the stamp differs.
+
 The folders are computed as numba's cache locators compute them (plain paths, no numba
 internals): ``NUMBA_CACHE_DIR/<folder>_<sha1 of the module's folder>``,
 ``<module's folder>/__pycache__`` and ``<user cache>/numba/<folder>_<sha1>``.
@@ -38,6 +44,16 @@ KERNEL_MODULES = (
     "bauv_cli.simulation.kernels",
 )
 
+#: The modules whose source the compiled kernels are built from: the kernel modules and the
+#: constants they read at compile time.
+SOURCE_MODULES = (
+    *KERNEL_MODULES,
+    "bauv_cli.dynamics.kernel_status",
+    "bauv_cli.dynamics.kinematics",
+)
+#: Suffix of the stamp file kept beside a module's cache files: ``<module>.bauv-sources``.
+STAMP_SUFFIX = ".bauv-sources"
+
 #: A numba cache file: the kernel's stem (``kernels.advance_kernel-145.py311``), then
 #: ``.nbi`` (the index) or ``.N.nbc`` (a data file).
 CACHE_FILE = re.compile(r"^(?P<stem>.+-\d+\.py\d+)(?:\.nbi|\.\d+\.nbc)$")
@@ -48,6 +64,8 @@ class CacheRepair:
     """What :func:`repair_kernel_cache` removed: the damaged kernels' files, by folder."""
 
     removed: dict[Path, list[Path]] = field(default_factory=dict)
+    #: The files of kernels built from older sources (removed silently: numba recompiles).
+    stale: dict[Path, list[Path]] = field(default_factory=dict)
 
     def notice(self) -> str | None:
         """One line for the terminal, or ``None`` when nothing was damaged."""
@@ -85,6 +103,21 @@ def kernel_module_files() -> list[Path]:
         if spec is not None and spec.origin:
             files.append(Path(os.path.abspath(spec.origin)))
     return files
+
+
+def sources_fingerprint(names: Iterable[str] = SOURCE_MODULES) -> str:
+    """sha256 of the source files of ``names`` (found without importing them)."""
+    digest = hashlib.sha256()
+    for name in names:
+        spec = find_spec(name)
+        if spec is None or not spec.origin:
+            continue
+        digest.update(name.encode())
+        try:
+            digest.update(Path(spec.origin).read_bytes())
+        except OSError:
+            digest.update(b"unreadable")
+    return digest.hexdigest()
 
 
 def cache_folders(module_file: Path) -> list[Path]:
@@ -156,6 +189,25 @@ def _remove(folder: Path, files: Iterable[Path]) -> list[Path]:
     return removed
 
 
+def stale_kernels(folder: Path, module: str, fingerprint: str) -> list[Path]:
+    """Every cache file of ``module`` in ``folder`` when its stamp is not ``fingerprint``."""
+    stamp = folder / f"{module}{STAMP_SUFFIX}"
+    try:
+        if stamp.read_text(encoding="ascii").strip() == fingerprint:
+            return []
+    except (OSError, UnicodeDecodeError):
+        pass
+    return [path for files in _kernel_files(folder, module).values() for path in files]
+
+
+def _write_stamp(folder: Path, module: str, fingerprint: str) -> None:
+    """Record the sources the module's cache files in ``folder`` are (to be) built from."""
+    try:
+        (folder / f"{module}{STAMP_SUFFIX}").write_text(fingerprint + "\n", encoding="ascii")
+    except OSError:
+        return  # unwritable: the next run checks again
+
+
 def repair_kernel_cache(module_files: Iterable[Path] | None = None) -> CacheRepair:
     """Remove every damaged kernel's cache files, so that numba compiles those kernels again.
 
@@ -178,6 +230,8 @@ def repair_kernel_cache(module_files: Iterable[Path] | None = None) -> CacheRepa
         the sticky bit, a folder in place of a file): the message names the folder to delete.
     """
     removed: dict[Path, list[Path]] = {}
+    stale: dict[Path, list[Path]] = {}
+    fingerprint = sources_fingerprint()
     for module_file in kernel_module_files() if module_files is None else module_files:
         module = module_file.stem
         for folder in cache_folders(module_file):
@@ -185,4 +239,8 @@ def repair_kernel_cache(module_files: Iterable[Path] | None = None) -> CacheRepa
                 continue  # missing or read-only: numba neither reads nor writes it
             for files in damaged_kernels(folder, module):
                 removed.setdefault(folder, []).extend(_remove(folder, files))
-    return CacheRepair(removed)
+            old = stale_kernels(folder, module, fingerprint)
+            if old:
+                stale.setdefault(folder, []).extend(_remove(folder, old))
+            _write_stamp(folder, module, fingerprint)
+    return CacheRepair(removed, stale)
