@@ -143,6 +143,36 @@ def _length_span(shortest: float, longest: float) -> str:
     return f"stays at {low} mm" if low == high else f"spans {low}-{high} mm"
 
 
+def _limb_warnings(
+    actuator: Actuator, peak_speed: np.ndarray, peak_force: np.ndarray, used: np.ndarray,
+    d_min: np.ndarray, d_max: np.ndarray, speed_limit: float,
+) -> list[str]:  # fmt: skip
+    """One line per limb and rating it exceeds (speed beyond ``speed_limit`` x the rating)."""
+    lo, hi = actuator.max_length - actuator.stroke, actuator.max_length
+    warnings: list[str] = []
+    for i in range(3):
+        limb = i + 1
+        if peak_speed[i] > speed_limit * actuator.max_speed:
+            warnings.append(
+                f"limb {limb} needs {peak_speed[i]:.3g} m/s, "
+                f"{peak_speed[i] / actuator.max_speed:.1f}x the rated {actuator.max_speed:.3g} m/s"
+            )
+        if peak_force[i] > actuator.max_force:
+            warnings.append(
+                f"limb {limb} needs {peak_force[i]:.3g} N, "
+                f"{peak_force[i] / actuator.max_force:.2f}x the rated {actuator.max_force:.3g} N"
+            )
+        if used[i] > actuator.stroke:
+            warnings.append(
+                f"limb {limb} uses a stroke of {used[i] * 1e3:.1f} mm, more than the "
+                f"actuator's {actuator.stroke * 1e3:.1f} mm"
+            )
+        if d_min[i] < lo or d_max[i] > hi:
+            warnings.append(f"limb {limb} {_length_span(d_min[i], d_max[i])}, outside the "
+                            f"actuator's length range {lo * 1e3:.1f}-{hi * 1e3:.1f} mm")  # fmt: skip
+    return warnings
+
+
 def actuator_check(
     actuator: Actuator,
     limb_speeds: np.ndarray,
@@ -166,27 +196,7 @@ def actuator_check(
     used = d_max - d_min
     lo, hi = actuator.max_length - actuator.stroke, actuator.max_length
     speed_limit = 1.0 + ENFORCED_SPEED_TOLERANCE if actuators == "enforce" else 1.0
-    warnings: list[str] = []
-    for i in range(3):
-        limb = i + 1
-        if peak_speed[i] > speed_limit * actuator.max_speed:
-            warnings.append(
-                f"limb {limb} needs {peak_speed[i]:.3g} m/s, "
-                f"{peak_speed[i] / actuator.max_speed:.1f}x the rated {actuator.max_speed:.3g} m/s"
-            )
-        if peak_force[i] > actuator.max_force:
-            warnings.append(
-                f"limb {limb} needs {peak_force[i]:.3g} N, "
-                f"{peak_force[i] / actuator.max_force:.2f}x the rated {actuator.max_force:.3g} N"
-            )
-        if used[i] > actuator.stroke:
-            warnings.append(
-                f"limb {limb} uses a stroke of {used[i] * 1e3:.1f} mm, more than the "
-                f"actuator's {actuator.stroke * 1e3:.1f} mm"
-            )
-        if d_min[i] < lo or d_max[i] > hi:
-            warnings.append(f"limb {limb} {_length_span(d_min[i], d_max[i])}, outside the "
-                            f"actuator's length range {lo * 1e3:.1f}-{hi * 1e3:.1f} mm")  # fmt: skip
+    warnings = _limb_warnings(actuator, peak_speed, peak_force, used, d_min, d_max, speed_limit)
     speed_ratio = float(peak_speed.max() / actuator.max_speed)
     force_ratio = float(peak_force.max() / actuator.max_force)
     stroke_ratio = float(used.max() / actuator.stroke)
