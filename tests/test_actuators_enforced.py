@@ -87,7 +87,8 @@ def _scenario(tmp_path, text, name="run.yaml"):
 def test_report_is_todays_behaviour_bit_for_bit(vehicle, tmp_path, setting):
     scenario = _scenario(tmp_path, PIN_SCENARIO.replace("ACTUATORS", setting))
     run = run_open_loop(vehicle, scenario).result
-    assert run.states[-1].tolist() == PIN_FINAL_STATE
+    # the pinned state is the vehicle's and the propulsion's; the energy states came after it
+    assert run.states[-1][: len(PIN_FINAL_STATE)].tolist() == PIN_FINAL_STATE
     assert run.output("F_2")[::10].tolist() == PIN_F_2
     assert run.output("d_dot_3")[::10].tolist() == PIN_D_DOT_3
 

@@ -81,9 +81,15 @@ def _check_png(path: Path) -> None:
 @pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
 def test_plot_flag_draws_every_figure_after_the_run(kind, results):
     figures = results(kind) / "figures"
-    assert sorted(p.name for p in figures.iterdir()) == sorted(f"{n}.png" for n in FIGURES[kind])
-    for name in FIGURES[kind]:
+    names = _expected(kind)
+    assert sorted(p.name for p in figures.iterdir()) == sorted(f"{n}.png" for n in names)
+    for name in names:
         _check_png(figures / f"{name}.png")
+
+
+def _expected(kind: str) -> list[str]:
+    """The figures of a new run: the kind's set, and its power figure (issue 20) if it swims."""
+    return [*FIGURES[kind], *([f"{kind}_power"] if kind in ("mission", "openloop") else [])]
 
 
 @pytest.mark.parametrize("kind", ["mission", "openloop", "sweep"])
@@ -92,8 +98,8 @@ def test_bauv_plot_draws_every_figure_and_changes_no_data(kind, results, tmp_pat
     directory = _copy_without_figures(results(kind), tmp_path)
     data = {p.name: p.read_bytes() for p in directory.iterdir()}
     assert call_bauv(["plot", str(directory)]) == 0
-    assert f"wrote {len(FIGURES[kind])} figures" in capsys.readouterr().out
-    for name in FIGURES[kind]:
+    assert f"wrote {len(_expected(kind))} figures" in capsys.readouterr().out
+    for name in _expected(kind):
         _check_png(directory / "figures" / f"{name}.png")
     assert {p.name: p.read_bytes() for p in directory.iterdir() if p.is_file()} == data
     assert not [p for p in (directory / "figures").iterdir() if p.name.startswith(".")]  # no temporaries
