@@ -298,6 +298,9 @@ def test_a_model_constructors_value_error_is_one_line_naming_the_field(tmp_path,
         raise ValueError("FinLoadModel.root = 0.162 is invalid: need 0 <= root < length")
 
     monkeypatch.setattr(calibration, "fin_landscape", broken)
+    # the error line alone: on a machine whose kernels are not compiled yet (a fresh CI clone,
+    # depending on the order the tests run in) the compile notice would come first
+    monkeypatch.setattr("bauv_cli.simulation.warm.kernels_cached", lambda kernels: True)
     code = call_bauv(["calibrate", "--out", str(tmp_path / "cal")])
     err = capsys.readouterr().err
     assert code == 2
