@@ -77,3 +77,27 @@ def call_bauv(args: list[str]) -> int:
         for sig, handler in saved.items():
             signal.signal(sig, handler)
     return 0
+
+
+def stored_and_older(prepared, row: dict, folder, later):
+    """The row stored by a new campaign store, and read back from a part written without ``later``.
+
+    ``later``: the column names an older bauv did not write, or a function of the stored
+    column names that picks them. Returns ``(stored, back)``: pyarrow tables of the row as
+    stored today, and as a store reads it from a part (same fingerprint) written without them.
+    """
+    import pyarrow.parquet as pq
+
+    from bauv_cli.io.campaign import CampaignStore, fingerprint
+
+    store = CampaignStore(folder / "new", prepared, 1, batch_rows=1)
+    store.add(row)
+    store.flush()
+    stored = store.stored()
+    old = folder / "old"
+    (old / "parts").mkdir(parents=True)
+    names = later(stored.schema.names) if callable(later) else later
+    table = stored.drop_columns(sorted(names))
+    table = table.replace_schema_metadata({b"bauv.campaign.fingerprint": fingerprint(prepared).encode()})
+    pq.write_table(table, old / "parts" / "part-000001.parquet")
+    return stored, CampaignStore(old, prepared, 1, batch_rows=1).stored()

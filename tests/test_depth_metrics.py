@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from bauv_cli.metrics.legs import leg_table
+from tests.helpers import stored_and_older
 from tests.test_leg_metrics import T1, T2, synthetic_run
 from tests.test_nomenclature import _documented_names
 
@@ -139,20 +140,6 @@ def test_the_depth_error_agrees_with_the_trajectory(surface_flight):
 # -- campaign rows ------------------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def campaign_row(tmp_path_factory):
-    from bauv_cli.campaign.runner import run_case
-    from bauv_cli.campaign.setup import prepare_campaign
-
-    folder = tmp_path_factory.mktemp("campaign")
-    file = folder / "campaign.yaml"
-    file.write_text("name: c\nbase: {mission: paper-table4}\naxes:\n"
-                    "  - {path: mission.guidance.radius, values: [0.2]}\n")  # fmt: skip
-    prepared = prepare_campaign(file)
-    index, key, overrides = prepared.runs()[0]
-    return prepared, run_case(prepared.base, index, key, overrides)
-
-
 def test_a_campaign_row_carries_the_depth_errors(campaign_row):
     _, row = campaign_row
     assert row["status"] == "reached", row.get("error")
@@ -163,22 +150,9 @@ def test_a_campaign_row_carries_the_depth_errors(campaign_row):
 
 
 def test_a_part_written_before_the_depth_errors_reads_back_with_empty_cells(campaign_row, tmp_path):
-    import pyarrow.parquet as pq
-
-    from bauv_cli.io.campaign import CampaignStore, fingerprint
-
     prepared, row = campaign_row
-    store = CampaignStore(tmp_path / "new", prepared, 1, batch_rows=1)
-    store.add(row)
-    store.flush()
-    stored = store.stored()
+    stored, back = stored_and_older(prepared, row, tmp_path, ["max_depth_error", "leg_depth_error"])
     assert stored.column("max_depth_error").to_pylist() == [pytest.approx(row["max_depth_error"])]
-    old = tmp_path / "old"
-    (old / "parts").mkdir(parents=True)
-    table = stored.drop_columns(["max_depth_error", "leg_depth_error"])
-    table = table.replace_schema_metadata({b"bauv.campaign.fingerprint": fingerprint(prepared).encode()})
-    pq.write_table(table, old / "parts" / "part-000001.parquet")
-    back = CampaignStore(old, prepared, 1, batch_rows=1).stored()
     assert back.column("max_depth_error").to_pylist() == [None]
     assert back.column("leg_depth_error").to_pylist() == [None]
     assert back.column("mean_efficiency").to_pylist() == [pytest.approx(row["mean_efficiency"])]

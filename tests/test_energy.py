@@ -16,7 +16,7 @@ import pytest
 
 from bauv_cli.config.loading import load_vehicle
 from bauv_cli.config.nomenclature import ENERGY_STATES
-from tests.helpers import run_bauv
+from tests.helpers import run_bauv, stored_and_older
 
 #: Table 1's weight of the paper's vehicle [N] (configs/bauv.yaml: mass.W).
 PAPER_WEIGHT = 39.24
@@ -235,20 +235,6 @@ def test_the_compiled_and_reference_missions_integrate_the_same_work():
 # -- campaign rows ------------------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def campaign_row(tmp_path_factory):
-    from bauv_cli.campaign.runner import run_case
-    from bauv_cli.campaign.setup import prepare_campaign
-
-    folder = tmp_path_factory.mktemp("campaign")
-    file = folder / "campaign.yaml"
-    file.write_text("name: c\nbase: {mission: paper-table4}\naxes:\n"
-                    "  - {path: mission.guidance.radius, values: [0.2]}\n")  # fmt: skip
-    prepared = prepare_campaign(file)
-    index, key, overrides = prepared.runs()[0]
-    return prepared, run_case(prepared.base, index, key, overrides)
-
-
 def test_a_campaign_row_carries_the_energy(campaign_row):
     _, row = campaign_row
     assert row["status"] == "reached", row.get("error")
@@ -258,22 +244,11 @@ def test_a_campaign_row_carries_the_energy(campaign_row):
 
 
 def test_a_part_written_before_the_energy_reads_back_with_empty_cells(campaign_row, tmp_path):
-    import pyarrow.parquet as pq
-
-    from bauv_cli.io.campaign import LATER_COLUMNS, UNITS, CampaignStore, fingerprint
+    from bauv_cli.io.campaign import LATER_COLUMNS, UNITS
 
     assert {"limb_work", "cost_of_transport"} <= LATER_COLUMNS and UNITS["limb_work"] == "J"
     prepared, row = campaign_row
-    store = CampaignStore(tmp_path / "new", prepared, 1, batch_rows=1)
-    store.add(row)
-    store.flush()
-    stored = store.stored()
+    stored, back = stored_and_older(prepared, row, tmp_path, ["limb_work", "cost_of_transport"])
     assert stored.column("limb_work").to_pylist() == [pytest.approx(row["limb_work"])]
-    old = tmp_path / "old"
-    (old / "parts").mkdir(parents=True)
-    table = stored.drop_columns(["limb_work", "cost_of_transport"])
-    table = table.replace_schema_metadata({b"bauv.campaign.fingerprint": fingerprint(prepared).encode()})
-    pq.write_table(table, old / "parts" / "part-000001.parquet")
-    back = CampaignStore(old, prepared, 1, batch_rows=1).stored()
     assert back.column("limb_work").to_pylist() == [None]
     assert back.column("cost_of_transport").to_pylist() == [None]

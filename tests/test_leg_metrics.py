@@ -16,7 +16,7 @@ import pytest
 
 from bauv_cli.guidance.mission import Arrival
 from bauv_cli.metrics.legs import cross_track, leg_table
-from tests.helpers import run_bauv
+from tests.helpers import run_bauv, stored_and_older
 from tests.test_nomenclature import _documented_names
 
 RADIUS, TURN_RADIUS = 0.2, 0.76
@@ -191,20 +191,6 @@ def test_the_figure_reader_takes_summaries_with_and_without_the_leg_metrics(tabl
 # -- campaign rows ------------------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def campaign_row(tmp_path_factory):
-    from bauv_cli.campaign.runner import run_case
-    from bauv_cli.campaign.setup import prepare_campaign
-
-    folder = tmp_path_factory.mktemp("campaign")
-    file = folder / "campaign.yaml"
-    file.write_text("name: c\nbase: {mission: paper-table4}\naxes:\n"
-                    "  - {path: mission.guidance.radius, values: [0.2]}\n")  # fmt: skip
-    prepared = prepare_campaign(file)
-    index, key, overrides = prepared.runs()[0]
-    return prepared, run_case(prepared.base, index, key, overrides)
-
-
 def test_a_campaign_row_carries_the_leg_metrics(campaign_row):
     _, row = campaign_row
     assert row["status"] == "reached", row.get("error")
@@ -223,26 +209,16 @@ def test_a_campaign_row_carries_the_leg_metrics(campaign_row):
 
 def test_the_store_keeps_the_metrics_and_reads_rows_written_before_them(campaign_row, tmp_path):
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
-    from bauv_cli.io.campaign import CampaignStore, fingerprint
+    def issue_18_columns(names: list[str]) -> set[str]:
+        later = {name for name in names if "turn_limited" in name or "cross_track" in name}
+        return later | {"speed_made_good", "leg_speed_made_good", "go_arounds"}
 
     prepared, row = campaign_row
-    store = CampaignStore(tmp_path / "new", prepared, 1, batch_rows=1)
-    store.add(row)
-    store.flush()
-    stored = store.stored()
+    # and a part written before the metrics existed: its rows read back with those cells empty
+    stored, back = stored_and_older(prepared, row, tmp_path, issue_18_columns)
     assert stored.column("go_arounds").to_pylist() == [0]
     assert stored.column("speed_made_good").to_pylist() == [pytest.approx(row["speed_made_good"])]
-    # a part written before the metrics existed: its rows read back with those cells empty
-    old = tmp_path / "old"
-    (old / "parts").mkdir(parents=True)
-    new_names = {name for name in stored.schema.names if "turn_limited" in name or "cross_track" in name}
-    new_names |= {"speed_made_good", "leg_speed_made_good", "go_arounds"}
-    table = stored.drop_columns(sorted(new_names))
-    table = table.replace_schema_metadata({b"bauv.campaign.fingerprint": fingerprint(prepared).encode()})
-    pq.write_table(table, old / "parts" / "part-000001.parquet")
-    back = CampaignStore(old, prepared, 1, batch_rows=1).stored()
     assert back.column("go_arounds").to_pylist() == [None]
     assert back.column("mean_efficiency").to_pylist() == [pytest.approx(row["mean_efficiency"])]
     assert back.schema.field("leg_speed_made_good").type == pa.list_(pa.float64())
