@@ -53,14 +53,24 @@ class SwayYawStability:
         return asdict(self)
 
 
-def _mean_fin_wrench(
-    model: PropulsionModel, speed: float, v: float, r: float, frequency: float
+def fin_wrench_jacobian(
+    model: PropulsionModel, params: FlappingParameters, speed: float, indices: tuple[int, ...]
 ) -> np.ndarray:
-    params = flapping_case("sideways", "full", frequency)
+    """d(cycle-mean fin wrench)/d(nu_i) at straight cruise u = ``speed``, i in ``indices`` (6 x n).
+
+    Central differences of :data:`STEP` in each velocity component of nu = (u, v, w, p, q, r)
+    about (speed, 0, 0, 0, 0, 0); the wrench is averaged over :data:`SAMPLES_PER_PERIOD`
+    instants of one period of ``params``, exact tracking (the model's ``ideal`` controller).
+    """
     generator = FlappingGenerator.start(params)
-    nu = np.array([speed, v, 0.0, 0.0, 0.0, r])
     times = np.arange(SAMPLES_PER_PERIOD) / (SAMPLES_PER_PERIOD * params.frequency)
-    return np.mean([propulsion_step(model, t, np.zeros(0), nu, generator).wrench for t in times], 0)
+
+    def mean(index: int, step: float) -> np.ndarray:
+        nu = np.array([speed, 0.0, 0.0, 0.0, 0.0, 0.0])
+        nu[index] = step
+        return np.mean([propulsion_step(model, t, np.zeros(0), nu, generator).wrench for t in times], 0)
+
+    return np.column_stack([(mean(i, STEP) - mean(i, -STEP)) / (2 * STEP) for i in indices])
 
 
 def criterion(mass: float, x_g: float, speed: float, derivatives: tuple[float, float, float, float]) -> float:
@@ -83,13 +93,8 @@ def sway_yaw_stability(
     c = plant.coefficients
     hull = (c["Y_uv"] * speed, c["Y_ur"] * speed, c["N_uv"] * speed, c["N_ur"] * speed)
     propulsion = build_propulsion_model(vehicle, CaudalFinLoad(fin_load_model(vehicle)), controller=IDEAL)
-    dv = _mean_fin_wrench(propulsion, speed, STEP, 0.0, frequency) - _mean_fin_wrench(
-        propulsion, speed, -STEP, 0.0, frequency
-    )
-    dr = _mean_fin_wrench(propulsion, speed, 0.0, STEP, frequency) - _mean_fin_wrench(
-        propulsion, speed, 0.0, -STEP, frequency
-    )
-    fin = (dv[1] / (2 * STEP), dr[1] / (2 * STEP), dv[5] / (2 * STEP), dr[5] / (2 * STEP))
+    d = fin_wrench_jacobian(propulsion, flapping_case("sideways", "full", frequency), speed, (1, 5))
+    fin = (d[1, 0], d[1, 1], d[5, 0], d[5, 1])
     total = tuple(h + f for h, f in zip(hull, fin, strict=True))
     m, x_g = plant.mass, plant.r_g[0]
     return SwayYawStability(
@@ -150,18 +155,8 @@ def _fin_derivatives(
     ``axes`` (1, 5): sway-yaw (Y_v, Y_r, N_v, N_r); (2, 4): heave-pitch (Z_w, Z_q, M_w, M_q).
     """
     force, moment = axes
-    params = flapping_case(mode, "full", frequency)
-    generator = FlappingGenerator.start(params)
-    times = np.arange(SAMPLES_PER_PERIOD) / (SAMPLES_PER_PERIOD * params.frequency)
-
-    def mean(index: int, step: float) -> np.ndarray:
-        nu = np.array([speed, 0.0, 0.0, 0.0, 0.0, 0.0])
-        nu[index] = step
-        return np.mean([propulsion_step(model, t, np.zeros(0), nu, generator).wrench for t in times], 0)
-
-    d_lin = (mean(force, STEP) - mean(force, -STEP)) / (2 * STEP)
-    d_ang = (mean(moment, STEP) - mean(moment, -STEP)) / (2 * STEP)
-    return float(d_lin[force]), float(d_ang[force]), float(d_lin[moment]), float(d_ang[moment])
+    d = fin_wrench_jacobian(model, flapping_case(mode, "full", frequency), speed, axes)
+    return float(d[force, 0]), float(d[force, 1]), float(d[moment, 0]), float(d[moment, 1])
 
 
 def growth_rate(mass: np.ndarray, damping: np.ndarray, stiffness: float = 0.0) -> float:
@@ -327,18 +322,7 @@ class PlaneAngleStability:
 
 def _fin_block(model: PropulsionModel, params, speed: float) -> np.ndarray:
     """d(Y, Z, M, N)/d(v, w, q, r) of the fin's cycle-mean wrench under ``params`` (4 x 4)."""
-    generator = FlappingGenerator.start(params)
-    times = np.arange(SAMPLES_PER_PERIOD) / (SAMPLES_PER_PERIOD * params.frequency)
-    axes = list(COUPLED_AXES)
-
-    def mean(index: int, step: float) -> np.ndarray:
-        nu = np.array([speed, 0.0, 0.0, 0.0, 0.0, 0.0])
-        nu[index] = step
-        wrench = np.mean([propulsion_step(model, t, np.zeros(0), nu, generator).wrench for t in times], 0)
-        return wrench[axes]
-
-    columns = [(mean(i, STEP) - mean(i, -STEP)) / (2 * STEP) for i in axes]
-    return np.column_stack(columns)
+    return fin_wrench_jacobian(model, params, speed, tuple(COUPLED_AXES))[list(COUPLED_AXES)]
 
 
 def plane_angle_stability(
