@@ -27,7 +27,6 @@ import hashlib
 import math
 from dataclasses import dataclass
 from functools import cache
-from importlib import resources
 
 import numpy as np
 
@@ -46,6 +45,7 @@ from bauv_cli.guidance.characteristics import (
 )
 from bauv_cli.guidance.maneuver import PAPER_LENGTH
 from bauv_cli.propulsion.flapping import flapping_parameters
+from bauv_cli.simulation.cache import sources_fingerprint
 from bauv_cli.simulation.integrator import SimulationSettings
 from bauv_cli.simulation.swim import build_swim_model, run_swim
 
@@ -75,7 +75,8 @@ DIVE_CASES = ("bottom", "top")
 TRIAL_REVISION = "vertical-authority/2"
 #: The package folders and modules whose source the trial's result depends on.
 PHYSICS_SOURCES = (
-    "dynamics", "propulsion", "simulation", "coefficients.py", "hull.py", "guidance/vertical.py",
+    "bauv_cli.dynamics", "bauv_cli.propulsion", "bauv_cli.simulation", "bauv_cli.coefficients",
+    "bauv_cli.hull", "bauv_cli.guidance.vertical",
 )  # fmt: skip
 #: In-process cache: vehicle key -> authority.
 _MEMORY: dict[str, VerticalAuthority] = {}
@@ -209,17 +210,7 @@ def _authority(
 @cache
 def physics_fingerprint() -> str:
     """sha256 of the source of the modules the trial's result depends on (:data:`PHYSICS_SOURCES`)."""
-    root = resources.files("bauv_cli")
-    digest = hashlib.sha256()
-    for name in PHYSICS_SOURCES:
-        entry = root.joinpath(name)
-        files = [entry] if name.endswith(".py") else sorted(
-            (item for item in entry.iterdir() if item.name.endswith(".py")), key=lambda item: item.name
-        )  # fmt: skip
-        for item in files:
-            digest.update(item.name.encode())
-            digest.update(item.read_bytes())
-    return digest.hexdigest()
+    return sources_fingerprint(PHYSICS_SOURCES)
 
 
 def trial_key(vehicle: Vehicle) -> str:

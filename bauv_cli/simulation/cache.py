@@ -105,18 +105,27 @@ def kernel_module_files() -> list[Path]:
     return files
 
 
+def _source_files(name: str) -> list[Path]:
+    """The source file of module ``name``, or every ``.py`` file of package ``name`` (sorted)."""
+    spec = find_spec(name)
+    if spec is None:
+        return []
+    if spec.submodule_search_locations:  # a package: its modules, not its subpackages
+        folders = [Path(location) for location in spec.submodule_search_locations]
+        return sorted((path for folder in folders for path in folder.glob("*.py")), key=lambda p: p.name)
+    return [Path(spec.origin)] if spec.origin else []
+
+
 def sources_fingerprint(names: Iterable[str] = SOURCE_MODULES) -> str:
-    """sha256 of the source files of ``names`` (found without importing them)."""
+    """sha256 of the source files of the modules or packages ``names`` (found without importing them)."""
     digest = hashlib.sha256()
     for name in names:
-        spec = find_spec(name)
-        if spec is None or not spec.origin:
-            continue
-        digest.update(name.encode())
-        try:
-            digest.update(Path(spec.origin).read_bytes())
-        except OSError:
-            digest.update(b"unreadable")
+        for path in _source_files(name):
+            digest.update(f"{name}:{path.name}".encode())
+            try:
+                digest.update(path.read_bytes())
+            except OSError:
+                digest.update(b"unreadable")
     return digest.hexdigest()
 
 
