@@ -31,6 +31,15 @@ from bauv_cli.simulation.warm import warm_kernels
 wall = warm_kernels(load_vehicle(None))
 manifest = write_shipped_manifest()
 print(f"bauv: compiled the simulation core in {wall:.1f} s; manifest {manifest}")
+try:
+    from pathlib import Path
+
+    from bauv_cli.simulation.aot import build_compiled_core
+
+    core = build_compiled_core(Path("bauv_cli"))
+    print(f"bauv: built the ahead-of-time core; manifest {core}")
+except Exception as exc:  # the shipped numba cache stands alone
+    print(f"bauv: no ahead-of-time core ({type(exc).__name__}: {exc}); numba's cache is shipped")
 """
 
 
@@ -40,6 +49,7 @@ def _compile_environment(build_lib: str) -> dict[str, str]:
     # pip's isolated build environment is on PYTHONPATH: keep it, the built tree first
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [os.path.abspath(build_lib), env.get("PYTHONPATH")]))
     env["PYTHONDONTWRITEBYTECODE"] = "1"  # no .pyc in the wheel (pip compiles them on install)
+    env["BAUV_AOT"] = "0"  # compile with numba even where an earlier build left a core
     return env
 
 

@@ -157,10 +157,19 @@ def repair_kernel_cache() -> None:
     copied where numba caches when that is not the package (a read-only install), retired
     with a notice when built for another numba, numpy, Python or CPU.
     """
+    from bauv_cli.dynamics.jit import compiled_core
+
+    core = compiled_core()
+    if core.module is not None:
+        return  # the ahead-of-time core runs the kernels: numba's cache is not read
     from bauv_cli.simulation.cache import repair_kernel_cache
     from bauv_cli.simulation.shipped import use_shipped_cache
 
-    for notice in (repair_kernel_cache().notice(), use_shipped_cache()):
+    unusable = (
+        f"the ahead-of-time core shipped with bauv cannot be used here ({core.reason}): numba runs them"
+        if core.shipped else None
+    )  # fmt: skip
+    for notice in (unusable, repair_kernel_cache().notice(), use_shipped_cache()):
         if notice:
             notice_console.print(notice, markup=False, highlight=False)
 
@@ -172,6 +181,10 @@ def compile_notice(run: str = "swim") -> None:
     is the kind of run (:func:`bauv_cli.simulation.warm.run_kernels`): only the kernels it
     calls are checked, so the notice stops once they are cached.
     """
+    from bauv_cli.dynamics.jit import compiled_core
+
+    if compiled_core().module is not None:
+        return  # the ahead-of-time core shipped with bauv: nothing compiles
     from bauv_cli.simulation.warm import kernels_cached, run_kernels
 
     repair_kernel_cache()

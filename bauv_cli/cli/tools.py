@@ -29,6 +29,13 @@ def warm(ctx: typer.Context, vehicle: VehicleOption = None) -> None:
 
     def action() -> None:
         from bauv_cli.config.loading import load_vehicle
+        from bauv_cli.dynamics.jit import compiled_core
+
+        if compiled_core().module is not None:
+            common.say(
+                "simulation core: the ahead-of-time core built with bauv is in use, nothing to compile"
+            )
+            return
         from bauv_cli.simulation.warm import kernels_cached, warm_kernels
 
         common.repair_kernel_cache()

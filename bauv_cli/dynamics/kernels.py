@@ -23,17 +23,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
-from bauv_cli.dynamics.kinematics import PITCH_SINGULARITY_COS
-
-#: Kernel options: cached on disk, IEEE results for 1/0 and 0/0 (inf/NaN, caught by the
-#: integrator's finiteness check) instead of exceptions.
-KERNEL_OPTIONS = {"cache": True, "error_model": "numpy", "nogil": True}
+from bauv_cli.dynamics.jit import KERNEL_OPTIONS as KERNEL_OPTIONS  # cache, numpy's error model, nogil
+from bauv_cli.dynamics.jit import njit
 
 # status codes: one table for every kernel (kernel_status.py)
-from bauv_cli.dynamics.kernel_status import OK as OK  # noqa: E402
-from bauv_cli.dynamics.kernel_status import PITCH_SINGULARITY as PITCH_SINGULARITY  # noqa: E402
+from bauv_cli.dynamics.kernel_status import OK as OK
+from bauv_cli.dynamics.kernel_status import PITCH_SINGULARITY as PITCH_SINGULARITY
+from bauv_cli.dynamics.kinematics import PITCH_SINGULARITY_COS
 
 # offsets in the packed plant constants
 P_MASS, P_XG, P_YG, P_ZG, P_IXX, P_IYY, P_IZZ = 0, 1, 2, 3, 4, 5, 6

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from bauv_cli.dynamics.jit import njit  # numba's, deferred (or the ahead-of-time core)
 
 # status codes: one table for every kernel
 from bauv_cli.dynamics.kernel_status import DEGENERATE_LIMB as DEGENERATE_LIMB

@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from bauv_cli.dynamics.jit import njit  # numba's, deferred (or the ahead-of-time core)
 from bauv_cli.dynamics.kernels import KERNEL_OPTIONS
 from bauv_cli.propulsion.kernels import (
     FIN_LOAD_NOT_FINITE,

@@ -35,22 +35,11 @@ from importlib.util import find_spec
 from pathlib import Path
 
 from bauv_cli.config.errors import InputError
+from bauv_cli.dynamics.jit import KERNEL_MODULES as KERNEL_MODULES
+from bauv_cli.dynamics.jit import SOURCE_MODULES as SOURCE_MODULES
+from bauv_cli.dynamics.jit import sources_fingerprint as sources_fingerprint
 
-#: The modules that hold bauv's ``@njit(cache=True)`` kernels.
-KERNEL_MODULES = (
-    "bauv_cli.dynamics.kernels",
-    "bauv_cli.propulsion.kernels",
-    "bauv_cli.propulsion.step_kernels",
-    "bauv_cli.simulation.kernels",
-)
-
-#: The modules whose source the compiled kernels are built from: the kernel modules and the
-#: constants they read at compile time.
-SOURCE_MODULES = (
-    *KERNEL_MODULES,
-    "bauv_cli.dynamics.kernel_status",
-    "bauv_cli.dynamics.kinematics",
-)
+# the kernel modules, their sources' modules and fingerprint: one definition (dynamics.jit)
 #: Suffix of the stamp file kept beside a module's cache files: ``<module>.bauv-sources``.
 STAMP_SUFFIX = ".bauv-sources"
 
@@ -103,30 +92,6 @@ def kernel_module_files() -> list[Path]:
         if spec is not None and spec.origin:
             files.append(Path(os.path.abspath(spec.origin)))
     return files
-
-
-def _source_files(name: str) -> list[Path]:
-    """The source file of module ``name``, or every ``.py`` file of package ``name`` (sorted)."""
-    spec = find_spec(name)
-    if spec is None:
-        return []
-    if spec.submodule_search_locations:  # a package: its modules, not its subpackages
-        folders = [Path(location) for location in spec.submodule_search_locations]
-        return sorted((path for folder in folders for path in folder.glob("*.py")), key=lambda p: p.name)
-    return [Path(spec.origin)] if spec.origin else []
-
-
-def sources_fingerprint(names: Iterable[str] = SOURCE_MODULES) -> str:
-    """sha256 of the source files of the modules or packages ``names`` (found without importing them)."""
-    digest = hashlib.sha256()
-    for name in names:
-        for path in _source_files(name):
-            digest.update(f"{name}:{path.name}".encode())
-            try:
-                digest.update(path.read_bytes())
-            except OSError:
-                digest.update(b"unreadable")
-    return digest.hexdigest()
 
 
 def cache_folders(module_file: Path) -> list[Path]:

@@ -19,10 +19,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 # status codes: one table for every kernel
 from bauv_cli.config.nomenclature import SWIM_OUTPUT_NAMES as SWIM_OUTPUT_NAMES  # the names alone
+from bauv_cli.dynamics.jit import njit  # numba's, deferred (or the ahead-of-time core)
 from bauv_cli.dynamics.kernel_status import NOT_FINITE as NOT_FINITE
 from bauv_cli.dynamics.kernel_status import OUT_OF_BOUNDS as OUT_OF_BOUNDS
 from bauv_cli.dynamics.kernel_status import SURFACED as SURFACED

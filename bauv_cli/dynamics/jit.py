@@ -1,0 +1,267 @@
+"""The kernels' decorator: the ahead-of-time core shipped with the package, else numba's JIT.
+
+Every kernel is written once, in Python, under ``@njit(**KERNEL_OPTIONS)`` from here. The
+decorator defers numba: it returns a :class:`DeferredKernel` that holds the Python function
+and its options and imports nothing. On a kernel's first call from Python:
+
+* when the package was built with its **ahead-of-time core** (``bauv_cli/_compiled_core``, an
+  extension module that numba's ``pycc`` compiled from these same kernels when the wheel was
+  built, with the manifest ``compiled-core.txt``) and that core is valid here (the manifest's
+  Python tag, numpy version and sources' fingerprint equal this process's, the file's sha256
+  equals the manifest's), the call goes to the core's function of the same name: numba is never
+  imported (docs/model.md, "Shipped compiled core");
+* otherwise every deferred kernel becomes a numba dispatcher at once (``numba.njit`` with its
+  options), the kernel modules' globals are pointed at the dispatchers (numba resolves a
+  kernel's callees there when it compiles it), and the call goes to the dispatcher: numba's
+  on-disk cache, or a compilation, as before.
+
+``BAUV_AOT=0`` in the environment turns the ahead-of-time core off (numba's JIT alone).
+Nothing here reads more than the package's own files; the state is one resolved core per
+process.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import threading
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from importlib.metadata import PackageNotFoundError, version
+from importlib.util import find_spec
+from pathlib import Path
+from typing import Any
+
+#: numba's options of every kernel: the on-disk cache, numpy's error model (a division by
+#: zero gives inf or NaN, which the state checks catch), the GIL released.
+KERNEL_OPTIONS = {"cache": True, "error_model": "numpy", "nogil": True}
+
+#: The kernel modules (numba compiles and caches their kernels).
+KERNEL_MODULES = (
+    "bauv_cli.dynamics.kernels",
+    "bauv_cli.propulsion.kernels",
+    "bauv_cli.propulsion.step_kernels",
+    "bauv_cli.simulation.kernels",
+)
+#: The modules whose source the compiled kernels are built from: the kernel modules and the
+#: constants they read at compile time.
+SOURCE_MODULES = (
+    *KERNEL_MODULES,
+    "bauv_cli.dynamics.kernel_status",
+    "bauv_cli.dynamics.kinematics",
+)
+#: The ahead-of-time core's module and its manifest (in the package's root folder).
+CORE_MODULE = "bauv_cli._compiled_core"
+CORE_MANIFEST = "compiled-core.txt"
+#: The environment variable that turns the ahead-of-time core off (``0``).
+CORE_SWITCH = "BAUV_AOT"
+
+
+class DeferredKernel:
+    """A kernel whose compiled form is chosen on its first call (the ahead-of-time core or numba).
+
+    Attributes
+    ----------
+    py_func
+        The kernel's Python function (numba's dispatchers call it ``py_func`` too).
+    options
+        Its ``numba.njit`` options.
+    """
+
+    def __init__(self, py_func: Callable[..., Any], options: dict[str, Any]) -> None:
+        self.py_func = py_func
+        self.options = options
+        self.target: Callable[..., Any] | None = None
+        self.__name__ = py_func.__name__
+        self.__qualname__ = py_func.__qualname__
+        self.__doc__ = py_func.__doc__
+        self.__module__ = py_func.__module__
+
+    def __call__(self, *args: Any) -> Any:
+        """Call the compiled kernel (resolved once)."""
+        target = self.target
+        if target is None:
+            target = _resolve(self)
+        return target(*args)
+
+    def __getattr__(self, name: str) -> Any:
+        """Numba's dispatcher attributes (``nopython_signatures``, ``inspect_asm`` ...)."""
+        return getattr(dispatcher(self), name)
+
+    def __repr__(self) -> str:
+        return f"<deferred kernel {self.__module__}.{self.__qualname__}>"
+
+
+def njit(**options: Any) -> Callable[[Callable[..., Any]], DeferredKernel]:
+    """``numba.njit(**options)``, deferred: the decorator of every kernel (see the module's text)."""
+
+    def decorate(function: Callable[..., Any]) -> DeferredKernel:
+        kernel = DeferredKernel(function, dict(options))
+        with _LOCK:
+            _REGISTRY.append(kernel)
+        return kernel
+
+    return decorate
+
+
+_LOCK = threading.RLock()
+_REGISTRY: list[DeferredKernel] = []
+_DISPATCHERS: dict[int, Any] = {}
+
+
+@dataclass(frozen=True)
+class CoreChoice:
+    """The compiled core of this process: the ahead-of-time module, or ``None`` and why not."""
+
+    module: Any
+    reason: str | None
+    #: The package has a core (its manifest), used or not.
+    shipped: bool = False
+
+    @property
+    def kind(self) -> str:
+        """``"ahead-of-time"`` or ``"numba"`` (numba's JIT and its on-disk cache)."""
+        return "ahead-of-time" if self.module is not None else "numba"
+
+
+_CHOICE: list[CoreChoice] = []
+
+
+def dispatcher(kernel: DeferredKernel) -> Any:
+    """The numba dispatcher of ``kernel`` (every deferred kernel made one on the first need)."""
+    with _LOCK:
+        made = _DISPATCHERS.get(id(kernel))
+        if made is None or any(id(k) not in _DISPATCHERS for k in _REGISTRY):
+            _make_dispatchers()
+            made = _DISPATCHERS[id(kernel)]
+    return made
+
+
+def _make_dispatchers() -> None:
+    """Numba dispatchers for the deferred kernels that have none; kernel globals pointed at them."""
+    import numba
+
+    for kernel in _REGISTRY:
+        if id(kernel) not in _DISPATCHERS:
+            _DISPATCHERS[id(kernel)] = numba.njit(**kernel.options)(kernel.py_func)
+    for kernel in _REGISTRY:
+        namespace = kernel.py_func.__globals__
+        for name, value in list(namespace.items()):
+            if isinstance(value, DeferredKernel) and id(value) in _DISPATCHERS:
+                namespace[name] = _DISPATCHERS[id(value)]
+
+
+def _resolve(kernel: DeferredKernel) -> Callable[..., Any]:
+    """The compiled form of ``kernel``: its ahead-of-time function, else its dispatcher."""
+    module = compiled_core().module
+    target = getattr(module, kernel.__name__, None) if module is not None else None
+    if target is None:
+        target = dispatcher(kernel)
+    kernel.target = target
+    return target
+
+
+def compiled_core() -> CoreChoice:
+    """The ahead-of-time core of this process, checked and imported once (or why there is none)."""
+    with _LOCK:
+        if not _CHOICE:
+            _CHOICE.append(_choose_core())
+        return _CHOICE[0]
+
+
+def _choose_core() -> CoreChoice:
+    if os.environ.get(CORE_SWITCH) == "0":
+        return CoreChoice(None, f"{CORE_SWITCH}=0")
+    return load_core(Path(__file__).resolve().parent.parent)
+
+
+def load_core(root: Path) -> CoreChoice:
+    """The ahead-of-time core of the package folder ``root`` when it is valid here, else why not."""
+    manifest = read_core_manifest(root / CORE_MANIFEST)
+    if manifest is None:
+        return CoreChoice(None, "the package has no ahead-of-time core")
+    reason = core_mismatch(manifest, root)
+    if reason is not None:
+        return CoreChoice(None, reason, shipped=True)
+    try:
+        spec = importlib.util.spec_from_file_location(CORE_MODULE, root / manifest["file"])
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    except Exception as exc:  # any failure to load it means: numba instead
+        return CoreChoice(None, f"its module does not load ({type(exc).__name__}: {exc})", shipped=True)
+    return CoreChoice(module, None, shipped=True)
+
+
+def core_built_with() -> dict[str, str]:
+    """What an ahead-of-time core must have been built with to load here."""
+    try:
+        numpy_version = version("numpy")
+    except PackageNotFoundError:  # pragma: no cover - numpy is a dependency
+        numpy_version = "absent"
+    return {
+        "python": f"py{sys.version_info[0]}{sys.version_info[1]}{getattr(sys, 'abiflags', '')}",
+        "numpy": numpy_version,
+        "sources": sources_fingerprint(),
+    }
+
+
+def read_core_manifest(path: Path) -> dict[str, str] | None:
+    """The ``key value`` lines of the core's manifest, or ``None`` (none, unreadable, incomplete)."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
+    entries = {}
+    for line in text.splitlines():
+        if line and not line.startswith("#"):
+            key, _, value = line.partition(" ")
+            entries[key] = value
+    required = {"python", "numpy", "sources", "file", "sha256"}
+    return entries if required <= set(entries) else None
+
+
+def core_mismatch(manifest: dict[str, str], root: Path) -> str | None:
+    """Why the ahead-of-time core under ``root`` cannot be used here (a phrase), or ``None``."""
+    now = core_built_with()
+    for key in ("python", "numpy", "sources"):
+        if manifest[key] != now[key]:
+            said = "its sources differ from the installed ones" if key == "sources" else (
+                f"it was built for {key} {manifest[key]}, this is {now[key]}"
+            )  # fmt: skip
+            return said
+    name = manifest["file"]
+    if "/" in name or "\\" in name or name.startswith("."):
+        return "its manifest is malformed"
+    try:
+        digest = hashlib.sha256((root / name).read_bytes()).hexdigest()
+    except OSError:
+        return "its module is missing"
+    if digest != manifest["sha256"]:
+        return "its module is damaged (sha256 differs from the manifest)"
+    return None
+
+
+def _source_files(name: str) -> list[Path]:
+    """The source file of module ``name``, or every ``.py`` file of package ``name`` (sorted)."""
+    spec = find_spec(name)
+    if spec is None:
+        return []
+    if spec.submodule_search_locations:  # a package: its modules, not its subpackages
+        folders = [Path(location) for location in spec.submodule_search_locations]
+        return sorted((path for folder in folders for path in folder.glob("*.py")), key=lambda p: p.name)
+    return [Path(spec.origin)] if spec.origin else []
+
+
+def sources_fingerprint(names: Iterable[str] = SOURCE_MODULES) -> str:
+    """sha256 of the source files of the modules or packages ``names`` (found without importing them)."""
+    digest = hashlib.sha256()
+    for name in names:
+        for path in _source_files(name):
+            digest.update(f"{name}:{path.name}".encode())
+            try:
+                digest.update(path.read_bytes())
+            except OSError:
+                digest.update(b"unreadable")
+    return digest.hexdigest()

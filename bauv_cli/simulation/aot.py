@@ -1,0 +1,100 @@
+"""Building the ahead-of-time core: the entry kernels compiled into one extension module.
+
+The wheel's build (``setup.py``) first compiles every kernel with numba
+(:func:`~bauv_cli.simulation.warm.warm_kernels`: numba's cache, shipped too), then
+:func:`build_compiled_core` hands each entry
+kernel that Python calls (:func:`~bauv_cli.simulation.warm.entry_kernels`) to numba's ``pycc``
+with the one signature the warm-up compiled, and writes the module
+``bauv_cli/_compiled_core.<tag>.so`` and its manifest ``compiled-core.txt`` (the Python tag,
+numpy's version, the kernel sources' fingerprint, the module's sha256:
+:mod:`bauv_cli.dynamics.jit` loads the module only when all of them hold).
+
+Each exported function is a two-line wrapper that calls the kernel's own numba dispatcher, so
+the code inside is the dispatcher's, compiled with the kernels' options (numpy's error model):
+the same kernels, the same results (tests/test_compiled_core.py compares them bit for bit).
+``pycc`` targets the architecture's baseline CPU, so the module runs on any machine of its
+architecture. numba marks ``pycc`` as pending deprecation; when a numba without it is
+installed, the build ships numba's cache alone (docs/model.md, "Shipped compiled core").
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+import warnings
+from pathlib import Path
+from typing import Any
+
+from bauv_cli.dynamics.jit import CORE_MANIFEST, CORE_MODULE, DeferredKernel, core_built_with, dispatcher
+from bauv_cli.simulation.warm import entry_kernels
+
+
+def _numba_dispatcher(kernel: Any) -> Any:
+    """The numba dispatcher of an entry kernel (deferred or already made)."""
+    return dispatcher(kernel) if isinstance(kernel, DeferredKernel) else kernel
+
+
+def entry_wrapper(kernel: Any) -> Any:
+    """A Python function of the kernel's parameters that returns the dispatcher's call.
+
+    ``pycc`` compiles it with its own flags; the kernel it calls keeps its own (numba compiles
+    a called dispatcher with that dispatcher's options).
+    """
+    target = _numba_dispatcher(kernel)
+    names = list(inspect.signature(target.py_func).parameters)
+    arguments = ", ".join(names)
+    source = f"def {target.py_func.__name__}({arguments}):\n    return kernel({arguments})\n"
+    namespace: dict[str, Any] = {"kernel": target}
+    exec(compile(source, f"<entry {target.py_func.__name__}>", "exec"), namespace)
+    return namespace[target.py_func.__name__]
+
+
+def build_compiled_core(root: Path) -> Path:
+    """Compile the entry kernels into ``root/_compiled_core.*`` and write its manifest; returns it.
+
+    The kernels must have been called once (their signatures are the warm-up's). An entry
+    kernel compiled for more than one signature is left to numba (said in the manifest).
+
+    Raises
+    ------
+    RuntimeError
+        When no module was written (``pycc`` failed, e.g. without a C compiler).
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # pycc's pending deprecation
+        from numba.pycc import CC
+
+    stem = CORE_MODULE.rpartition(".")[2]
+    compiler = CC(stem)
+    compiler.output_dir = str(root)
+    compiler.verbose = False
+    exported, skipped = [], []
+    for kernel in entry_kernels():
+        target = _numba_dispatcher(kernel)
+        signatures = target.nopython_signatures
+        name = target.py_func.__name__
+        if len(signatures) != 1:
+            skipped.append(name)
+            continue
+        compiler.export(name, signatures[0])(entry_wrapper(target))
+        exported.append(name)
+    for old in root.glob(f"{stem}.*"):
+        old.unlink()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        compiler.compile()
+    built = sorted(root.glob(f"{stem}.*"))
+    if not built:
+        raise RuntimeError("numba's pycc wrote no module")
+    module = built[0]
+    entries = {
+        **core_built_with(),
+        "file": module.name,
+        "sha256": hashlib.sha256(module.read_bytes()).hexdigest(),
+        "exports": ",".join(exported),
+        "left-to-numba": ",".join(skipped) or "-",
+    }
+    manifest = root / CORE_MANIFEST
+    lines = ["# bauv's ahead-of-time core (numba pycc), built with the package: bauv_cli.dynamics.jit"]
+    manifest.write_text("\n".join(lines + [f"{key} {value}" for key, value in entries.items()]) + "\n")
+    return manifest
