@@ -28,11 +28,13 @@ import os
 import sys
 import threading
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib.metadata import PackageNotFoundError, version
 from importlib.util import find_spec
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 #: numba's options of every kernel: the on-disk cache, numpy's error model (a division by
 #: zero gives inf or NaN, which the state checks catch), the GIL released.
@@ -74,16 +76,26 @@ class DeferredKernel:
         self.py_func = py_func
         self.options = options
         self.target: Callable[..., Any] | None = None
+        self.accepts: Callable[[tuple], bool] | None = None
         self.__name__ = py_func.__name__
         self.__qualname__ = py_func.__qualname__
         self.__doc__ = py_func.__doc__
         self.__module__ = py_func.__module__
 
     def __call__(self, *args: Any) -> Any:
-        """Call the compiled kernel (resolved once)."""
+        """Call the compiled kernel (resolved once).
+
+        The ahead-of-time function takes only the argument types it was built for (its
+        manifest's ``arguments.<name>``); a call with other arrays (another dtype, number of
+        dimensions, a strided view, a read-only array it writes) goes to numba, which compiles
+        for them as it always did.
+        """
         target = self.target
         if target is None:
             target = _resolve(self)
+        accepts = self.accepts
+        if accepts is not None and not accepts(args):
+            return dispatcher(self)(*args)
         return target(*args)
 
     def __getattr__(self, name: str) -> Any:
@@ -119,6 +131,8 @@ class CoreChoice:
     reason: str | None
     #: The package has a core (its manifest), used or not.
     shipped: bool = False
+    #: Each exported kernel's argument types (:func:`argument_check`).
+    arguments: dict[str, str] = field(default_factory=dict)
 
     @property
     def kind(self) -> str:
@@ -133,6 +147,8 @@ def dispatcher(kernel: DeferredKernel) -> Any:
     """The numba dispatcher of ``kernel`` (every deferred kernel made one on the first need)."""
     with _LOCK:
         made = _DISPATCHERS.get(id(kernel))
+        if made is None and all(known is not kernel for known in _REGISTRY):
+            _REGISTRY.append(kernel)  # made by hand, not by the decorator
         if made is None or any(id(k) not in _DISPATCHERS for k in _REGISTRY):
             _make_dispatchers()
             made = _DISPATCHERS[id(kernel)]
@@ -155,12 +171,60 @@ def _make_dispatchers() -> None:
 
 def _resolve(kernel: DeferredKernel) -> Callable[..., Any]:
     """The compiled form of ``kernel``: its ahead-of-time function, else its dispatcher."""
-    module = compiled_core().module
-    target = getattr(module, kernel.__name__, None) if module is not None else None
-    if target is None:
+    core = compiled_core()
+    target = getattr(core.module, kernel.__name__, None) if core.module is not None else None
+    spec = core.arguments.get(kernel.__name__)
+    if target is None or spec is None:
         target = dispatcher(kernel)
+    else:
+        kernel.accepts = argument_check(spec)
     kernel.target = target
     return target
+
+
+#: numpy's dtype names of the array arguments a core can take (numba's names for them).
+_DTYPES = {"float64": np.dtype(np.float64), "int64": np.dtype(np.int64), "bool": np.dtype(np.bool_)}
+
+
+def argument_check(spec: str) -> Callable[[tuple], bool]:
+    """Whether a call's arguments are those of the manifest's ``spec``.
+
+    ``spec``: one item per argument, ``;``-separated: ``s`` a scalar, ``a:DTYPE:NDIM:RW`` a
+    C-contiguous array (``RW`` ``w`` when the kernel may write it, ``r`` read-only), ``tN:``
+    and an array item: a tuple of N such arrays.
+    """
+    items = spec.split(";") if spec else []
+    checks: list[tuple[int, int, np.dtype, int, bool]] = []  # index, tuple size (0: none), ...
+    for index, item in enumerate(items):
+        count = 0
+        if item.startswith("t"):
+            head, _, item = item.partition(":")
+            count = int(head[1:])
+        if item.startswith("a:"):
+            _, dtype, ndim, mode = item.split(":")
+            checks.append((index, count, _DTYPES[dtype], int(ndim), mode == "w"))
+
+    def array_ok(value: Any, dtype: np.dtype, ndim: int, writes: bool) -> bool:
+        return (
+            isinstance(value, np.ndarray) and value.dtype == dtype and value.ndim == ndim
+            and value.flags.c_contiguous and (value.flags.writeable or not writes)
+        )  # fmt: skip
+
+    def accepts(args: tuple) -> bool:
+        if len(args) != len(items):
+            return False
+        for index, count, dtype, ndim, writes in checks:
+            value = args[index]
+            if count:
+                if not (isinstance(value, tuple) and len(value) == count):
+                    return False
+                if not all(array_ok(part, dtype, ndim, writes) for part in value):
+                    return False
+            elif not array_ok(value, dtype, ndim, writes):
+                return False
+        return True
+
+    return accepts
 
 
 def compiled_core() -> CoreChoice:
@@ -191,7 +255,12 @@ def load_core(root: Path) -> CoreChoice:
         spec.loader.exec_module(module)
     except Exception as exc:  # any failure to load it means: numba instead
         return CoreChoice(None, f"its module does not load ({type(exc).__name__}: {exc})", shipped=True)
-    return CoreChoice(module, None, shipped=True)
+    arguments = {
+        key.removeprefix("arguments."): value
+        for key, value in manifest.items()
+        if key.startswith("arguments.")
+    }
+    return CoreChoice(module, None, shipped=True, arguments=arguments)
 
 
 def core_built_with() -> dict[str, str]:

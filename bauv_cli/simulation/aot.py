@@ -49,6 +49,28 @@ def entry_wrapper(kernel: Any) -> Any:
     return namespace[target.py_func.__name__]
 
 
+def _array_spec(kind: Any) -> str:
+    """``a:DTYPE:NDIM:RW`` of a C-contiguous numba array type (``jit.argument_check``)."""
+    if kind.layout != "C":
+        raise ValueError(f"an entry kernel takes a non-contiguous array ({kind})")
+    return f"a:{kind.dtype}:{kind.ndim}:{'w' if kind.mutable else 'r'}"
+
+
+def argument_spec(types: tuple) -> str:
+    """The manifest's argument types of one exported kernel (numba types in, text out)."""
+    items = []
+    for kind in types:
+        if hasattr(kind, "ndim") and hasattr(kind, "layout"):
+            items.append(_array_spec(kind))
+        elif hasattr(kind, "count") and hasattr(kind, "dtype") and hasattr(kind.dtype, "ndim"):
+            items.append(f"t{kind.count}:{_array_spec(kind.dtype)}")
+        elif hasattr(kind, "types"):
+            raise ValueError(f"an entry kernel takes a container the core cannot check ({kind})")
+        else:
+            items.append("s")
+    return ";".join(items)
+
+
 def build_compiled_core(root: Path) -> Path:
     """Compile the entry kernels into ``root/_compiled_core.*`` and write its manifest; returns it.
 
@@ -68,7 +90,7 @@ def build_compiled_core(root: Path) -> Path:
     compiler = CC(stem)
     compiler.output_dir = str(root)
     compiler.verbose = False
-    exported, skipped = [], []
+    exported, skipped, arguments = [], [], {}
     for kernel in entry_kernels():
         target = _numba_dispatcher(kernel)
         signatures = target.nopython_signatures
@@ -78,6 +100,7 @@ def build_compiled_core(root: Path) -> Path:
             continue
         compiler.export(name, signatures[0])(entry_wrapper(target))
         exported.append(name)
+        arguments[f"arguments.{name}"] = argument_spec(signatures[0].args)
     for old in root.glob(f"{stem}.*"):
         old.unlink()
     with warnings.catch_warnings():
@@ -93,6 +116,7 @@ def build_compiled_core(root: Path) -> Path:
         "sha256": hashlib.sha256(module.read_bytes()).hexdigest(),
         "exports": ",".join(exported),
         "left-to-numba": ",".join(skipped) or "-",
+        **arguments,
     }
     manifest = root / CORE_MANIFEST
     lines = ["# bauv's ahead-of-time core (numba pycc), built with the package: bauv_cli.dynamics.jit"]

@@ -1,0 +1,202 @@
+"""The ahead-of-time core (bauv_cli.dynamics.jit, bauv_cli.simulation.aot).
+
+A core is built once into a temporary folder (numba's pycc, about 30 s) and loaded there by
+subprocesses: its runs must be numba's bit for bit and never import numba. The checks of the
+manifest and of the arguments run on small files and arrays of their own.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bauv_cli.dynamics import jit
+
+ROOT = Path(__file__).resolve().parent.parent
+
+BUILD = """
+from pathlib import Path
+from bauv_cli.config.loading import load_vehicle
+from bauv_cli.simulation.warm import warm_kernels
+from bauv_cli.simulation.aot import build_compiled_core
+warm_kernels(load_vehicle(None))
+build_compiled_core(Path({root!r}))
+"""
+
+#: A Table 4 mission, a sideways open-loop run and a sweep; with ``core``: through the core.
+RUNS = """
+import sys
+from pathlib import Path
+import numpy as np
+import bauv_cli.dynamics.jit as jit
+if {core!r}:
+    choice = jit.load_core(Path({core!r}))
+    assert choice.module is not None, choice.reason
+    jit._CHOICE.append(choice)
+import bauv_cli
+mission = bauv_cli.fly("paper-table4")
+swim = bauv_cli.swim("sideways")
+from bauv_cli.cli import main
+sys.argv = ["bauv", "sweep", "--quiet", "--out", {out!r} + "/sweep"]
+try:
+    main()
+except SystemExit as exit:
+    assert not exit.code, exit.code
+numba = "numba" in sys.modules
+np.save({out!r} + "/mission.npy", mission.to_pandas().to_numpy())
+np.save({out!r} + "/swim.npy", swim.to_pandas().to_numpy())
+print(jit.compiled_core().kind, numba)
+"""
+
+
+def _python(script: str, cwd: Path, **env: str) -> subprocess.CompletedProcess[str]:
+    """``python -c script`` on the checkout's package (the working folder first on sys.path)."""
+    full = {key: value for key, value in os.environ.items() if key != jit.CORE_SWITCH}
+    return subprocess.run(
+        [sys.executable, "-c", script], cwd=cwd, env={**full, **env}, capture_output=True, text=True,
+        timeout=900,
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def core(tmp_path_factory) -> Path:
+    """A core built from the checkout's kernels (numba compiles them first, BAUV_AOT=0)."""
+    root = tmp_path_factory.mktemp("core")
+    built = _python(BUILD.format(root=str(root)), ROOT, BAUV_AOT="0")
+    assert built.returncode == 0, built.stderr[-2000:]
+    return root
+
+
+@pytest.mark.slow
+def test_the_core_flies_sweeps_and_swims_as_numba_bit_for_bit_without_importing_it(core, tmp_path):
+    outputs = {}
+    for name, folder in (("core", str(core)), ("numba", "")):
+        out = tmp_path / name
+        out.mkdir()
+        switch = {} if folder else {jit.CORE_SWITCH: "0"}
+        done = _python(RUNS.format(core=folder, out=str(out)), ROOT, **switch)
+        assert done.returncode == 0, done.stderr[-2000:]
+        outputs[name] = (out, done.stdout.splitlines()[-1].split())  # the last line: what it said
+    (core_out, core_said), (numba_out, numba_said) = outputs["core"], outputs["numba"]
+    assert core_said == ["ahead-of-time", "False"]  # numba never imported
+    assert numba_said == ["numba", "True"]
+    for series in ("mission.npy", "swim.npy"):
+        a, b = np.load(core_out / series), np.load(numba_out / series)
+        assert a.shape == b.shape and a.shape[0] > 100
+        assert np.array_equal(a, b, equal_nan=True), series
+    for csv in sorted((numba_out / "sweep").glob("*.csv")):
+        assert (core_out / "sweep" / csv.name).read_bytes() == csv.read_bytes(), csv.name
+
+
+@pytest.mark.slow
+def test_the_built_manifest_holds_what_loading_checks(core):
+    manifest = jit.read_core_manifest(core / jit.CORE_MANIFEST)
+    assert manifest is not None
+    module = core / manifest["file"]
+    assert hashlib.sha256(module.read_bytes()).hexdigest() == manifest["sha256"]
+    assert manifest["sources"] == jit.sources_fingerprint()
+    assert set(manifest["exports"].split(",")) == {
+        "advance_kernel", "swim_outputs_kernel", "propulsion_kernel", "vehicle_rates_kernel",
+        "vehicle_forces_kernel", "fin_terms_kernel", "captive_advance_kernel", "captive_outputs_kernel",
+    }  # fmt: skip
+    assert jit.core_mismatch(manifest, core) is None
+    # the plant constants are read-only, the state is written: both said
+    assert manifest["arguments.advance_kernel"].startswith("a:float64:1:r;a:float64:2:r;")
+    assert "t3:a:float64:1:w" in manifest["arguments.swim_outputs_kernel"]  # the scratch tuple
+
+
+# -- the manifest's checks, on small files ---------------------------------------------------
+
+
+def _fake_core(root: Path, payload: bytes = b"not an extension module", **changes: str) -> Path:
+    root.mkdir(parents=True, exist_ok=True)
+    module = root / "_compiled_core.cpython-311-x86_64-linux-gnu.so"
+    module.write_bytes(payload)
+    entries = {**jit.core_built_with(), "file": module.name, "sha256": hashlib.sha256(payload).hexdigest()}
+    entries.update(changes)
+    (root / jit.CORE_MANIFEST).write_text("".join(f"{k} {v}\n" for k, v in entries.items()))
+    return module
+
+
+def test_no_manifest_is_no_core(tmp_path):
+    choice = jit.load_core(tmp_path)
+    assert choice.module is None and not choice.shipped and choice.kind == "numba"
+    assert "no ahead-of-time core" in choice.reason
+
+
+@pytest.mark.parametrize(
+    ("changes", "said"),
+    [
+        ({"numpy": "1.0.0"}, "built for numpy 1.0.0"),
+        ({"python": "py27"}, "built for python py27"),
+        ({"sources": "0" * 64}, "its sources differ"),
+        ({"sha256": "0" * 64}, "damaged"),
+        ({"file": "../elsewhere.so"}, "malformed"),
+    ],
+)
+def test_a_core_that_does_not_match_is_refused_with_its_reason(tmp_path, changes, said):
+    _fake_core(tmp_path, **changes)
+    choice = jit.load_core(tmp_path)
+    assert choice.module is None and choice.shipped
+    assert said in choice.reason
+
+
+def test_a_missing_or_unloadable_module_is_refused_not_raised(tmp_path):
+    module = _fake_core(tmp_path)
+    choice = jit.load_core(tmp_path)  # the sha256 agrees, the bytes are no extension module
+    assert choice.module is None and choice.shipped and "does not load" in choice.reason
+    module.unlink()
+    assert "missing" in jit.load_core(tmp_path).reason
+
+
+# -- the arguments a core takes ---------------------------------------------------------------
+
+
+def test_the_argument_check_takes_exactly_the_built_types():
+    accepts = jit.argument_check("a:float64:1:r;a:float64:2:w;s;t2:a:int64:1:w")
+    plant = np.zeros(4)
+    plant.flags.writeable = False  # read-only where the core only reads
+    good = (plant, np.zeros((2, 3)), 1.5, (np.zeros(2, np.int64), np.zeros(3, np.int64)))
+    assert accepts(good)
+    read_only = np.zeros((2, 3))
+    read_only.flags.writeable = False
+    for index, bad in [
+        (0, np.zeros(4, np.float32)),  # another dtype
+        (0, np.zeros((4, 1))),  # another number of dimensions
+        (0, np.zeros(8)[::2]),  # a strided view
+        (1, read_only),  # read-only where the kernel writes
+        (1, [[0.0] * 3] * 2),  # not an array
+        (3, (np.zeros(2, np.int64),)),  # a tuple of another length
+        (3, (np.zeros(2, np.int64), np.zeros(3))),  # a tuple member of another dtype
+    ]:
+        call = list(good)
+        call[index] = bad
+        assert not accepts(tuple(call)), (index, bad)
+    assert not accepts(good[:3])  # another number of arguments
+
+
+def test_a_deferred_kernel_sends_other_arguments_to_numba():
+    def doubled(values, out):
+        for i in range(values.shape[0]):
+            out[i] = 2.0 * values[i]
+
+    kernel = jit.DeferredKernel(doubled, dict(jit.KERNEL_OPTIONS, cache=False))
+    calls = []
+
+    def core_function(values, out):  # stands for the core's function
+        calls.append(values)
+        out[:] = -1.0
+
+    kernel.target = core_function
+    kernel.accepts = jit.argument_check("a:float64:1:r;a:float64:1:w")
+    out = np.zeros(3)
+    kernel(np.arange(3.0), out)
+    assert len(calls) == 1 and out.tolist() == [-1.0, -1.0, -1.0]
+    kernel(np.arange(6.0)[::2], out)  # strided: numba compiles for it
+    assert len(calls) == 1 and out.tolist() == [0.0, 4.0, 8.0]
