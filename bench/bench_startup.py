@@ -59,8 +59,8 @@ def _run(args: list[str], env: dict[str, str], cwd: Path) -> tuple[float, float,
     return wall, cpu, done.stdout
 
 
-def _commands(work: Path) -> dict[str, list[str]]:
-    python, mission = [sys.executable], str(work / "m")
+def _commands(work: Path, interpreter: str) -> dict[str, list[str]]:
+    python, mission = [interpreter], str(work / "m")
     return {
         "bauv --help": [*python, "-m", "bauv_cli", "--help"],
         "bauv coeffs --help": [*python, "-m", "bauv_cli", "coeffs", "--help"],
@@ -70,18 +70,24 @@ def _commands(work: Path) -> dict[str, list[str]]:
     }
 
 
-def measure(checkouts: dict[str, Path | None], runs: int) -> dict[str, dict[str, float]]:
-    """Best wall time [s] of each command per checkout (runs interleaved), plus derived numbers."""
+def measure(
+    checkouts: dict[str, Path | None], runs: int, interpreters: dict[str, str] | None = None
+) -> dict[str, dict[str, float]]:
+    """Best wall time [s] of each command per checkout (runs interleaved), plus derived numbers.
+
+    ``interpreters``: the Python of each name (default: this one), e.g. a fresh venv's.
+    """
     results: dict[str, dict[str, float]] = {name: {} for name in checkouts}
+    pythons = {name: (interpreters or {}).get(name, sys.executable) for name in checkouts}
     with tempfile.TemporaryDirectory() as folder:
         work = Path(folder)
-        commands = _commands(work)
-        for checkout in checkouts.values():  # warm-up: numba's cache, the .pyc files
-            for args in commands.values():
+        for name, checkout in checkouts.items():  # warm-up: numba's cache, the .pyc files
+            for args in _commands(work, pythons[name]).values():
                 _run(args, _env(checkout), work)
         for _ in range(runs):
-            for label, args in commands.items():
+            for label in _commands(work, sys.executable):
                 for name, checkout in checkouts.items():
+                    args = _commands(work, pythons[name])[label]
                     wall, cpu, out = _run(args, _env(checkout), work)
                     best = results[name]
                     best[label] = min(best.get(label, float("inf")), wall)
@@ -123,13 +129,21 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=RUNS, help="timed runs of each command")
     parser.add_argument("--baseline", type=Path, help="another checkout (its bauv_cli) to compare with")
+    parser.add_argument(
+        "--python", help="the Python of 'this' (e.g. a fresh venv's after `pip install .`: the shipped core)"
+    )
+    parser.add_argument("--base-python", help="the Python of 'base' (its installed bauv)")
     options = parser.parse_args()
     checkouts: dict[str, Path | None] = {"this": None}
+    interpreters = {"this": options.python or sys.executable}
+    if options.base_python:
+        interpreters["base"] = options.base_python
+        checkouts["base"] = None
     if options.baseline is not None:
         if not (options.baseline / "bauv_cli" / "__init__.py").exists():
             raise SystemExit(f"{options.baseline} is not a bauv checkout (no bauv_cli/__init__.py)")
         checkouts["base"] = options.baseline.resolve()
-    _print(measure(checkouts, options.runs), options.runs)
+    _print(measure(checkouts, options.runs, interpreters), options.runs)
 
 
 if __name__ == "__main__":
