@@ -200,3 +200,12 @@ def test_a_deferred_kernel_sends_other_arguments_to_numba():
     assert len(calls) == 1 and out.tolist() == [-1.0, -1.0, -1.0]
     kernel(np.arange(6.0)[::2], out)  # strided: numba compiles for it
     assert len(calls) == 1 and out.tolist() == [0.0, 4.0, 8.0]
+
+
+def test_a_kernel_modules_global_is_its_dispatcher_once_numba_made_them():
+    from bauv_cli.dynamics import kernels
+
+    made = jit.dispatcher(kernels.slice_sums_kernel)  # numba's, for this process (no core here)
+    assert jit.dispatcher(made) is made
+    # the kernel module's own global, which numba reads when it compiles a caller, is it too
+    assert kernels.__dict__["slice_sums_kernel"] is made

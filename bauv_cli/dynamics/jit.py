@@ -143,8 +143,14 @@ class CoreChoice:
 _CHOICE: list[CoreChoice] = []
 
 
-def dispatcher(kernel: DeferredKernel) -> Any:
-    """The numba dispatcher of ``kernel`` (every deferred kernel made one on the first need)."""
+def dispatcher(kernel: Any) -> Any:
+    """The numba dispatcher of ``kernel`` (every deferred kernel made one on the first need).
+
+    A kernel module's own globals name the dispatchers once they are made: ``kernel`` may be
+    one already, returned as it is.
+    """
+    if not isinstance(kernel, DeferredKernel):
+        return kernel
     with _LOCK:
         made = _DISPATCHERS.get(id(kernel))
         if made is None and all(known is not kernel for known in _REGISTRY):
