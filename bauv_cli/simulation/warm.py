@@ -17,12 +17,12 @@ import sys
 import time
 from pathlib import Path
 
-import numba
 import numpy as np
 
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import SimulationSettings
 from bauv_cli.dynamics import kernels as dynamics_kernels
+from bauv_cli.dynamics.jit import compiled_core
 from bauv_cli.dynamics.plant import vehicle_derivatives, vehicle_forces
 from bauv_cli.propulsion import kernels as propulsion_kernels
 from bauv_cli.propulsion import step_kernels
@@ -116,7 +116,10 @@ def kernels_cached(entry: tuple | None = None) -> bool:
         indexes = [index_path(kernel) for kernel in entry or entry_kernels()]
     except (AttributeError, TypeError, OSError):  # pragma: no cover - not a dispatcher
         return False
-    return all(index is not None and index_version(index) == numba.__version__ for index in indexes)
+    from importlib.metadata import version
+
+    numba_version = version("numba")  # without importing numba
+    return all(index is not None and index_version(index) == numba_version for index in indexes)
 
 
 def warm_kernels(vehicle: Vehicle) -> float:
@@ -125,11 +128,14 @@ def warm_kernels(vehicle: Vehicle) -> float:
     Damaged cache files are removed first (:func:`~bauv_cli.simulation.cache.repair_kernel_cache`),
     so that a worker with a damaged cache compiles instead of failing, and the compiled core
     shipped with the package is made usable or retired
-    (:func:`~bauv_cli.simulation.shipped.use_shipped_cache`).
+    (:func:`~bauv_cli.simulation.shipped.use_shipped_cache`). With the ahead-of-time core
+    (:func:`~bauv_cli.dynamics.jit.compiled_core`) the same runs only load it: numba is not
+    imported.
     """
     start = time.perf_counter()
-    repair_kernel_cache()
-    use_shipped_cache()
+    if compiled_core().module is None:  # numba's cache serves the kernels (not the core)
+        repair_kernel_cache()
+        use_shipped_cache()
     law = flapping_case("sideways", "full", 2.0)
     settings = SimulationSettings(duration=0.02)
     for controller in (PD, IDEAL):
