@@ -209,3 +209,29 @@ def test_a_kernel_modules_global_is_its_dispatcher_once_numba_made_them():
     assert jit.dispatcher(made) is made
     # the kernel module's own global, which numba reads when it compiles a caller, is it too
     assert kernels.__dict__["slice_sums_kernel"] is made
+
+
+def test_a_shipped_core_that_cannot_be_used_is_said_once_and_numba_runs(monkeypatch, capsys):
+    from bauv_cli.cli import common
+
+    refused = jit.CoreChoice(None, "it was built for numpy 1.0.0, this is 2.x", shipped=True)
+    monkeypatch.setattr(jit, "_CHOICE", [refused])
+    monkeypatch.setattr(common.notice_console, "quiet", False)
+    common.repair_kernel_cache()
+    said = capsys.readouterr().err
+    assert "ahead-of-time core shipped with bauv cannot be used here (it was built for numpy 1.0.0" in said
+    assert "numba runs them" in said
+    monkeypatch.setattr(jit, "_CHOICE", [jit.CoreChoice(None, "the package has no ahead-of-time core")])
+    common.repair_kernel_cache()
+    assert "ahead-of-time" not in capsys.readouterr().err  # no core shipped: nothing to say
+
+
+def test_with_a_core_no_run_says_it_compiles(monkeypatch, capsys):
+    from bauv_cli.cli import common
+
+    monkeypatch.setattr(jit, "_CHOICE", [jit.CoreChoice(object(), None, shipped=True)])
+    monkeypatch.setattr(common.notice_console, "quiet", False)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", "/nonexistent/empty-cache")  # numba's cache would be empty
+    for run in ("swim", "captive", "all"):
+        common.compile_notice(run)
+    assert capsys.readouterr().err == ""
