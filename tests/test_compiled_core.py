@@ -235,3 +235,16 @@ def test_with_a_core_no_run_says_it_compiles(monkeypatch, capsys):
     for run in ("swim", "captive", "all"):
         common.compile_notice(run)
     assert capsys.readouterr().err == ""
+
+
+def test_looking_at_a_deferred_kernel_makes_no_dispatcher():
+    import inspect
+
+    def noop(values):
+        return values.shape[0]
+
+    kernel = jit.DeferredKernel(noop, dict(jit.KERNEL_OPTIONS))
+    assert not hasattr(kernel, "__wrapped__")
+    assert inspect.unwrap(kernel) is kernel
+    assert id(kernel) not in jit._DISPATCHERS  # nothing was made for it
+    assert kernel.py_func is noop and kernel.__name__ == "noop"

@@ -99,7 +99,13 @@ class DeferredKernel:
         return target(*args)
 
     def __getattr__(self, name: str) -> Any:
-        """Numba's dispatcher attributes (``nopython_signatures``, ``inspect_asm`` ...)."""
+        """Numba's dispatcher attributes (``nopython_signatures``, ``inspect_asm`` ...).
+
+        Dunder names (``__wrapped__``, ``__getstate__`` ...) are not forwarded: asking for one
+        must not import numba.
+        """
+        if name.startswith("__"):
+            raise AttributeError(name)
         return getattr(dispatcher(self), name)
 
     def __repr__(self) -> str:
