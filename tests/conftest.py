@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+import json
+import os
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+
 import pytest
 
 from bauv_cli.config import Vehicle, load_vehicle
@@ -41,3 +47,47 @@ def campaign_row(tmp_path_factory):
     prepared = prepare_campaign(file)
     index, key, overrides = prepared.runs()[0]
     return prepared, run_case(prepared.base, index, key, overrides)
+
+
+@dataclass(frozen=True)
+class ColdCache:
+    """One ``bauv warm`` into an empty ``NUMBA_CACHE_DIR``: what it printed, and the cache it filled."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+    #: The filled cache (shared by every test of the session: copy it, never change it).
+    folder: Path
+
+    def copy(self, target: Path) -> Path:
+        """A copy of the filled cache at ``target``, for a test to run in (and damage)."""
+        shutil.copytree(self.folder, target)
+        return target
+
+
+@pytest.fixture(scope="session")
+def cold_numba_cache(tmp_path_factory) -> ColdCache:
+    """The simulation core compiled once, by ``bauv warm``, into an empty ``NUMBA_CACHE_DIR``.
+
+    A cold compile takes some 25 s of CPU; the tests that need a filled cache of their own
+    (the warm command, the compile notice, a damaged cache) copy this one. Under xdist the
+    first worker to ask compiles, the others wait on a lock and read its output (the lock and
+    the cache sit in the session's shared temporary folder).
+    """
+    import fcntl
+
+    from tests.helpers import run_bauv
+
+    base = tmp_path_factory.getbasetemp()
+    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base  # one folder a session
+    folder, done = root / "cold-numba-cache", root / "cold-numba-cache.json"
+    with open(root / "cold-numba-cache.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not done.is_file():
+            shutil.rmtree(folder, ignore_errors=True)  # a compile that died half-way
+            folder.mkdir()
+            cache = folder / "cache"
+            run = run_bauv(["warm"], folder, env={"NUMBA_CACHE_DIR": str(cache)}, timeout=600)
+            printed = {"returncode": run.returncode, "stdout": run.stdout, "stderr": run.stderr}
+            done.write_text(json.dumps(printed))
+    return ColdCache(**json.loads(done.read_text()), folder=folder / "cache")
