@@ -72,18 +72,23 @@ def test_report_says_a_hand_edited_nan_is_damage(tmp_path):
 
 
 @pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
-def test_warm_fills_an_empty_cache_and_says_so(tmp_path):
-    """`bauv warm` compiles into an empty numba cache; a run afterwards says nothing about it."""
-    env = {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+def test_warm_fills_an_empty_cache_and_says_so(tmp_path, cold_numba_cache):
+    """`bauv warm` compiles into an empty numba cache; a run afterwards says nothing about it.
 
-    def bauv(*args: str) -> subprocess.CompletedProcess:  # run_bauv in an empty numba cache
-        return run_bauv(list(args), tmp_path, env=env, timeout=600)
-
-    first = bauv("warm")
+    The cold `bauv warm` is the session's one (the ``cold_numba_cache`` fixture, shared with
+    the other tests that need a filled cache); the runs afterwards are this test's own, in a
+    copy of the cache it filled.
+    """
+    first = cold_numba_cache
     assert first.returncode == 0, first.stderr
     assert "compiling the simulation core" in first.stderr
     assert "compiled and cached" in first.stdout
-    assert any((tmp_path / "cache").rglob("*.nbi"))
+    assert any(first.folder.rglob("*.nbi"))
+    env = {"NUMBA_CACHE_DIR": str(first.copy(tmp_path / "cache"))}
+
+    def bauv(*args: str) -> subprocess.CompletedProcess:  # run_bauv in the copy of the cache
+        return run_bauv(list(args), tmp_path, env=env, timeout=600)
+
     again = bauv("warm")
     assert again.returncode == 0 and "loaded from the cache" in again.stdout
     assert "compiling" not in again.stderr
