@@ -110,12 +110,14 @@ def test_damaged_files_in_pycache_next_to_the_module_are_removed(tmp_path, monke
 
 
 @pytest.mark.slow
-def test_a_damaged_numba_cache_is_repaired_by_the_next_command(tmp_path):
-    """Compile into a fresh cache, damage it, then a run and `bauv warm` recompile: exit 0."""
-    cache = tmp_path / "numba-cache"
+def test_a_damaged_numba_cache_is_repaired_by_the_next_command(tmp_path, cold_numba_cache):
+    """Compile into a fresh cache, damage it, then a run and `bauv warm` recompile: exit 0.
+
+    The fresh cache is a copy of the session's one cold `bauv warm` (``cold_numba_cache``).
+    """
+    assert cold_numba_cache.returncode == 0, cold_numba_cache.stderr
+    cache = cold_numba_cache.copy(tmp_path / "numba-cache")
     env = {"NUMBA_CACHE_DIR": str(cache)}
-    first = run_bauv(["warm"], cwd=tmp_path, env=env, timeout=600)
-    assert first.returncode == 0, first.stderr
     indexes = sorted(cache.glob("*/*.nbi"))
     data_files = sorted(cache.glob("*/*.nbc"))
     assert indexes and data_files
