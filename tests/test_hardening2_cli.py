@@ -253,10 +253,30 @@ def test_a_constant_limb_length_is_not_a_span(vehicle):
 # --- 4. the compile notice -------------------------------------------------------------------
 
 
+#: The kernels that an open-loop run, then a captive sweep, call from Python: missing from the
+#: cache, the run compiles them (the kernels they call load from the cache). Not the kernels
+#: that only kernels call (vehicle_rates_kernel, fin_terms_kernel, propulsion_kernel in these
+#: runs): numba does not compile those again while their callers are cached.
+SWIM_KERNELS = ("advance_kernel", "swim_outputs_kernel")
+CAPTIVE_KERNELS = ("captive_advance_kernel", "captive_outputs_kernel")
+
+
 @pytest.mark.slow
-def test_the_compile_notice_prints_only_when_the_run_compiles(tmp_path):
-    """An empty numba cache: the first run compiles and says so, the same run again does not."""
-    env = {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+def test_the_compile_notice_prints_only_when_the_run_compiles(tmp_path, cold_numba_cache):
+    """The run's kernels not cached: the first run compiles and says so, the same run again does not.
+
+    A copy of the session's cold `bauv warm` cache (``cold_numba_cache``) without the cache
+    files of the kernels these runs call, so that each first run compiles them (a few seconds,
+    not the whole core).
+    """
+    assert cold_numba_cache.returncode == 0, cold_numba_cache.stderr
+    cache = cold_numba_cache.copy(tmp_path / "cache")
+    for name in (*SWIM_KERNELS, *CAPTIVE_KERNELS):
+        files = [path for path in cache.glob("*/*") if f".{name}-" in path.name]
+        assert any(path.suffix == ".nbi" for path in files) and any(path.suffix == ".nbc" for path in files)
+        for path in files:
+            path.unlink()
+    env = {"NUMBA_CACHE_DIR": str(cache)}
     (tmp_path / "s.yaml").write_text(SHORT_SCENARIO)
     notice = "compiling the simulation core"
     first = run_bauv(["openloop", "s.yaml", "--out", "o1"], cwd=tmp_path, env=env, timeout=600)
