@@ -181,10 +181,15 @@ def test_a_whole_mission_agrees_with_the_reference_path(vehicle):
 
 @pytest.mark.slow
 def test_a_spinning_dorsoventral_run_stays_at_round_off(vehicle):
-    """The dorsoventral open loop spins (docs/model.md); the two paths still agree to 1e-6 m."""
+    """The dorsoventral open loop spins (docs/model.md); the two paths still agree to 1e-6 m.
+
+    20 s, not 30 s: the spin speeds up, the yaw has turned 180 deg by 13.4 s and 353 deg by
+    20 s (642 deg by 30 s), so the run spins past the asserted half turn with a margin of
+    almost two, and the reference path (Python, the cost of this test) flies two thirds.
+    """
     model = build_swim_model(vehicle)
     schedule = [(0.0, flapping_case("dorsoventral", "full", 2.0))]
-    args = (model, [1, 0, 0, 0, 0, -math.pi / 2], np.zeros(6), schedule, SimulationSettings(duration=30.0))
+    args = (model, [1, 0, 0, 0, 0, -math.pi / 2], np.zeros(6), schedule, SimulationSettings(duration=20.0))
     compiled, reference = run_swim(*args), run_swim(*args, use_compiled=False)
     assert abs(compiled.states[-1, 5] - compiled.states[0, 5]) > math.radians(180)  # it does spin
     assert np.max(np.abs(compiled.states[:, :3] - reference.states[:, :3])) < 1e-6
