@@ -24,6 +24,7 @@ from bauv_cli.campaigns.tours import draw_tour, tour_overrides
 from bauv_cli.config.campaign import Campaign
 from bauv_cli.config.loading import load_mission, load_vehicle, read_yaml_mapping
 from bauv_cli.config.overrides import replaced
+from bauv_cli.dynamics.plant import build_plant
 from bauv_cli.guidance.mission import run_mission
 from bauv_cli.metrics.legs import leg_table
 
@@ -33,6 +34,12 @@ MISSIONS = Path(__file__).resolve().parent.parent / "missions"
 @pytest.fixture(scope="module")
 def vehicle():
     return load_vehicle()
+
+
+@pytest.fixture(scope="module")
+def plant(vehicle):
+    """The vehicle's plant, built once for the module's missions (as a campaign builds it once)."""
+    return build_plant(vehicle)
 
 
 def _tour_missions():
@@ -45,19 +52,19 @@ def _tour_missions():
         )
 
 
-def _flown_legs(vehicle, mission):
-    run = run_mission(vehicle, mission)
+def _flown_legs(vehicle, mission, plant):
+    run = run_mission(vehicle, mission, plant=plant)
     return run.reached, leg_table(run).legs
 
 
 @pytest.fixture(scope="module")
-def tours_flown(vehicle):
+def tours_flown(vehicle, plant):
     """Each shipped tour flown with the default law and with the paper law: (reached, legs)."""
     flown = []
     for mission in _tour_missions():
         assert mission.guidance.law == "los"  # the shipped default
         paper = replaced(mission, {"guidance.law": "paper"})
-        flown.append((_flown_legs(vehicle, mission), _flown_legs(vehicle, paper)))
+        flown.append((_flown_legs(vehicle, mission, plant), _flown_legs(vehicle, paper, plant)))
     return flown
 
 
@@ -106,10 +113,10 @@ def _in_current(name: str, speed: float, direction: float):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["square", "paper-table4"])
 @pytest.mark.parametrize(("speed", "least_mean"), [(0.15, 80.0), (0.3, 80.0), (0.45, 70.0)])
-def test_the_default_law_reaches_every_waypoint_in_a_current(vehicle, name, speed, least_mean):
+def test_the_default_law_reaches_every_waypoint_in_a_current(vehicle, plant, name, speed, least_mean):
     efficiencies = []
     for direction in range(0, 360, 45):
-        ok, flown = _flown_legs(vehicle, _in_current(name, speed, float(direction)))
+        ok, flown = _flown_legs(vehicle, _in_current(name, speed, float(direction)), plant)
         assert ok, f"{name} in {speed} m/s toward {direction} deg: not reached"
         efficiencies += [leg.efficiency for leg in flown]
     assert np.mean(efficiencies) >= least_mean
@@ -128,9 +135,9 @@ def _line_rms(run, start, end, t0, t1, skip=2.0):
 
 
 @pytest.mark.slow
-def test_the_default_law_holds_the_lines_of_a_lawnmower_survey(vehicle):
+def test_the_default_law_holds_the_lines_of_a_lawnmower_survey(vehicle, plant):
     mission = load_mission(MISSIONS / "lawnmower.yaml")
-    run = run_mission(vehicle, mission)
+    run = run_mission(vehicle, mission, plant=plant)
     assert run.reached
     arrivals = {a.leg: a.time for a in run.arrivals}
     for line in range(6):
