@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import subprocess
 
 import numpy as np
 import pytest
@@ -32,7 +33,7 @@ from bauv_cli.simulation.calibration import (
     landscape_spans,
     rejection_reasons,
 )
-from tests.helpers import call_bauv, run_bauv
+from tests.helpers import call_bauv
 
 PAPER_LENGTH = 0.6446
 
@@ -188,27 +189,40 @@ def own_vehicle(base: Vehicle, length: float, k: float, buoyancy_ratio: float, n
     return replaced(own, {"mass.B": buoyancy, "mass.W": buoyancy / buoyancy_ratio})
 
 
-def _calibrated(tmp_path, vehicle: Vehicle, tag: str):
+def _bauv(capsys, args: list[str]) -> subprocess.CompletedProcess:
+    """``bauv ARGS`` in this process (:func:`call_bauv`): its exit code and what it printed.
+
+    The same command line as ``run_bauv``'s subprocess, without a second interpreter's
+    start-up and kernel loads (about 1 s of CPU a command, four commands a vehicle here).
+    """
+    capsys.readouterr()
+    code = call_bauv(args)
+    printed = capsys.readouterr()
+    return subprocess.CompletedProcess(["bauv", *args], code, printed.out, printed.err)
+
+
+def _calibrated(tmp_path, capsys, vehicle: Vehicle, tag: str):
     source = _write(vehicle, tmp_path / f"{tag}.yaml")
-    assert run_bauv(["validate", str(source)], cwd=tmp_path).returncode == 0
+    assert _bauv(capsys, ["validate", str(source)]).returncode == 0
     out = tmp_path / f"cal-{tag}"
-    done = run_bauv(["calibrate", "--vehicle", str(source), "--out", str(out)], cwd=tmp_path)
+    done = _bauv(capsys, ["calibrate", "--vehicle", str(source), "--out", str(out)])
     return done, out
 
 
 @pytest.fixture(scope="module")
 def paper_calibration(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("paper")
-    done = run_bauv(["calibrate", "--out", str(tmp / "cal")], cwd=tmp)
-    assert done.returncode == 0, done.stderr
+    assert call_bauv(["calibrate", "--out", str(tmp / "cal")]) == 0  # in this process, as _bauv
     return json.loads((tmp / "cal" / "calibration.json").read_text())
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("k", [0.55, 2.0])
-def test_scaled_vehicle_calibrates_to_the_same_span_per_length(tmp_path, vehicle, paper_calibration, k):
+def test_scaled_vehicle_calibrates_to_the_same_span_per_length(
+    tmp_path, capsys, vehicle, paper_calibration, k
+):
     """Froude similarity: same s / L (within 1 %), cruise at 0.75 sqrt(k) m/s."""
-    done, out = _calibrated(tmp_path, scale_vehicle(vehicle, k), f"x{k:g}")
+    done, out = _calibrated(tmp_path, capsys, scale_vehicle(vehicle, k), f"x{k:g}")
     assert done.returncode == 0, done.stderr
     document = json.loads((out / "calibration.json").read_text())
     assert document["span"] / (k * PAPER_LENGTH) == pytest.approx(
@@ -226,7 +240,7 @@ def test_scaled_vehicle_calibrates_to_the_same_span_per_length(tmp_path, vehicle
         assert scaled["turn_radius"] / k == pytest.approx(paper["turn_radius"], rel=0.01)
         assert scaled["wobble_deg"] == pytest.approx(paper["wobble_deg"], rel=0.1)  # sampled per stroke
     calibrated = out / "vehicle.yaml"
-    assert run_bauv(["validate", str(calibrated)], cwd=tmp_path).returncode == 0
+    assert _bauv(capsys, ["validate", str(calibrated)]).returncode == 0
     assert load_vehicle(calibrated).fin.span == pytest.approx(document["span"])
 
 
@@ -234,10 +248,10 @@ def test_scaled_vehicle_calibrates_to_the_same_span_per_length(tmp_path, vehicle
 @pytest.mark.parametrize(
     ("length", "k", "ratio"), [(0.9, 1.25, 1.05), (0.4, 0.62, 1.10)], ids=["0.9m-B/W1.05", "0.4m-B/W1.10"]
 )
-def test_own_vehicle_calibrates_and_writes_a_valid_vehicle(tmp_path, vehicle, length, k, ratio):
+def test_own_vehicle_calibrates_and_writes_a_valid_vehicle(tmp_path, capsys, vehicle, length, k, ratio):
     own = own_vehicle(vehicle, length, k, ratio, name=f"own-{length:g}m")
     assert own.hull.l == pytest.approx(length) and pytest.approx(ratio) == own.mass.B / own.mass.W
-    done, out = _calibrated(tmp_path, own, "own")
+    done, out = _calibrated(tmp_path, capsys, own, "own")
     assert done.returncode == 0, done.stdout + done.stderr
     document = json.loads((out / "calibration.json").read_text())
     assert document["target_speed"] == pytest.approx(0.75 * math.sqrt(length / PAPER_LENGTH))
@@ -251,14 +265,14 @@ def test_own_vehicle_calibrates_and_writes_a_valid_vehicle(tmp_path, vehicle, le
     assert all(p["cruise_speed"] < document["target_speed"] for p in smaller)  # the smallest that reaches it
     text = (out / "vehicle.yaml").read_text()
     assert text.startswith("# Calibrated vehicle:") and "bauv calibrate --vehicle" in text.splitlines()[0]
-    assert run_bauv(["validate", str(out / "vehicle.yaml")], cwd=tmp_path).returncode == 0
+    assert _bauv(capsys, ["validate", str(out / "vehicle.yaml")]).returncode == 0
     calibrated = load_vehicle(out / "vehicle.yaml")
     assert calibrated.fin.span == pytest.approx(span)
     assert replaced(calibrated, {"fin.span": own.fin_span}) == own  # only the fin changed
-    _flies_a_square_of_15_lengths(tmp_path, out / "vehicle.yaml", length)
+    _flies_a_square_of_15_lengths(tmp_path, capsys, out / "vehicle.yaml", length)
 
 
-def _flies_a_square_of_15_lengths(tmp_path, vehicle_file, length):
+def _flies_a_square_of_15_lengths(tmp_path, capsys, vehicle_file, length):
     """Acceptance of issue 17: the square of 15 L (radius 0.31 L), default guidance otherwise."""
     side, corners = 15 * length, [[1, 0], [1, 1], [0, 1], [0, 0]]
     mission = {
@@ -269,7 +283,8 @@ def _flies_a_square_of_15_lengths(tmp_path, vehicle_file, length):
         "simulation": {"max_time": 600.0, "coast_time": 5.0},
     }
     (tmp_path / "square.yaml").write_text(yaml.safe_dump(mission))
-    done = run_bauv(["mission", "square.yaml", "--vehicle", str(vehicle_file), "--out", "sq"], cwd=tmp_path)
+    square, sq = tmp_path / "square.yaml", tmp_path / "sq"
+    done = _bauv(capsys, ["mission", str(square), "--vehicle", str(vehicle_file), "--out", str(sq)])
     assert done.returncode == 0, done.stderr
     summary = json.loads((tmp_path / "sq" / "summary.json").read_text())
     assert all(leg["reached"] for leg in summary["legs"]) and len(summary["legs"]) == 4
@@ -278,10 +293,10 @@ def _flies_a_square_of_15_lengths(tmp_path, vehicle_file, length):
 
 
 @pytest.mark.slow
-def test_no_qualifying_fin_writes_the_landscape_with_reasons_and_exits_1(tmp_path):
+def test_no_qualifying_fin_writes_the_landscape_with_reasons_and_exits_1(tmp_path, capsys):
     """3 m/s is beyond every straight, steering fin of the paper's vehicle."""
     out = tmp_path / "cal"
-    done = run_bauv(["calibrate", "--speed", "3", "--out", str(out)], cwd=tmp_path)
+    done = _bauv(capsys, ["calibrate", "--speed", "3", "--out", str(out)])
     assert done.returncode == 1
     assert "no two neighbouring qualifying spans" in done.stderr and "Traceback" not in done.stderr
     document = json.loads((out / "calibration.json").read_text())
