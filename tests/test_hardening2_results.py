@@ -59,23 +59,29 @@ LAYOUT = {
 
 @pytest.fixture(scope="module")
 def made(tmp_path_factory) -> dict[str, Path]:
-    """One short valid result directory of each kind, made once for the module."""
+    """One short valid result directory of each kind, made once for the module.
+
+    In this process (:func:`call_bauv`, the same command line without a subprocess' start-up),
+    but the campaign, which starts a local cluster: a subprocess of its own, as a user runs it.
+    """
     base = tmp_path_factory.mktemp("results")
     (base / "scenario.yaml").write_text(SCENARIO)
     (base / "plan.yaml").write_text(MISSION)
     (base / "campaign.yaml").write_text(CAMPAIGN)
     commands = {
-        "openloop": ["openloop", "scenario.yaml", "--out", "openloop"],
-        "mission": ["mission", "plan.yaml", "--out", "mission"],
-        "sweep": ["sweep", "--out", "sweep"],
-        "coeffs": ["coeffs", "--out", "coeffs"],
-        "campaign": ["campaign", "campaign.yaml", "--out", "campaign", "--workers", "1"],
+        "openloop": ["openloop", str(base / "scenario.yaml"), "--out", str(base / "openloop")],
+        "mission": ["mission", str(base / "plan.yaml"), "--out", str(base / "mission")],
+        "sweep": ["sweep", "--out", str(base / "sweep")],
+        "coeffs": ["coeffs", "--out", str(base / "coeffs")],
     }
     for kind, args in commands.items():
-        done = run_bauv(args, cwd=base, timeout=600)
-        assert done.returncode in (0, 1), done.stderr
-        assert (base / kind / LAYOUT[kind][0]).is_file(), done.stderr
-    return {kind: base / kind for kind in commands}
+        assert call_bauv(args) in (0, 1), kind
+        assert (base / kind / LAYOUT[kind][0]).is_file(), kind
+    campaign = ["campaign", "campaign.yaml", "--out", "campaign", "--workers", "1"]
+    done = run_bauv(campaign, cwd=base, timeout=600)
+    assert done.returncode in (0, 1), done.stderr
+    assert (base / "campaign" / LAYOUT["campaign"][0]).is_file(), done.stderr
+    return {kind: base / kind for kind in LAYOUT}
 
 
 def _copy(made: dict[str, Path], kind: str, target: Path) -> Path:
