@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import os
 import pickle
+import signal
 import subprocess
+import warnings
 from pathlib import Path
 
 import pytest
 
 from bauv_cli.config.errors import InputError
-from tests.helpers import run_bauv
+from tests.helpers import call_bauv, run_bauv
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -338,14 +340,47 @@ COMMANDS = {
 }
 
 
+class BlockedError(Exception):
+    """A command that blocked (not an OSError: bauv names those as unreadable inputs)."""
+
+
+def _bauv_within(capsys, args: list[str], seconds: int = 60) -> tuple[int, str]:
+    """``bauv ARGS`` in this process (:func:`call_bauv`): its exit code and its stderr.
+
+    The same command line as a subprocess without its start-up (28 commands here). The
+    warnings a subprocess would print on its stderr (Python's default filters) are added to
+    the stderr returned, as they would be there. A read that blocks (a FIFO opened before its
+    check) is stopped after ``seconds`` by SIGALRM, as ``run_bauv``'s timeout stopped it: the
+    command then fails instead of hanging the suite.
+    """
+
+    def expired(signum, frame):
+        raise BlockedError(f"bauv {' '.join(args)}: blocked for {seconds} s")
+
+    previous = signal.signal(signal.SIGALRM, expired)
+    signal.alarm(seconds)
+    try:
+        capsys.readouterr()
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("default")
+            for hidden in (DeprecationWarning, PendingDeprecationWarning, ImportWarning, ResourceWarning):
+                warnings.simplefilter("ignore", hidden)
+            code = call_bauv(args)
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+    shown = "".join(warnings.formatwarning(w.message, w.category, w.filename, w.lineno) for w in caught)
+    return code, capsys.readouterr().err + shown
+
+
 @pytest.mark.parametrize("command", sorted(COMMANDS))
-@pytest.mark.slow  # quick loop (-m 'not slow') under 2 min: a subprocess-heavy test
-def test_an_input_that_is_not_a_regular_file_is_named_for_what_it_is(tmp_path, command):
+@pytest.mark.slow
+def test_an_input_that_is_not_a_regular_file_is_named_for_what_it_is(tmp_path, capsys, command):
     for kind, (path, words) in _kinds(tmp_path).items():
         out = tmp_path / f"out-{kind}"
-        result = run_bauv(COMMANDS[command](path, out), cwd=tmp_path, timeout=60)
-        assert result.returncode == 2, (kind, result.stderr)
-        assert result.stderr == f"{path}: {words}\n", kind
+        code, err = _bauv_within(capsys, COMMANDS[command](path, out))
+        assert code == 2, (kind, err)
+        assert err == f"{path}: {words}\n", kind
         assert not out.exists()
 
 
