@@ -87,7 +87,8 @@ def cold_numba_cache(tmp_path_factory) -> ColdCache:
             shutil.rmtree(folder, ignore_errors=True)  # a compile that died half-way
             folder.mkdir()
             cache = folder / "cache"
-            run = run_bauv(["warm"], folder, env={"NUMBA_CACHE_DIR": str(cache)}, timeout=600)
+            numba = {"NUMBA_CACHE_DIR": str(cache), "BAUV_AOT": "0"}  # numba's cache, not a shipped core
+            run = run_bauv(["warm"], folder, env=numba, timeout=600)
             printed = {"returncode": run.returncode, "stdout": run.stdout, "stderr": run.stderr}
             done.write_text(json.dumps(printed))
     return ColdCache(**json.loads(done.read_text()), folder=folder / "cache")

@@ -84,7 +84,7 @@ def test_warm_fills_an_empty_cache_and_says_so(tmp_path, cold_numba_cache):
     assert "compiling the simulation core" in first.stderr
     assert "compiled and cached" in first.stdout
     assert any(first.folder.rglob("*.nbi"))
-    env = {"NUMBA_CACHE_DIR": str(first.copy(tmp_path / "cache"))}
+    env = {"NUMBA_CACHE_DIR": str(first.copy(tmp_path / "cache")), "BAUV_AOT": "0"}  # numba's cache
 
     def bauv(*args: str) -> subprocess.CompletedProcess:  # run_bauv in the copy of the cache
         return run_bauv(list(args), tmp_path, env=env, timeout=600)

@@ -276,7 +276,7 @@ def test_the_compile_notice_prints_only_when_the_run_compiles(tmp_path, cold_num
         assert any(path.suffix == ".nbi" for path in files) and any(path.suffix == ".nbc" for path in files)
         for path in files:
             path.unlink()
-    env = {"NUMBA_CACHE_DIR": str(cache)}
+    env = {"NUMBA_CACHE_DIR": str(cache), "BAUV_AOT": "0"}  # numba's cache, not a shipped core
     (tmp_path / "s.yaml").write_text(SHORT_SCENARIO)
     notice = "compiling the simulation core"
     first = run_bauv(["openloop", "s.yaml", "--out", "o1"], cwd=tmp_path, env=env, timeout=600)

@@ -119,7 +119,7 @@ def test_a_damaged_numba_cache_is_repaired_by_the_next_command(tmp_path, cold_nu
     """
     assert cold_numba_cache.returncode == 0, cold_numba_cache.stderr
     cache = cold_numba_cache.copy(tmp_path / "numba-cache")
-    env = {"NUMBA_CACHE_DIR": str(cache)}
+    env = {"NUMBA_CACHE_DIR": str(cache), "BAUV_AOT": "0"}  # numba's cache, not a shipped core
     indexes = sorted(cache.glob("*/*.nbi"))
     data_files = sorted(cache.glob("*/*.nbc"))
     assert indexes and data_files
@@ -132,6 +132,11 @@ def test_a_damaged_numba_cache_is_repaired_by_the_next_command(tmp_path, cold_nu
     assert "Traceback" not in run.stderr
     assert "cache of the simulation core was damaged" in run.stderr and "recompiling" in run.stderr
     assert (tmp_path / "o" / "summary.json").is_file()
+    # repaired once: the next run compiles nothing and says nothing (the plant's kernel is only
+    # called inside the cached driver, numba does not write it again: not asked for)
+    again = run_bauv(["openloop", "sideways", "--out", "o2"], cwd=tmp_path, env=env, timeout=600)
+    assert again.returncode == 0, again.stderr
+    assert "compiling" not in again.stderr and "damaged" not in again.stderr
     swim = next(p for p in sorted(cache.glob("*/*.nbi")) if ".advance_kernel-" in p.name)
     swim.write_bytes(b"")  # damaged again, then `bauv warm`
     warm = run_bauv(["warm"], cwd=tmp_path, env=env, timeout=600)

@@ -127,7 +127,8 @@ def calibrate(
         target = default_target_speed(model) if speed is None else speed
         with common.about(vehicle), model_fields_named():
             plant = check_runnable(model)  # the one plant: the fin variants share it
-        with common.progress(1.0, "landscape") as advance, common.about(vehicle), model_fields_named():
+        landscape_bar = common.progress(1.0, "landscape", "calibrate")
+        with landscape_bar as advance, common.about(vehicle), model_fields_named():
             landscape = fin_landscape(model, progress=lambda k, n: advance(k / n), plant=plant)
         result, failure = None, None
         with common.spinner("solving for the span..."), common.about(vehicle), model_fields_named():

@@ -45,26 +45,25 @@ def entry_kernels() -> tuple:
     )  # fmt: skip
 
 
-#: The entry kernels each kind of run calls (and compiles, with the kernels they call): a
-#: free-swimming run (openloop, mission, campaign, calibrate) steps the whole vehicle, a
-#: captive one (sweep) only the propulsion, in its own two kernels (issue 23; calibrate's
-#: stability criterion calls captive_outputs_kernel too). Only ``bauv warm`` calls
-#: vehicle_forces_kernel.
-RUN_KINDS = ("swim", "captive", "all")
+#: The entry kernels each kind of run calls from Python (and compiles, with the kernels they
+#: call inside): a free-swimming run (openloop, mission, campaign, maneuver) steps the whole
+#: vehicle in two kernels, a captive one (sweep) only the propulsion, in its own two (issue
+#: 23); calibrate runs both (its stability criterion is captive). A kernel that only other
+#: kernels call is compiled into them and is not asked for: numba does not write it again
+#: once its callers are cached, so asking for it would announce a compilation forever.
+RUN_KINDS = ("swim", "captive", "calibrate", "all")
 
 
 def run_kernels(run: str = "all") -> tuple:
     """The entry kernels that a run of kind ``run`` (one of :data:`RUN_KINDS`) compiles."""
+    swim = (kernels.advance_kernel, kernels.swim_outputs_kernel)
+    captive = (kernels.captive_advance_kernel, kernels.captive_outputs_kernel)
     if run == "swim":
-        return (
-            kernels.advance_kernel, kernels.swim_outputs_kernel, step_kernels.propulsion_kernel,
-            dynamics_kernels.vehicle_rates_kernel, propulsion_kernels.fin_terms_kernel,
-        )  # fmt: skip
+        return swim
     if run == "captive":
-        return (
-            kernels.captive_advance_kernel, kernels.captive_outputs_kernel,
-            step_kernels.propulsion_kernel, propulsion_kernels.fin_terms_kernel,
-        )  # fmt: skip
+        return captive
+    if run == "calibrate":
+        return swim + captive
     if run == "all":
         return entry_kernels()
     raise ValueError(f"run kind {run!r} is not one of {RUN_KINDS}")
