@@ -1,0 +1,111 @@
+"""The waterline sums alone and the kernel's right-hand side in surface cruise (issue 23, item 4).
+
+Run as ``python bench/bench_waterline.py`` (about 1 minute on the 2-core machine). It prints:
+
+* nanoseconds per :func:`~bauv_cli.dynamics.kernels.slice_sums_kernel` call (48 slices) called
+  from compiled code, best of ``--repeat``, in two sets of poses: ``cruise`` (the poses of the
+  ``paper-table5`` surface cruise: z = 0.036 m, theta = -0.011 rad, 40 of 48 slices pierce the
+  surface) and ``pierce45`` (level poses with 45 of 48 slices piercing, as issue 23 counts);
+* microseconds per vehicle right-hand side inside the compiled core, measured as
+  ``bench/bench_core.py`` does (a 200 s sideways run at the surface divided by its 4
+  evaluations per step, sampling included), best of ``--repeat``.
+
+It runs on any tree of the package (point ``PYTHONPATH`` at an older checkout to measure the
+"before"): the kernel's slice table is taken as the run takes it
+(:func:`~bauv_cli.dynamics.kernels.slice_work_table` when the tree has it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+from numba import njit
+
+from bauv_cli.config import load_vehicle
+from bauv_cli.config.settings import SimulationSettings
+from bauv_cli.dynamics import kernels
+from bauv_cli.propulsion.flapping import flapping_case
+from bauv_cli.simulation.swim import build_swim_model, run_swim
+from bauv_cli.simulation.warm import warm_kernels
+
+SIDEWAYS = flapping_case("sideways", "full", 2.0)
+START = ([1.0, 0.0, 0.0, 0.0, 0.0, -math.pi / 2], np.zeros(6))
+CRUISE = (0.0362, -0.0108)  # paper-table5's surface cruise: median z [m], theta [rad]
+
+
+@njit(error_model="numpy")
+def _sums_loop(slices, poses, n):  # pragma: no cover - compiled
+    """Call slice_sums_kernel n times over the poses (z, sin theta, cos theta) in turn."""
+    acc = 0.0
+    for k in range(n):
+        j = k % poses.shape[0]
+        out = kernels.slice_sums_kernel(slices, poses[j, 0], poses[j, 1], poses[j, 2])
+        acc += out[0] + out[1] + out[2] + out[3] + out[4] + out[5]
+    return acc
+
+
+def piercing(hull, z: float, theta: float) -> int:
+    """How many slices cross the waterline at (z, theta)."""
+    ratio = (z - hull.x * math.sin(theta)) / (math.cos(theta) * hull.radius)
+    return int(np.sum(np.abs(ratio) < 1.0))
+
+
+def pose_sets(hull) -> dict[str, np.ndarray]:
+    """Rows (z, sin theta, cos theta): the cruise poses and level poses with 45 slices piercing."""
+    rng = np.random.default_rng(23)
+    z0, theta0 = CRUISE
+    cruise = [(z0 + rng.normal(0, 2e-4), theta0 + rng.normal(0, 1e-3)) for _ in range(64)]
+    level = [z for z in np.linspace(-0.07, 0.07, 14001) if piercing(hull, z, 0.0) == 45]
+    chosen = np.array(level)[np.linspace(0, len(level) - 1, 64).astype(int)]
+    pierce45 = [(z, 0.0) for z in chosen]
+    return {
+        name: np.array([(z, math.sin(t), math.cos(t)) for z, t in poses])
+        for name, poses in (("cruise", cruise), ("pierce45", pierce45))
+    }
+
+
+def slice_sums_ns(table: np.ndarray, poses: np.ndarray, repeat: int, n: int = 200_000) -> float:
+    """Best time of one slice_sums_kernel call over ``poses`` [ns]."""
+    _sums_loop(table, poses, 10)
+    best = math.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        _sums_loop(table, poses, n)
+        best = min(best, time.perf_counter() - start)
+    return best / n * 1e9
+
+
+def rhs_us(model, repeat: int) -> float:
+    """Compiled cost of one right-hand side in a 200 s sideways run at the surface [us]."""
+    settings = SimulationSettings(duration=200.0)
+    best = math.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        run_swim(model, *START, [(0.0, SIDEWAYS)], settings)
+        best = min(best, time.perf_counter() - start)
+    return best / (4 * round(settings.duration / settings.dt)) * 1e6
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=7, help="best of this many timings")
+    repeat = parser.parse_args().repeat
+    vehicle = load_vehicle()
+    warm_kernels(vehicle)
+    model = build_swim_model(vehicle)
+    hull = model.plant.slices
+    table = model.plant.packed[1]
+    if hasattr(kernels, "slice_work_table"):
+        table = kernels.slice_work_table(table)
+    for name, poses in pose_sets(hull).items():
+        counts = sorted({piercing(hull, z, math.atan2(s, c)) for z, s, c in poses})
+        ns = slice_sums_ns(table, poses, repeat)
+        print(f"slice_sums_kernel {name:9s} {ns:7.1f} ns per call  (slices piercing: {counts})")
+    print(f"right-hand side (compiled)  {rhs_us(model, repeat):7.3f} us")
+
+
+if __name__ == "__main__":
+    main()
