@@ -126,14 +126,19 @@ ASIN_COEFFICIENTS = (
 )  # fmt: skip
 _A0, _A1, _A2, _A3, _A4, _A5, _A6, _A7, _A8, _A9, _A10, _A11 = ASIN_COEFFICIENTS
 HALF_PI = 0.5 * math.pi
-#: |A/r^2 - (pi - acos(d) + d sqrt(1 - d^2))| over d in [-1, 1], both in float64, is below
-#: this (measured 4.4e-16 on 2 x 10^6 points; tests/test_waterline.py holds it).
-SHAPE_ERROR_BOUND = 1e-15
+#: |asin_kernel(x) - asin(x)| over [-1, 1]: measured 3.33e-16 (1.5 ulp of pi/2) against 120-bit
+#: mpmath on 6.5e4 points and against math.asin on 1e5 (tests/test_waterline.py).
+ASIN_ERROR_BOUND = 3.4e-16
+#: |A/r^2 - (pi - acos(d) + d sqrt(1 - d^2))| over d in [-1, 1], both in float64 with the same
+#: p = d sqrt(1 - d^2): the inner sums are within 0.6e-16 (pi/2) + ASIN_ERROR_BOUND + 2.2e-16
+#: (half an ulp below 4) = 6.2e-16, and 1.2e-16 (pi) + 4.4e-16 (acos, 1 ulp) + 2.2e-16 = 7.8e-16,
+#: of pi/2 + asin(d); adding p rounds each by 2.2e-16: 1.84e-15 < 2e-15 (measured 8.9e-16).
+SHAPE_ERROR_BOUND = 2e-15
 
 
 @njit(**KERNEL_OPTIONS)
 def asin_kernel(x):
-    """asin(x) for x in [-1, 1], branch-free (selects): |error| < 3.4e-16 (tests/test_waterline.py).
+    """asin(x) for x in [-1, 1] without a branch or a call, within :data:`ASIN_ERROR_BOUND`.
 
     |x| <= 1/2: asin(x) = x + x z P(z), z = x^2; above: asin(t) = pi/2 - 2 asin(sqrt((1 - t) / 2))
     (1 - t exact), the reduction of Cephes and fdlibm.
