@@ -8,7 +8,12 @@ Run as ``python bench/bench_waterline.py`` (about 1 minute on the 2-core machine
   surface) and ``pierce45`` (level poses with 45 of 48 slices piercing, as issue 23 counts);
 * microseconds per vehicle right-hand side inside the compiled core, measured as
   ``bench/bench_core.py`` does (a 200 s sideways run at the surface divided by its 4
-  evaluations per step, sampling included), best of ``--repeat``.
+  evaluations per step, sampling included), best of ``--repeat``;
+* with ``--mission``, the in-process real-time factor of ``missions/paper-table5.yaml``
+  (simulated time / CPU time of ``run_mission``, best of 3).
+
+Times are this thread's CPU time (``time.thread_time``), not wall time: the machine is shared,
+and a run that waits for a core does not count its wait.
 
 It runs on any tree of the package (point ``PYTHONPATH`` at an older checkout to measure the
 "before"): the kernel's slice table is taken as the run takes it
@@ -25,8 +30,10 @@ import numpy as np
 from numba import njit
 
 from bauv_cli.config import load_vehicle
+from bauv_cli.config.loading import builtin_missions, load_mission
 from bauv_cli.config.settings import SimulationSettings
 from bauv_cli.dynamics import kernels
+from bauv_cli.guidance.mission import run_mission
 from bauv_cli.propulsion.flapping import flapping_case
 from bauv_cli.simulation.swim import build_swim_model, run_swim
 from bauv_cli.simulation.warm import warm_kernels
@@ -72,9 +79,9 @@ def slice_sums_ns(table: np.ndarray, poses: np.ndarray, repeat: int, n: int = 20
     _sums_loop(table, poses, 10)
     best = math.inf
     for _ in range(repeat):
-        start = time.perf_counter()
+        start = time.thread_time()
         _sums_loop(table, poses, n)
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.thread_time() - start)
     return best / n * 1e9
 
 
@@ -83,16 +90,29 @@ def rhs_us(model, repeat: int) -> float:
     settings = SimulationSettings(duration=200.0)
     best = math.inf
     for _ in range(repeat):
-        start = time.perf_counter()
+        start = time.thread_time()
         run_swim(model, *START, [(0.0, SIDEWAYS)], settings)
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.thread_time() - start)
     return best / (4 * round(settings.duration / settings.dt)) * 1e6
+
+
+def mission_factor(vehicle) -> float:
+    """Real-time factor of paper-table5 inside this process (CPU time, best of 3)."""
+    mission = load_mission(builtin_missions()["paper-table5"])
+    best, simulated = math.inf, 0.0
+    for _ in range(3):
+        start = time.thread_time()
+        simulated = run_mission(vehicle, mission).result.final_time
+        best = min(best, time.thread_time() - start)
+    return simulated / best
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=7, help="best of this many timings")
-    repeat = parser.parse_args().repeat
+    parser.add_argument("--mission", action="store_true", help="also time paper-table5")
+    arguments = parser.parse_args()
+    repeat = arguments.repeat
     vehicle = load_vehicle()
     warm_kernels(vehicle)
     model = build_swim_model(vehicle)
@@ -105,6 +125,8 @@ def main() -> None:
         ns = slice_sums_ns(table, poses, repeat)
         print(f"slice_sums_kernel {name:9s} {ns:7.1f} ns per call  (slices piercing: {counts})")
     print(f"right-hand side (compiled)  {rhs_us(model, repeat):7.3f} us")
+    if arguments.mission:
+        print(f"paper-table5 in process     {mission_factor(vehicle):7.0f} x real time")
 
 
 if __name__ == "__main__":
