@@ -10,7 +10,11 @@ Run as ``python bench/bench_waterline.py`` (about 1 minute on the 2-core machine
   ``bench/bench_core.py`` does (a 200 s sideways run at the surface divided by its 4
   evaluations per step, sampling included), best of ``--repeat``;
 * with ``--mission``, the in-process real-time factor of ``missions/paper-table5.yaml``
-  (simulated time / CPU time of ``run_mission``, best of 3).
+  (simulated time / CPU time of ``run_mission``, best of 3);
+* with ``--fit``, only the fit of :data:`~bauv_cli.dynamics.kernels.ASIN_COEFFICIENTS` (the
+  least-squares polynomial of degree 11 on 600 Chebyshev nodes of [0, 1/4] through the Taylor
+  series of asin, summed in 50-digit decimals), and the largest error of
+  :func:`~bauv_cli.dynamics.kernels.asin_kernel` against 120-bit mpmath when mpmath is there.
 
 Times are this thread's CPU time (``time.thread_time``), not wall time: the machine is shared,
 and a run that waits for a core does not count its wait.
@@ -25,6 +29,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from decimal import Decimal, localcontext
 
 import numpy as np
 from numba import njit
@@ -107,11 +112,50 @@ def mission_factor(vehicle) -> float:
     return simulated / best
 
 
+def asin_series(z: float) -> Decimal:
+    """(asin(s) / s - 1) / z at z = s^2 from the Taylor series, in 50-digit decimals."""
+    with localcontext() as context:
+        context.prec = 50
+        total, term, power = Decimal(0), Decimal(1), Decimal(1)
+        for n in range(1, 400):  # a_n = (2n)! / (4^n n!^2 (2n + 1)), times z^(n-1)
+            term = term * (2 * n - 1) / (2 * n)
+            piece = term / (2 * n + 1) * power
+            total += piece
+            power *= Decimal(z)
+            if abs(piece) < Decimal(10) ** -45:
+                break
+        return total
+
+
+def fit_asin() -> None:
+    """Print the fitted coefficients, then the measured error of asin_kernel."""
+    nodes = 0.125 * (1.0 - np.cos(np.pi * (np.arange(600) + 0.5) / 600))
+    values = np.array([float(asin_series(float(z))) for z in nodes])
+    fit = np.polynomial.Polynomial.fit(nodes, values, 11, domain=[0, 0.25], window=[0, 0.25])
+    coefficients = tuple(float(c) for c in fit.convert().coef)
+    print("coefficients", coefficients)
+    print("equal to ASIN_COEFFICIENTS:", coefficients == kernels.ASIN_COEFFICIENTS)
+    try:
+        import mpmath
+    except ImportError:
+        print("(no mpmath here: its error is not measured)")
+        return
+    mpmath.mp.prec = 120
+    ends = 1.0 - np.logspace(-17, 0, 4001)
+    points = np.concatenate((np.linspace(-1.0, 1.0, 60_001), ends, -ends))
+    error = max(abs(kernels.asin_kernel(x) - float(mpmath.asin(mpmath.mpf(float(x))))) for x in points)
+    print(f"max |asin_kernel - asin| on {points.size} points: {error:.3g}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=7, help="best of this many timings")
     parser.add_argument("--mission", action="store_true", help="also time paper-table5")
+    parser.add_argument("--fit", action="store_true", help="only fit asin's polynomial")
     arguments = parser.parse_args()
+    if arguments.fit:
+        fit_asin()
+        return
     repeat = arguments.repeat
     vehicle = load_vehicle()
     warm_kernels(vehicle)

@@ -118,7 +118,7 @@ def slice_work_table(table: np.ndarray) -> np.ndarray:
 
 
 #: asin(s) = s + s z P(z), z = s^2 on [0, 1/4]: P's coefficients (degree 11, z^0 first), fitted
-#: to the Taylor series of asin (docs/model.md, "Waterline sums: a vectorised polynomial").
+#: to the Taylor series of asin (docs/model.md, "Waterline sums: a vectorised asin polynomial").
 ASIN_COEFFICIENTS = (
     0.16666666666666657, 0.07500000000021159, 0.04464285710232609, 0.03038194745001728,
     0.022372044698945225, 0.01735531833382674, 0.013928941550512499, 0.011881001721001596,
