@@ -112,7 +112,8 @@ def pack_plant(
 def slice_work_table(table: np.ndarray) -> np.ndarray:
     """A writable copy of a packed slice table: the kernels write its scratch rows.
 
-    One per run (or per call): two runs must not share one, even in turn inside a thread pool.
+    One per run (or per call): two runs at the same time must not share one (the kernels
+    release the GIL, so threads can run them side by side).
     """
     return np.array(table, dtype=float, order="C", copy=True)
 
