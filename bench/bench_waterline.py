@@ -6,7 +6,10 @@ Run as ``python bench/bench_waterline.py`` (about 1 minute on the 2-core machine
   from compiled code, best of ``--repeat``, in two sets of poses: ``cruise`` (the poses of the
   ``paper-table5`` surface cruise: z = 0.036 m, theta = -0.011 rad, 40 of 48 slices pierce the
   surface) and ``pierce45`` (level poses with 45 of 48 slices piercing, as issue 23 counts);
-* microseconds per vehicle right-hand side inside the compiled core, measured as
+* nanoseconds per :func:`~bauv_cli.dynamics.kernels.vehicle_rates_kernel` call (the plant's
+  Eqs. 7-9 and 50 without the propulsion) in the cruise poses, moving at 0.5 m/s, best of
+  ``--repeat``;
+* microseconds per swimming right-hand side (plant and propulsion) inside the compiled core, measured as
   ``bench/bench_core.py`` does (a 200 s sideways run at the surface divided by its 4
   evaluations per step, sampling included), best of ``--repeat``;
 * with ``--mission``, the in-process real-time factor of ``missions/paper-table5.yaml``
@@ -59,6 +62,18 @@ def _sums_loop(slices, poses, n):  # pragma: no cover - compiled
     return acc
 
 
+@njit(error_model="numpy")
+def _rates_loop(plant, slices, states, tau, current, out, status, info, n):  # pragma: no cover
+    """Call vehicle_rates_kernel n times over the states in turn."""
+    acc = 0.0
+    for k in range(n):
+        kernels.vehicle_rates_kernel(
+            plant, slices, states[k % states.shape[0]], tau, current, 0.0, out, status, info
+        )
+        acc += out[2] + out[8] + out[10]
+    return acc
+
+
 def piercing(hull, z: float, theta: float) -> int:
     """How many slices cross the waterline at (z, theta)."""
     ratio = (z - hull.x * math.sin(theta)) / (math.cos(theta) * hull.radius)
@@ -86,6 +101,21 @@ def slice_sums_ns(table: np.ndarray, poses: np.ndarray, repeat: int, n: int = 20
     for _ in range(repeat):
         start = time.thread_time()
         _sums_loop(table, poses, n)
+        best = min(best, time.thread_time() - start)
+    return best / n * 1e9
+
+
+def rates_ns(plant: np.ndarray, table: np.ndarray, poses: np.ndarray, repeat: int, n: int = 200_000) -> float:
+    """Best time of one vehicle_rates_kernel call in the poses, u = 0.5 m/s [ns]."""
+    states = np.zeros((poses.shape[0], 12))
+    states[:, 2], states[:, 4] = poses[:, 0], np.arctan2(poses[:, 1], poses[:, 2])
+    states[:, 6], states[:, 8], states[:, 10] = 0.5, 0.01, 0.02
+    buffers = (np.full(6, 0.1), kernels.STILL_WATER, np.empty(12), np.zeros(2, np.int64), np.zeros(1))
+    _rates_loop(plant, table, states, *buffers, 10)
+    best = math.inf
+    for _ in range(repeat):
+        start = time.thread_time()
+        _rates_loop(plant, table, states, *buffers, n)
         best = min(best, time.thread_time() - start)
     return best / n * 1e9
 
@@ -164,10 +194,13 @@ def main() -> None:
     table = model.plant.packed[1]
     if hasattr(kernels, "slice_work_table"):
         table = kernels.slice_work_table(table)
-    for name, poses in pose_sets(hull).items():
+    sets = pose_sets(hull)
+    for name, poses in sets.items():
         counts = sorted({piercing(hull, z, math.atan2(s, c)) for z, s, c in poses})
         ns = slice_sums_ns(table, poses, repeat)
         print(f"slice_sums_kernel {name:9s} {ns:7.1f} ns per call  (slices piercing: {counts})")
+    ns = rates_ns(model.plant.packed[0], table, sets["cruise"], repeat)
+    print(f"vehicle_rates_kernel cruise {ns:7.1f} ns per call")
     print(f"right-hand side (compiled)  {rhs_us(model, repeat):7.3f} us")
     if arguments.mission:
         print(f"paper-table5 in process     {mission_factor(vehicle):7.0f} x real time")
