@@ -9,9 +9,9 @@ Run as ``python bench/bench_waterline.py`` (about 1 minute on the 2-core machine
 * nanoseconds per :func:`~bauv_cli.dynamics.kernels.vehicle_rates_kernel` call (the plant's
   Eqs. 7-9 and 50 without the propulsion) in the cruise poses, moving at 0.5 m/s, best of
   ``--repeat``;
-* microseconds per swimming right-hand side (plant and propulsion) inside the compiled core, measured as
-  ``bench/bench_core.py`` does (a 200 s sideways run at the surface divided by its 4
-  evaluations per step, sampling included), best of ``--repeat``;
+* microseconds per swimming right-hand side (plant and propulsion) inside the compiled
+  core, measured as ``bench/bench_core.py`` does (a 200 s sideways run at the surface divided
+  by its 4 evaluations per step, sampling included), best of ``--repeat``;
 * with ``--mission``, the in-process real-time factor of ``missions/paper-table5.yaml``
   (simulated time / CPU time of ``run_mission``, best of 3);
 * with ``--fit``, only the fit of :data:`~bauv_cli.dynamics.kernels.ASIN_COEFFICIENTS` (the
