@@ -2,29 +2,32 @@
 
 Run as ``python bench/bench_waterline.py`` (about 1 minute on the 2-core machine). It prints:
 
-* nanoseconds per :func:`~bauv_cli.dynamics.kernels.slice_sums_kernel` call (48 slices) called
-  from compiled code, best of ``--repeat``, in two sets of poses: ``cruise`` (the poses of the
+* nanoseconds per call of this tree's
+  :func:`~bauv_cli.dynamics.kernels.slice_sums_kernel` (48 slices) and of the candidate
+  :func:`candidate_sums` (a branch-free asin polynomial in a vectorised first pass, the six
+  sums in slice order in a second; docs/model.md, "Waterline sums"), each called from
+  compiled code, best of ``--repeat``, in two sets of poses: ``cruise`` (the poses of the
   ``paper-table5`` surface cruise: z = 0.036 m, theta = -0.011 rad, 40 of 48 slices pierce the
   surface) and ``pierce45`` (level poses with 45 of 48 slices piercing, as issue 23 counts);
 * nanoseconds per :func:`~bauv_cli.dynamics.kernels.vehicle_rates_kernel` call (the plant's
-  Eqs. 7-9 and 50 without the propulsion) in the cruise poses, moving at 0.5 m/s, best of
-  ``--repeat``;
+  Eqs. 7-9 and 50 without the propulsion) in the cruise poses, moving at 0.5 m/s;
 * microseconds per swimming right-hand side (plant and propulsion) inside the compiled
   core, measured as ``bench/bench_core.py`` does (a 200 s sideways run at the surface divided
   by its 4 evaluations per step, sampling included), best of ``--repeat``;
 * with ``--mission``, the in-process real-time factor of ``missions/paper-table5.yaml``
   (simulated time / CPU time of ``run_mission``, best of 3);
-* with ``--fit``, only the fit of :data:`~bauv_cli.dynamics.kernels.ASIN_COEFFICIENTS` (the
-  least-squares polynomial of degree 11 on 600 Chebyshev nodes of [0, 1/4] through the Taylor
-  series of asin, summed in 50-digit decimals), and the largest error of
-  :func:`~bauv_cli.dynamics.kernels.asin_kernel` against 120-bit mpmath when mpmath is there.
+* with ``--fit``, only the fit of :data:`ASIN_COEFFICIENTS` (the least-squares polynomial of
+  degree 11 on 600 Chebyshev nodes of [0, 1/4] through the Taylor series of asin, summed in
+  50-digit decimals) and the largest error of :func:`candidate_asin` against 120-bit mpmath
+  when mpmath is installed.
 
 Times are this thread's CPU time (``time.thread_time``), not wall time: the machine is shared,
 and a run that waits for a core does not count its wait.
 
-It runs on any tree of the package (point ``PYTHONPATH`` at an older checkout to measure the
-"before"): the kernel's slice table is taken as the run takes it
-(:func:`~bauv_cli.dynamics.kernels.slice_work_table` when the tree has it).
+The last two lines time whatever tree is imported: point ``PYTHONPATH`` at another checkout
+(the commit that put the candidate into the kernel, named in docs/model.md) to compare. The
+kernel's slice table is taken as that tree's runs take it
+(``kernels.slice_work_table`` when the tree has it).
 """
 
 from __future__ import annotations
@@ -49,15 +52,80 @@ from bauv_cli.simulation.warm import warm_kernels
 SIDEWAYS = flapping_case("sideways", "full", 2.0)
 START = ([1.0, 0.0, 0.0, 0.0, 0.0, -math.pi / 2], np.zeros(6))
 CRUISE = (0.0362, -0.0108)  # paper-table5's surface cruise: median z [m], theta [rad]
+#: The candidate's asin(s) = s + s z P(z), z = s^2 on [0, 1/4]: P's coefficients, z^0 first
+#: (``--fit`` refits them).
+ASIN_COEFFICIENTS = (
+    0.16666666666666657, 0.07500000000021159, 0.04464285710232609, 0.03038194745001728,
+    0.022372044698945225, 0.01735531833382674, 0.013928941550512499, 0.011881001721001596,
+    0.007775749283688381, 0.016118527714692542, -0.010891716567486125, 0.028274811243650555,
+)  # fmt: skip
+_A0, _A1, _A2, _A3, _A4, _A5, _A6, _A7, _A8, _A9, _A10, _A11 = ASIN_COEFFICIENTS
+HALF_PI = 0.5 * math.pi
+#: Rows of the candidate's table: the 8 constant rows of the kernel's, then 3 scratch rows.
+CANDIDATE_ROWS = 11
 
 
 @njit(error_model="numpy")
-def _sums_loop(slices, poses, n):  # pragma: no cover - compiled
-    """Call slice_sums_kernel n times over the poses (z, sin theta, cos theta) in turn."""
+def candidate_asin(x):  # pragma: no cover - compiled
+    """asin(x) on [-1, 1] without a branch or a call (Cephes' reduction above |x| = 1/2)."""
+    t = abs(x)
+    big = t > 0.5
+    z = (1.0 - t) * 0.5 if big else t * t
+    s = math.sqrt(z) if big else t
+    p = _A11
+    for c in (_A10, _A9, _A8, _A7, _A6, _A5, _A4, _A3, _A2, _A1, _A0):
+        p = p * z + c
+    r = s + s * z * p
+    r = HALF_PI - 2.0 * r if big else r
+    return math.copysign(r, x)
+
+
+@njit(error_model="numpy")
+def candidate_sums(table, z, st, ct):  # pragma: no cover - compiled
+    """The two-pass slice sums on a rows x slices table (docs/model.md, "Waterline sums").
+
+    First pass (no call, no sum: vectorised): A/r^2 = pi/2 + asin(d/r) + (d/r) sqrt(1 - (d/r)^2),
+    the chord and its root into rows 8-10; second pass: the six sums in slice order.
+    """
+    inverse_ct = 1.0 / ct
+    n = table.shape[1]
+    for i in range(n):
+        ratio = (z * table[0, i] - st * table[1, i]) * inverse_ct
+        ratio = min(max(ratio, -1.0), 1.0)
+        chord = 1.0 - ratio * ratio
+        root = math.sqrt(chord)
+        table[8, i] = HALF_PI + candidate_asin(ratio) + ratio * root
+        table[9, i] = chord
+        table[10, i] = root
+    volume = first_x = first_n = beam0 = beam1 = beam2 = 0.0
+    for i in range(n):
+        shape, chord = table[8, i], table[9, i]
+        volume += table[2, i] * shape
+        first_x += table[3, i] * shape
+        first_n += table[4, i] * chord * table[10, i]
+        beam0 += table[5, i] * chord
+        beam1 += table[6, i] * chord
+        beam2 += table[7, i] * chord
+    return volume, first_x, first_n, beam0, beam1, beam2
+
+
+def candidate_table(hull) -> np.ndarray:
+    """The candidate's table of the hull slices (the kernel's 8 rows, then 3 scratch rows)."""
+    table = np.zeros((CANDIDATE_ROWS, hull.x.size))
+    table[:8] = (
+        hull.inverse_radius, hull.x_over_radius, hull.area_weights[0], hull.area_weights[1],
+        hull.moment_weights, hull.beam_weights[0], hull.beam_weights[1], hull.beam_weights[2],
+    )  # fmt: skip
+    return table
+
+
+@njit(error_model="numpy")
+def _sums_loop(sums, slices, poses, n):  # pragma: no cover - compiled
+    """Call ``sums`` (a slice-sums kernel) n times over the poses (z, sin, cos theta) in turn."""
     acc = 0.0
     for k in range(n):
         j = k % poses.shape[0]
-        out = kernels.slice_sums_kernel(slices, poses[j, 0], poses[j, 1], poses[j, 2])
+        out = sums(slices, poses[j, 0], poses[j, 1], poses[j, 2])
         acc += out[0] + out[1] + out[2] + out[3] + out[4] + out[5]
     return acc
 
@@ -94,13 +162,13 @@ def pose_sets(hull) -> dict[str, np.ndarray]:
     }
 
 
-def slice_sums_ns(table: np.ndarray, poses: np.ndarray, repeat: int, n: int = 200_000) -> float:
-    """Best time of one slice_sums_kernel call over ``poses`` [ns]."""
-    _sums_loop(table, poses, 10)
+def slice_sums_ns(sums, table: np.ndarray, poses: np.ndarray, repeat: int, n: int = 200_000) -> float:
+    """Best time of one ``sums`` call over ``poses`` [ns]."""
+    _sums_loop(sums, table, poses, 10)
     best = math.inf
     for _ in range(repeat):
         start = time.thread_time()
-        _sums_loop(table, poses, n)
+        _sums_loop(sums, table, poses, n)
         best = min(best, time.thread_time() - start)
     return best / n * 1e9
 
@@ -164,7 +232,7 @@ def fit_asin() -> None:
     fit = np.polynomial.Polynomial.fit(nodes, values, 11, domain=[0, 0.25], window=[0, 0.25])
     coefficients = tuple(float(c) for c in fit.convert().coef)
     print("coefficients", coefficients)
-    print("equal to ASIN_COEFFICIENTS:", coefficients == kernels.ASIN_COEFFICIENTS)
+    print("equal to ASIN_COEFFICIENTS:", coefficients == ASIN_COEFFICIENTS)
     try:
         import mpmath
     except ImportError:
@@ -173,8 +241,11 @@ def fit_asin() -> None:
     mpmath.mp.prec = 120
     ends = 1.0 - np.logspace(-17, 0, 4001)
     points = np.concatenate((np.linspace(-1.0, 1.0, 60_001), ends, -ends))
-    error = max(abs(kernels.asin_kernel(x) - float(mpmath.asin(mpmath.mpf(float(x))))) for x in points)
-    print(f"max |asin_kernel - asin| on {points.size} points: {error:.3g}")
+    error = max(abs(candidate_asin(x) - float(mpmath.asin(mpmath.mpf(float(x))))) for x in points)
+    print(f"max |candidate_asin - asin| on {points.size} points: {error:.3g}")
+
+
+TREE_KIND = {False: "the acos loop", True: "the two-pass polynomial"}
 
 
 def main() -> None:
@@ -195,10 +266,14 @@ def main() -> None:
     if hasattr(kernels, "slice_work_table"):
         table = kernels.slice_work_table(table)
     sets = pose_sets(hull)
+    candidate = candidate_table(hull)
+    print(f"this tree: {kernels.__file__} ({TREE_KIND[hasattr(kernels, 'slice_work_table')]})")
     for name, poses in sets.items():
         counts = sorted({piercing(hull, z, math.atan2(s, c)) for z, s, c in poses})
-        ns = slice_sums_ns(table, poses, repeat)
-        print(f"slice_sums_kernel {name:9s} {ns:7.1f} ns per call  (slices piercing: {counts})")
+        ours = slice_sums_ns(kernels.slice_sums_kernel, table, poses, repeat)
+        other = slice_sums_ns(candidate_sums, candidate, poses, repeat)
+        print(f"slice sums {name:9s} this tree {ours:7.1f} ns, candidate {other:7.1f} ns per call"
+              f"  (slices piercing: {counts})")  # fmt: skip
     ns = rates_ns(model.plant.packed[0], table, sets["cruise"], repeat)
     print(f"vehicle_rates_kernel cruise {ns:7.1f} ns per call")
     print(f"right-hand side (compiled)  {rhs_us(model, repeat):7.3f} us")
