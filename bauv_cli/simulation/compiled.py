@@ -95,8 +95,7 @@ class CompiledSwim:
     Attributes
     ----------
     plant, slices
-        :func:`~bauv_cli.dynamics.kernels.pack_plant` of the plant, ``slices`` as this run's
-        own writable copy (:func:`~bauv_cli.dynamics.kernels.slice_work_table`).
+        :func:`~bauv_cli.dynamics.kernels.pack_plant` of the plant.
     mech, fin
         :mod:`bauv_cli.propulsion.packing` of the propulsion model.
     n_propulsion
