@@ -9,8 +9,10 @@ The one fast copy of the vehicle's equations of motion. The readable reference f
   A3-A4, W, B, M^-1 row-major and the slice scalars, at the ``P_*`` offsets below, then the
   dorsoventral deltas: the 26 coefficients' change from sideways to dorsoventral swimming
   and that of the mass matrix's (v, r) block (docs/model.md, "Dorsoventral physics");
-* ``slices`` (float64, n x 8): per Gauss-Legendre node 1/r, x/r, w r^2, w r^2 x, (2/3) w r^3,
-  4 w r^2, 4 w r^2 x, 4 w r^2 x^2.
+* ``slices`` (float64, :data:`SLICE_ROWS` x n, one column per Gauss-Legendre node): the rows
+  1/r, x/r, w r^2, w r^2 x, (2/3) w r^3, 4 w r^2, 4 w r^2 x, 4 w r^2 x^2, then three scratch
+  rows that :func:`slice_sums_kernel` writes. :func:`pack_plant` returns a read-only template;
+  each run calls the kernels with its own writable copy (:func:`slice_work_table`).
 
 Kernels signal failure through ``status`` (int64 array: code, then the state index where
 relevant) and ``info`` (float64 array), never by raising: :mod:`bauv_cli.simulation.compiled`
@@ -45,6 +47,10 @@ P_MRB = 77  # M_RB, 36 entries, row-major (the rigid body that a sheared current
 P_DHYDRO = 113  # 26 entries: c_dorsoventral - c_sideways in plant.HYDRO_ORDER
 P_DMASS = 139  # 4 entries: M_dorsoventral - M_sideways in rows/columns (v, r), row-major
 PLANT_SIZE = 143
+#: Rows of the slice table: 8 constants, then the scratch rows of :func:`slice_sums_kernel`
+#: (A / r^2, 1 - (d / r)^2 and its square root per slice).
+S_SHAPE, S_CHORD, S_ROOT = 8, 9, 10
+SLICE_ROWS = 11
 #: The current as the kernels read it: earth-frame (v_x, v_y) at the surface and their rates
 #: with depth (d v_x/dz, d v_y/dz) [m/s, 1/s].
 CURRENT_SIZE = 4
@@ -92,17 +98,71 @@ def pack_plant(
         plant[P_DHYDRO : P_DHYDRO + 26] = hydro_delta
     if mass_delta is not None:
         plant[P_DMASS : P_DMASS + 4] = np.asarray(mass_delta, dtype=float).ravel()
-    table = np.column_stack(
-        (
-            slices.inverse_radius, slices.x_over_radius, slices.area_weights[0],
-            slices.area_weights[1], slices.moment_weights, slices.beam_weights[0],
-            slices.beam_weights[1], slices.beam_weights[2],
-        )
+    table = np.zeros((SLICE_ROWS, slices.inverse_radius.size))
+    table[:S_SHAPE] = (
+        slices.inverse_radius, slices.x_over_radius, slices.area_weights[0],
+        slices.area_weights[1], slices.moment_weights, slices.beam_weights[0],
+        slices.beam_weights[1], slices.beam_weights[2],
     )  # fmt: skip
     plant.flags.writeable = False
-    table = np.ascontiguousarray(table)
     table.flags.writeable = False
     return plant, table
+
+
+def slice_work_table(table: np.ndarray) -> np.ndarray:
+    """A writable copy of a packed slice table: the kernels write its scratch rows.
+
+    One per run (or per call): two runs at the same time must not share one (the kernels
+    release the GIL, so threads can run them side by side).
+    """
+    return np.array(table, dtype=float, order="C", copy=True)
+
+
+#: asin(s) = s + s z P(z), z = s^2 on [0, 1/4]: P's coefficients (degree 11, z^0 first), fitted
+#: to the Taylor series of asin (docs/model.md, "Waterline sums: a vectorised asin polynomial").
+ASIN_COEFFICIENTS = (
+    0.16666666666666657, 0.07500000000021159, 0.04464285710232609, 0.03038194745001728,
+    0.022372044698945225, 0.01735531833382674, 0.013928941550512499, 0.011881001721001596,
+    0.007775749283688381, 0.016118527714692542, -0.010891716567486125, 0.028274811243650555,
+)  # fmt: skip
+_A0, _A1, _A2, _A3, _A4, _A5, _A6, _A7, _A8, _A9, _A10, _A11 = ASIN_COEFFICIENTS
+HALF_PI = 0.5 * math.pi
+#: |asin_kernel(x) - asin(x)| over [-1, 1]: measured 3.33e-16 (1.5 ulp of pi/2) against 120-bit
+#: mpmath on 6.5e4 points and against math.asin on 1e5 (tests/test_waterline.py).
+ASIN_ERROR_BOUND = 3.4e-16
+#: |A/r^2 - (pi - acos(d) + d sqrt(1 - d^2))| over d in [-1, 1], both in float64 with the same
+#: p = d sqrt(1 - d^2): the inner sums are within 0.6e-16 (pi/2) + ASIN_ERROR_BOUND + 2.2e-16
+#: (half an ulp below 4) = 6.2e-16, and 1.2e-16 (pi) + 4.4e-16 (acos, 1 ulp) + 2.2e-16 = 7.8e-16,
+#: of pi/2 + asin(d); adding p rounds each by 2.2e-16: 1.84e-15 < 2e-15 (measured 8.9e-16).
+SHAPE_ERROR_BOUND = 2e-15
+
+
+@njit(**KERNEL_OPTIONS)
+def asin_kernel(x):
+    """asin(x) for x in [-1, 1] without a branch or a call, within :data:`ASIN_ERROR_BOUND`.
+
+    |x| <= 1/2: asin(x) = x + x z P(z), z = x^2; above: asin(t) = pi/2 - 2 asin(sqrt((1 - t) / 2))
+    (1 - t exact), the reduction of Cephes and fdlibm.
+    """
+    t = abs(x)
+    big = t > 0.5
+    z = (1.0 - t) * 0.5 if big else t * t
+    s = math.sqrt(z) if big else t
+    p = _A11
+    p = p * z + _A10
+    p = p * z + _A9
+    p = p * z + _A8
+    p = p * z + _A7
+    p = p * z + _A6
+    p = p * z + _A5
+    p = p * z + _A4
+    p = p * z + _A3
+    p = p * z + _A2
+    p = p * z + _A1
+    p = p * z + _A0
+    r = s + s * z * p
+    r = HALF_PI - 2.0 * r if big else r
+    return math.copysign(r, x)
 
 
 @njit(**KERNEL_OPTIONS)
@@ -110,22 +170,33 @@ def slice_sums_kernel(slices, z, st, ct):
     """Submerged volume, its moments and the waterline-beam moments of the slices.
 
     Returns (V, S_x, S_n, R_0, R_1, R_2) as
-    :func:`~bauv_cli.dynamics.hydrostatics.slice_sums` (docs/model.md, "Free surface").
+    :func:`~bauv_cli.dynamics.hydrostatics.slice_sums` (docs/model.md, "Free surface"), with
+    A / r^2 = pi/2 + asin(d/r) + (d/r) sqrt(1 - (d/r)^2) (:func:`asin_kernel`, within
+    :data:`SHAPE_ERROR_BOUND` of the acos form). Two passes: the first has no call and no
+    sum, so it runs on vector registers, and writes A / r^2, the chord 1 - (d/r)^2 and its
+    root into ``slices``' scratch rows; the second sums in slice order (the same order on
+    every machine, whatever its vector width). The chord, root, S_n and R_k are those of the
+    acos form bit for bit.
     """
-    volume = first_x = first_n = beam0 = beam1 = beam2 = 0.0
     inverse_ct = 1.0 / ct
-    for i in range(slices.shape[0]):
-        ratio = (z * slices[i, 0] - st * slices[i, 1]) * inverse_ct  # d / r
+    n = slices.shape[1]
+    for i in range(n):
+        ratio = (z * slices[0, i] - st * slices[1, i]) * inverse_ct  # d / r
         ratio = min(max(ratio, -1.0), 1.0)
         chord = 1.0 - ratio * ratio
         root = math.sqrt(chord)
-        shape = math.pi - math.acos(ratio) + ratio * root  # A / r^2
-        volume += slices[i, 2] * shape
-        first_x += slices[i, 3] * shape
-        first_n += slices[i, 4] * chord * root
-        beam0 += slices[i, 5] * chord
-        beam1 += slices[i, 6] * chord
-        beam2 += slices[i, 7] * chord
+        slices[S_SHAPE, i] = HALF_PI + asin_kernel(ratio) + ratio * root  # A / r^2
+        slices[S_CHORD, i] = chord
+        slices[S_ROOT, i] = root
+    volume = first_x = first_n = beam0 = beam1 = beam2 = 0.0
+    for i in range(n):
+        shape, chord = slices[S_SHAPE, i], slices[S_CHORD, i]
+        volume += slices[2, i] * shape
+        first_x += slices[3, i] * shape
+        first_n += slices[4, i] * chord * slices[S_ROOT, i]
+        beam0 += slices[5, i] * chord
+        beam1 += slices[6, i] * chord
+        beam2 += slices[7, i] * chord
     return volume, first_x, first_n, beam0, beam1, beam2
 
 

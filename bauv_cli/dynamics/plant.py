@@ -38,6 +38,7 @@ from bauv_cli.dynamics.kernels import (
     PITCH_SINGULARITY,
     STILL_WATER,
     pack_plant,
+    slice_work_table,
     vehicle_forces_kernel,
     vehicle_rates_kernel,
 )
@@ -290,7 +291,7 @@ def vehicle_forces(
     """
     out, status, info = np.empty(6), np.zeros(2, np.int64), np.zeros(1)
     plant, slices = model.packed
-    vehicle_forces_kernel(plant, slices, _kernel_state(eta, nu), out, status, info)
+    vehicle_forces_kernel(plant, slice_work_table(slices), _kernel_state(eta, nu), out, status, info)
     _raise_pitch(status, info)
     f0, f1, f2, f3, f4, f5 = out.tolist()
     return (f0, f1, f2, f3, f4, f5)
@@ -335,7 +336,8 @@ def vehicle_derivatives(
     wrench = np.asarray(tau, dtype=float)
     water = STILL_WATER if current is None else np.asarray(current, dtype=float)
     plane = math.sin(plane_angle) ** 2
-    vehicle_rates_kernel(plant, slices, _kernel_state(eta, nu), wrench, water, plane, out, status, info)
+    table = slice_work_table(slices)  # the kernel writes its scratch rows
+    vehicle_rates_kernel(plant, table, _kernel_state(eta, nu), wrench, water, plane, out, status, info)
     _raise_pitch(status, info)
     return out
 

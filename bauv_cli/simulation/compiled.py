@@ -95,7 +95,8 @@ class CompiledSwim:
     Attributes
     ----------
     plant, slices
-        :func:`~bauv_cli.dynamics.kernels.pack_plant` of the plant.
+        :func:`~bauv_cli.dynamics.kernels.pack_plant` of the plant, ``slices`` as this run's
+        own writable copy (:func:`~bauv_cli.dynamics.kernels.slice_work_table`).
     mech, fin
         :mod:`bauv_cli.propulsion.packing` of the propulsion model.
     n_propulsion

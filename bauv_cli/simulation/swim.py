@@ -30,7 +30,7 @@ from bauv_cli.config.scenario import Current
 from bauv_cli.config.schema import Vehicle
 from bauv_cli.config.settings import SimulationSettings
 from bauv_cli.dynamics.hydrostatics import fully_submerged, slice_sums
-from bauv_cli.dynamics.kernels import STILL_WATER, pack_current
+from bauv_cli.dynamics.kernels import STILL_WATER, pack_current, slice_work_table
 from bauv_cli.dynamics.plant import VEHICLE_STATE_NAMES, PlantModel, build_plant
 from bauv_cli.dynamics.reference import reference_vehicle_derivatives
 from bauv_cli.propulsion.actuator import ActuatorReport, actuator_check
@@ -180,7 +180,7 @@ def compiled_swim(
         return None
     plant, slices = model.plant.packed
     return CompiledSwim(  # every model packed itself once, when it was built
-        plant=plant, slices=slices, mech=propulsion.packed,
+        plant=plant, slices=slice_work_table(slices), mech=propulsion.packed,
         fin=propulsion.fin_load.model.packed, n_propulsion=propulsion.n_states,
         path_length=path_length, generator_of=generator_of, current=current,
         min_fraction=MIN_SUBMERGED_FRACTION, energy=energy,
