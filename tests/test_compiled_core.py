@@ -106,8 +106,8 @@ def test_the_built_manifest_holds_what_loading_checks(core):
         "vehicle_forces_kernel", "fin_terms_kernel", "captive_advance_kernel", "captive_outputs_kernel",
     }  # fmt: skip
     assert jit.core_mismatch(manifest, core) is None
-    # the plant constants are read-only, the state is written: both said
-    assert manifest["arguments.advance_kernel"].startswith("a:float64:1:r;a:float64:2:r;")
+    # the plant constants are read-only, the slice table (its scratch rows) written: both said
+    assert manifest["arguments.advance_kernel"].startswith("a:float64:1:r;a:float64:2:w;")
     assert "t3:a:float64:1:w" in manifest["arguments.swim_outputs_kernel"]  # the scratch tuple
 
 
