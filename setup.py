@@ -21,6 +21,7 @@ import time
 
 from setuptools import setup
 from setuptools.command.build_py import build_py
+from setuptools.dist import Distribution
 
 #: What the subprocess runs inside the built tree (its working folder, first on ``sys.path``).
 _COMPILE = """
@@ -79,4 +80,15 @@ class BuildPyWithKernels(build_py):
         print(result.stdout.strip() + f" (the step: {time.perf_counter() - start:.1f} s)", file=sys.stderr)
 
 
-setup(cmdclass={"build_py": BuildPyWithKernels})
+class CompiledCoreDistribution(Distribution):
+    """A distribution whose wheel carries compiled code: tagged for this Python and platform.
+
+    The shipped core (numba's cache for this Python, the ahead-of-time extension module) is
+    not pure Python, so the wheel is ``cp3XY-cp3XY-<platform>``, not ``py3-none-any``.
+    """
+
+    def has_ext_modules(self) -> bool:  # noqa: D102 - setuptools' question
+        return os.environ.get("BAUV_SHIP_KERNELS") != "0"
+
+
+setup(cmdclass={"build_py": BuildPyWithKernels}, distclass=CompiledCoreDistribution)
