@@ -216,23 +216,27 @@ def argument_check(spec: str) -> Callable[[tuple], bool]:
             _, dtype, ndim, mode = item.split(":")
             checks.append((index, count, _DTYPES[dtype], int(ndim), mode == "w"))
 
+    size, ndarray = len(items), np.ndarray
+    arrays = tuple((index, dtype, ndim, writes) for index, count, dtype, ndim, writes in checks if not count)
+    tuples = tuple(check for check in checks if check[1])
+
     def array_ok(value: Any, dtype: np.dtype, ndim: int, writes: bool) -> bool:
-        return (
-            isinstance(value, np.ndarray) and value.dtype == dtype and value.ndim == ndim
-            and value.flags.c_contiguous and (value.flags.writeable or not writes)
-        )  # fmt: skip
+        if not isinstance(value, ndarray) or value.ndim != ndim or value.dtype != dtype:
+            return False
+        flags = value.flags
+        return flags.c_contiguous and (flags.writeable or not writes)
 
     def accepts(args: tuple) -> bool:
-        if len(args) != len(items):
+        if len(args) != size:
             return False
-        for index, count, dtype, ndim, writes in checks:
+        for index, dtype, ndim, writes in arrays:
+            if not array_ok(args[index], dtype, ndim, writes):
+                return False
+        for index, count, dtype, ndim, writes in tuples:
             value = args[index]
-            if count:
-                if not (isinstance(value, tuple) and len(value) == count):
-                    return False
-                if not all(array_ok(part, dtype, ndim, writes) for part in value):
-                    return False
-            elif not array_ok(value, dtype, ndim, writes):
+            if not (isinstance(value, tuple) and len(value) == count):
+                return False
+            if not all(array_ok(part, dtype, ndim, writes) for part in value):
                 return False
         return True
 
