@@ -53,7 +53,8 @@ SIDEWAYS = flapping_case("sideways", "full", 2.0)
 START = ([1.0, 0.0, 0.0, 0.0, 0.0, -math.pi / 2], np.zeros(6))
 CRUISE = (0.0362, -0.0108)  # paper-table5's surface cruise: median z [m], theta [rad]
 #: The candidate's asin(s) = s + s z P(z), z = s^2 on [0, 1/4]: P's coefficients, z^0 first
-#: (``--fit`` refits them).
+#: (``--fit`` refits them). A copy of ``bauv_cli.dynamics.kernels``' (the kernel adopted), kept
+#: here so that the script times it against an older tree's kernel, which has none.
 ASIN_COEFFICIENTS = (
     0.16666666666666657, 0.07500000000021159, 0.04464285710232609, 0.03038194745001728,
     0.022372044698945225, 0.01735531833382674, 0.013928941550512499, 0.011881001721001596,
