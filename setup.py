@@ -60,6 +60,10 @@ class BuildPyWithKernels(build_py):
     def run(self) -> None:
         """Copy the package, then compile its kernels in place (unless editable or disabled)."""
         super().run()
+        package = os.path.join(self.build_lib, "bauv_cli")
+        for name in os.listdir(package) if os.path.isdir(package) else ():
+            if name == "compiled-core.txt" or name.startswith("_compiled_core."):
+                os.remove(os.path.join(package, name))  # an earlier build's: this one makes its own or none
         if getattr(self, "editable_mode", False) or os.environ.get("BAUV_SHIP_KERNELS") == "0":
             return
         start = time.perf_counter()

@@ -216,11 +216,14 @@ def test_a_shipped_core_that_cannot_be_used_is_said_once_and_numba_runs(monkeypa
 
     refused = jit.CoreChoice(None, "it was built for numpy 1.0.0, this is 2.x", shipped=True)
     monkeypatch.setattr(jit, "_CHOICE", [refused])
+    monkeypatch.setattr(common, "_SAID_CORE", [])
     monkeypatch.setattr(common.notice_console, "quiet", False)
     common.repair_kernel_cache()
     said = capsys.readouterr().err
     assert "ahead-of-time core shipped with bauv cannot be used here (it was built for numpy 1.0.0" in said
     assert "numba runs them" in said
+    common.repair_kernel_cache()  # `bauv warm` asks twice: said once a process
+    assert "ahead-of-time" not in capsys.readouterr().err
     monkeypatch.setattr(jit, "_CHOICE", [jit.CoreChoice(None, "the package has no ahead-of-time core")])
     common.repair_kernel_cache()
     assert "ahead-of-time" not in capsys.readouterr().err  # no core shipped: nothing to say
@@ -248,3 +251,61 @@ def test_looking_at_a_deferred_kernel_makes_no_dispatcher():
     assert inspect.unwrap(kernel) is kernel
     assert id(kernel) not in jit._DISPATCHERS  # nothing was made for it
     assert kernel.py_func is noop and kernel.__name__ == "noop"
+
+
+REJECTED = """
+import sys
+from pathlib import Path
+import numpy as np
+import bauv_cli.dynamics.jit as jit
+choice = jit.load_core(Path({core!r}))
+jit._CHOICE.append(choice)
+from bauv_cli.config.loading import load_vehicle
+from bauv_cli.dynamics import plant as plant_module
+from bauv_cli.dynamics.plant import build_plant, vehicle_derivatives
+model = build_plant(load_vehicle(None))
+eta, nu = np.array([0, 0, 0.03, 0, 0.01, 0.2]), np.array([0.4, 0.01, 0, 0, 0, 0.05])
+tau = np.arange(12.0)[::2] * 0.01  # strided: the core was not built for it
+strided = vehicle_derivatives(model, eta, nu, tau)
+whole = vehicle_derivatives(model, eta, nu, np.ascontiguousarray(tau))  # the core
+from bauv_cli.simulation import compiled, kernels  # imported after numba compiled for the call
+print(np.array_equal(strided, whole), isinstance(compiled.advance_kernel, jit.DeferredKernel),
+      isinstance(kernels.vehicle_rates_kernel, jit.DeferredKernel),
+      isinstance(plant_module.vehicle_rates_kernel, jit.DeferredKernel))
+"""
+
+
+@pytest.mark.slow
+def test_a_call_the_core_was_not_built_for_goes_to_numba_and_leaves_the_core_in_place(core):
+    done = _python(REJECTED.format(core=str(core)), ROOT)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == ["True", "True", "True", "True"]
+
+
+def test_a_manifest_whose_argument_types_cannot_be_read_refuses_the_core(tmp_path):
+    _fake_core(tmp_path, **{"arguments.advance_kernel": "a:float32:1:r;s"})
+    choice = jit.load_core(tmp_path)
+    assert choice.module is None and "argument types are malformed" in choice.reason
+    _fake_core(tmp_path, **{"arguments.advance_kernel": "a:float64:1:x"})
+    assert "malformed" in jit.load_core(tmp_path).reason
+    _fake_core(tmp_path, **{"arguments.advance_kernel": "q"})
+    assert "malformed" in jit.load_core(tmp_path).reason
+
+
+def test_an_earlier_builds_core_is_removed_before_a_build(tmp_path):
+    from bauv_cli.simulation.aot import remove_compiled_core
+
+    module = _fake_core(tmp_path)
+    kept = tmp_path / "kernels.py"
+    kept.write_text("")
+    removed = remove_compiled_core(tmp_path)
+    assert sorted(path.name for path in removed) == sorted([module.name, jit.CORE_MANIFEST])
+    assert not module.exists() and not (tmp_path / jit.CORE_MANIFEST).exists() and kept.exists()
+
+
+def test_a_deferred_kernel_pickles_by_name():
+    import pickle
+
+    kernel = next(k for k in jit._REGISTRY if k.__module__ == "bauv_cli.dynamics.kernels")
+    again = pickle.loads(pickle.dumps(kernel))
+    assert again.py_func is kernel.py_func  # the same kernel (deferred, or numba's by now)

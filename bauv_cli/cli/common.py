@@ -150,6 +150,10 @@ def note(text: str) -> None:
     notice_console.print(visible(text), markup=False, highlight=False)
 
 
+#: Whether this process said that the shipped core cannot be used (it says so once).
+_SAID_CORE: list[bool] = []
+
+
 def repair_kernel_cache() -> None:
     """Remove damaged files of numba's cache before the first kernel call, and say so.
 
@@ -167,8 +171,9 @@ def repair_kernel_cache() -> None:
 
     unusable = (
         f"the ahead-of-time core shipped with bauv cannot be used here ({core.reason}): numba runs them"
-        if core.shipped else None
+        if core.shipped and not _SAID_CORE else None
     )  # fmt: skip
+    _SAID_CORE.append(True)  # said once a process
     for notice in (unusable, repair_kernel_cache().notice(), use_shipped_cache()):
         if notice:
             notice_console.print(notice, markup=False, highlight=False)

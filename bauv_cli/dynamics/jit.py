@@ -95,8 +95,12 @@ class DeferredKernel:
             target = _resolve(self)
         accepts = self.accepts
         if accepts is not None and not accepts(args):
-            return dispatcher(self)(*args)
+            return _numba_call(self, args)
         return target(*args)
+
+    def __reduce__(self) -> tuple[Any, tuple[str, str]]:
+        """Pickled by name: the kernel of the same module and name where it is unpickled."""
+        return (_kernel_named, (self.__module__, self.__qualname__))
 
     def __getattr__(self, name: str) -> Any:
         """Numba's dispatcher attributes (``nopython_signatures``, ``inspect_asm`` ...).
@@ -181,6 +185,36 @@ def _make_dispatchers() -> None:
                 namespace[name] = _DISPATCHERS[id(value)]
 
 
+def _kernel_named(module: str, name: str) -> Any:
+    """The kernel ``name`` of ``module`` (unpickling a :class:`DeferredKernel`)."""
+    return getattr(importlib.import_module(module), name)
+
+
+def _numba_call(kernel: DeferredKernel, args: tuple) -> Any:
+    """A call the ahead-of-time core was not built for, on numba's dispatcher.
+
+    numba compiles a kernel's callees from its module's globals, so they name the dispatchers
+    during the call; with a core loaded they are given back to the deferred kernels after it,
+    so that modules imported later still call the core.
+    """
+    with _LOCK:
+        try:
+            return dispatcher(kernel)(*args)
+        finally:
+            if compiled_core().module is not None:
+                _restore_globals()
+
+
+def _restore_globals() -> None:
+    """Point the kernel modules' globals back at the deferred kernels (undoes the dispatchers)."""
+    kernels = {id(made): kernel for kernel in _REGISTRY if (made := _DISPATCHERS.get(id(kernel))) is not None}
+    for kernel in _REGISTRY:
+        namespace = kernel.py_func.__globals__
+        for name, value in list(namespace.items()):
+            if id(value) in kernels:
+                namespace[name] = kernels[id(value)]
+
+
 def _resolve(kernel: DeferredKernel) -> Callable[..., Any]:
     """The compiled form of ``kernel``: its ahead-of-time function, else its dispatcher."""
     core = compiled_core()
@@ -214,7 +248,11 @@ def argument_check(spec: str) -> Callable[[tuple], bool]:
             count = int(head[1:])
         if item.startswith("a:"):
             _, dtype, ndim, mode = item.split(":")
+            if mode not in ("r", "w"):
+                raise ValueError(f"array item {item!r}: mode {mode!r}")
             checks.append((index, count, _DTYPES[dtype], int(ndim), mode == "w"))
+        elif item != "s" or count:
+            raise ValueError(f"unknown argument type {item!r}")
 
     size, ndarray = len(items), np.ndarray
     arrays = tuple((index, dtype, ndim, writes) for index, count, dtype, ndim, writes in checks if not count)
@@ -265,17 +303,19 @@ def load_core(root: Path) -> CoreChoice:
     reason = core_mismatch(manifest, root)
     if reason is not None:
         return CoreChoice(None, reason, shipped=True)
+    prefix = "arguments."
+    arguments = {key.removeprefix(prefix): value for key, value in manifest.items() if key.startswith(prefix)}
+    try:
+        for text in arguments.values():
+            argument_check(text)  # read before the module is loaded
+    except (KeyError, ValueError) as exc:
+        return CoreChoice(None, f"its manifest's argument types are malformed ({exc})", shipped=True)
     try:
         spec = importlib.util.spec_from_file_location(CORE_MODULE, root / manifest["file"])
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
     except Exception as exc:  # any failure to load it means: numba instead
         return CoreChoice(None, f"its module does not load ({type(exc).__name__}: {exc})", shipped=True)
-    arguments = {
-        key.removeprefix("arguments."): value
-        for key, value in manifest.items()
-        if key.startswith("arguments.")
-    }
     return CoreChoice(module, None, shipped=True, arguments=arguments)
 
 

@@ -110,7 +110,8 @@ def slice_work_table(table: np.ndarray) -> np.ndarray:
     """A writable copy of a packed slice table: the kernels write its scratch rows.
 
     One per run (or per call): two runs at the same time must not share one (the kernels
-    release the GIL, so threads can run them side by side).
+    release the GIL under numba, so threads can run them side by side; the ahead-of-time
+    core keeps it).
     """
     return np.array(table, dtype=float, order="C", copy=True)
 

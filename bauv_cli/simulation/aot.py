@@ -53,6 +53,8 @@ def _array_spec(kind: Any) -> str:
     """``a:DTYPE:NDIM:RW`` of a C-contiguous numba array type (``jit.argument_check``)."""
     if kind.layout != "C":
         raise ValueError(f"an entry kernel takes a non-contiguous array ({kind})")
+    if str(kind.dtype) not in ("float64", "int64", "bool"):  # jit.argument_check's dtypes
+        raise ValueError(f"an entry kernel takes an array the core cannot check ({kind})")
     return f"a:{kind.dtype}:{kind.ndim}:{'w' if kind.mutable else 'r'}"
 
 
@@ -71,6 +73,20 @@ def argument_spec(types: tuple) -> str:
     return ";".join(items)
 
 
+def remove_compiled_core(root: Path) -> list[Path]:
+    """Remove an earlier build's core and manifest from the package folder ``root``; returns them.
+
+    setuptools keeps its build folder between builds: a build that makes no core (no pycc, a
+    failure, ``BAUV_SHIP_KERNELS=0``) must not ship the last one's.
+    """
+    stem = CORE_MODULE.rpartition(".")[2]
+    removed = [*root.glob(f"{stem}.*"), root / CORE_MANIFEST]
+    removed = [path for path in removed if path.exists()]
+    for path in removed:
+        path.unlink()
+    return removed
+
+
 def build_compiled_core(root: Path) -> Path:
     """Compile the entry kernels into ``root/_compiled_core.*`` and write its manifest; returns it.
 
@@ -82,11 +98,12 @@ def build_compiled_core(root: Path) -> Path:
     RuntimeError
         When no module was written (``pycc`` failed, e.g. without a C compiler).
     """
+    stem = CORE_MODULE.rpartition(".")[2]
+    remove_compiled_core(root)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # pycc's pending deprecation
         from numba.pycc import CC
 
-    stem = CORE_MODULE.rpartition(".")[2]
     compiler = CC(stem)
     compiler.output_dir = str(root)
     compiler.verbose = False
@@ -101,8 +118,6 @@ def build_compiled_core(root: Path) -> Path:
         compiler.export(name, signatures[0])(entry_wrapper(target))
         exported.append(name)
         arguments[f"arguments.{name}"] = argument_spec(signatures[0].args)
-    for old in root.glob(f"{stem}.*"):
-        old.unlink()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         compiler.compile()
