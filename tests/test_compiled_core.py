@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from bauv_cli.dynamics import jit
+from tests.helpers import call_bauv
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -216,14 +217,21 @@ def test_a_shipped_core_that_cannot_be_used_is_said_once_and_numba_runs(monkeypa
 
     refused = jit.CoreChoice(None, "it was built for numpy 1.0.0, this is 2.x", shipped=True)
     monkeypatch.setattr(jit, "_CHOICE", [refused])
-    monkeypatch.setattr(common, "_SAID_CORE", [])
     monkeypatch.setattr(common.notice_console, "quiet", False)
     common.repair_kernel_cache()
     said = capsys.readouterr().err
     assert "ahead-of-time core shipped with bauv cannot be used here (it was built for numpy 1.0.0" in said
     assert "numba runs them" in said
-    common.repair_kernel_cache()  # `bauv warm` asks twice: said once a process
-    assert "ahead-of-time" not in capsys.readouterr().err
+    # `bauv warm` repairs once and says it once (it asked twice before)
+    from bauv_cli.simulation import warm
+
+    repairs = []
+    repair = common.repair_kernel_cache
+    monkeypatch.setattr(common, "repair_kernel_cache", lambda: (repairs.append(1), repair())[1])
+    monkeypatch.setattr(warm, "warm_kernels", lambda model: 0.0)  # the runs themselves: not here
+    assert call_bauv(["warm"]) == 0
+    assert len(repairs) == 1
+    assert capsys.readouterr().err.count("ahead-of-time core shipped with bauv cannot be used") == 1
     monkeypatch.setattr(jit, "_CHOICE", [jit.CoreChoice(None, "the package has no ahead-of-time core")])
     common.repair_kernel_cache()
     assert "ahead-of-time" not in capsys.readouterr().err  # no core shipped: nothing to say

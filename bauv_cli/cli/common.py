@@ -150,10 +150,6 @@ def note(text: str) -> None:
     notice_console.print(visible(text), markup=False, highlight=False)
 
 
-#: Whether this process said that the shipped core cannot be used (it says so once).
-_SAID_CORE: list[bool] = []
-
-
 def repair_kernel_cache() -> None:
     """Remove damaged files of numba's cache before the first kernel call, and say so.
 
@@ -171,34 +167,35 @@ def repair_kernel_cache() -> None:
 
     unusable = (
         f"the ahead-of-time core shipped with bauv cannot be used here ({core.reason}): numba runs them"
-        if core.shipped and not _SAID_CORE else None
+        if core.shipped else None
     )  # fmt: skip
-    _SAID_CORE.append(True)  # said once a process
     for notice in (unusable, repair_kernel_cache().notice(), use_shipped_cache()):
         if notice:
             notice_console.print(notice, markup=False, highlight=False)
 
 
-def compile_notice(run: str = "swim") -> None:
+def compile_notice(run: str = "swim") -> bool:
     """Say so when this run will compile the simulation core (its kernels are not cached yet).
 
     Repairs a damaged cache first (a damaged file would fail the first kernel call). ``run``
     is the kind of run (:func:`bauv_cli.simulation.warm.run_kernels`): only the kernels it
-    calls are checked, so the notice stops once they are cached.
+    calls are checked, so the notice stops once they are cached. Returns whether it compiles.
     """
     from bauv_cli.dynamics.jit import compiled_core
 
     if compiled_core().module is not None:
-        return  # the ahead-of-time core shipped with bauv: nothing compiles
+        return False  # the ahead-of-time core shipped with bauv: nothing compiles
     from bauv_cli.simulation.warm import kernels_cached, run_kernels
 
     repair_kernel_cache()
-    if not kernels_cached(run_kernels(run)):
-        notice_console.print(
-            "compiling the simulation core (first run on this machine, about 20 s; "
-            "`bauv warm` does it ahead of time)...",
-            markup=False, highlight=False,
-        )  # fmt: skip
+    if kernels_cached(run_kernels(run)):
+        return False
+    notice_console.print(
+        "compiling the simulation core (first run on this machine, about 20 s; "
+        "`bauv warm` does it ahead of time)...",
+        markup=False, highlight=False,
+    )  # fmt: skip
+    return True
 
 
 @contextmanager

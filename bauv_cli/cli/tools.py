@@ -36,16 +36,13 @@ def warm(ctx: typer.Context, vehicle: VehicleOption = None) -> None:
                 "simulation core: the ahead-of-time core built with bauv is in use, nothing to compile"
             )
             return
-        from bauv_cli.simulation.warm import kernels_cached, warm_kernels
+        from bauv_cli.simulation.warm import warm_kernels
 
-        common.repair_kernel_cache()
-        cached = kernels_cached()
         model = load_vehicle(vehicle)
-        if not cached:
-            common.compile_notice("all")
+        compiles = common.compile_notice("all")  # the cache repaired, then asked once
         with common.about(vehicle):
             wall = warm_kernels(model)
-        word = "loaded from the cache" if cached else "compiled and cached"
+        word = "compiled and cached" if compiles else "loaded from the cache"
         common.say(f"simulation core {word} in {wall:.1f} s")
 
     common.guarded(ctx, action)
