@@ -257,7 +257,7 @@ def test_looking_at_a_deferred_kernel_makes_no_dispatcher():
     kernel = jit.DeferredKernel(noop, dict(jit.KERNEL_OPTIONS))
     assert not hasattr(kernel, "__wrapped__")
     assert inspect.unwrap(kernel) is kernel
-    assert id(kernel) not in jit._DISPATCHERS  # nothing was made for it
+    assert kernel.made is None  # nothing was made for it
     assert kernel.py_func is noop and kernel.__name__ == "noop"
 
 

@@ -70,6 +70,8 @@ class DeferredKernel:
         The kernel's Python function (numba's dispatchers call it ``py_func`` too).
     options
         Its ``numba.njit`` options.
+    made
+        Its numba dispatcher once one is made (:func:`dispatcher`), else ``None``.
     """
 
     def __init__(self, py_func: Callable[..., Any], options: dict[str, Any]) -> None:
@@ -77,6 +79,7 @@ class DeferredKernel:
         self.options = options
         self.target: Callable[..., Any] | None = None
         self.accepts: Callable[[tuple], bool] | None = None
+        self.made: Any = None
         self.__name__ = py_func.__name__
         self.__qualname__ = py_func.__qualname__
         self.__doc__ = py_func.__doc__
@@ -130,7 +133,6 @@ def njit(**options: Any) -> Callable[[Callable[..., Any]], DeferredKernel]:
 
 _LOCK = threading.RLock()
 _REGISTRY: list[DeferredKernel] = []
-_DISPATCHERS: dict[int, Any] = {}
 
 
 @dataclass(frozen=True)
@@ -162,13 +164,11 @@ def dispatcher(kernel: Any) -> Any:
     if not isinstance(kernel, DeferredKernel):
         return kernel
     with _LOCK:
-        made = _DISPATCHERS.get(id(kernel))
-        if made is None and all(known is not kernel for known in _REGISTRY):
+        if kernel.made is None and all(known is not kernel for known in _REGISTRY):
             _REGISTRY.append(kernel)  # made by hand, not by the decorator
-        if made is None or any(id(k) not in _DISPATCHERS for k in _REGISTRY):
+        if any(known.made is None for known in _REGISTRY):
             _make_dispatchers()
-            made = _DISPATCHERS[id(kernel)]
-    return made
+    return kernel.made
 
 
 def _make_dispatchers() -> None:
@@ -176,13 +176,13 @@ def _make_dispatchers() -> None:
     import numba
 
     for kernel in _REGISTRY:
-        if id(kernel) not in _DISPATCHERS:
-            _DISPATCHERS[id(kernel)] = numba.njit(**kernel.options)(kernel.py_func)
+        if kernel.made is None:
+            kernel.made = numba.njit(**kernel.options)(kernel.py_func)
     for kernel in _REGISTRY:
         namespace = kernel.py_func.__globals__
         for name, value in list(namespace.items()):
-            if isinstance(value, DeferredKernel) and id(value) in _DISPATCHERS:
-                namespace[name] = _DISPATCHERS[id(value)]
+            if isinstance(value, DeferredKernel) and value.made is not None:
+                namespace[name] = value.made
 
 
 def _kernel_named(module: str, name: str) -> Any:
@@ -207,7 +207,7 @@ def _numba_call(kernel: DeferredKernel, args: tuple) -> Any:
 
 def _restore_globals() -> None:
     """Point the kernel modules' globals back at the deferred kernels (undoes the dispatchers)."""
-    kernels = {id(made): kernel for kernel in _REGISTRY if (made := _DISPATCHERS.get(id(kernel))) is not None}
+    kernels = {id(kernel.made): kernel for kernel in _REGISTRY if kernel.made is not None}
     for kernel in _REGISTRY:
         namespace = kernel.py_func.__globals__
         for name, value in list(namespace.items()):
