@@ -228,8 +228,8 @@ def _resolve(kernel: DeferredKernel) -> Callable[..., Any]:
     return target
 
 
-#: numpy's dtype names of the array arguments a core can take (numba's names for them).
-_DTYPES = {"float64": np.dtype(np.float64), "int64": np.dtype(np.int64), "bool": np.dtype(np.bool_)}
+#: numpy's dtypes of the array arguments a core can take, by numba's names for them.
+ARRAY_DTYPES = {"float64": np.dtype(np.float64), "int64": np.dtype(np.int64), "bool": np.dtype(np.bool_)}
 
 
 def argument_check(spec: str) -> Callable[[tuple], bool]:
@@ -250,7 +250,7 @@ def argument_check(spec: str) -> Callable[[tuple], bool]:
             _, dtype, ndim, mode = item.split(":")
             if mode not in ("r", "w"):
                 raise ValueError(f"array item {item!r}: mode {mode!r}")
-            checks.append((index, count, _DTYPES[dtype], int(ndim), mode == "w"))
+            checks.append((index, count, ARRAY_DTYPES[dtype], int(ndim), mode == "w"))
         elif item != "s" or count:
             raise ValueError(f"unknown argument type {item!r}")
 

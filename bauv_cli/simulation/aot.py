@@ -25,13 +25,8 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-from bauv_cli.dynamics.jit import CORE_MANIFEST, CORE_MODULE, DeferredKernel, core_built_with, dispatcher
+from bauv_cli.dynamics.jit import ARRAY_DTYPES, CORE_MANIFEST, CORE_MODULE, core_built_with, dispatcher
 from bauv_cli.simulation.warm import entry_kernels
-
-
-def _numba_dispatcher(kernel: Any) -> Any:
-    """The numba dispatcher of an entry kernel (deferred or already made)."""
-    return dispatcher(kernel) if isinstance(kernel, DeferredKernel) else kernel
 
 
 def entry_wrapper(kernel: Any) -> Any:
@@ -40,7 +35,7 @@ def entry_wrapper(kernel: Any) -> Any:
     ``pycc`` compiles it with its own flags; the kernel it calls keeps its own (numba compiles
     a called dispatcher with that dispatcher's options).
     """
-    target = _numba_dispatcher(kernel)
+    target = dispatcher(kernel)
     names = list(inspect.signature(target.py_func).parameters)
     arguments = ", ".join(names)
     source = f"def {target.py_func.__name__}({arguments}):\n    return kernel({arguments})\n"
@@ -53,7 +48,7 @@ def _array_spec(kind: Any) -> str:
     """``a:DTYPE:NDIM:RW`` of a C-contiguous numba array type (``jit.argument_check``)."""
     if kind.layout != "C":
         raise ValueError(f"an entry kernel takes a non-contiguous array ({kind})")
-    if str(kind.dtype) not in ("float64", "int64", "bool"):  # jit.argument_check's dtypes
+    if str(kind.dtype) not in ARRAY_DTYPES:
         raise ValueError(f"an entry kernel takes an array the core cannot check ({kind})")
     return f"a:{kind.dtype}:{kind.ndim}:{'w' if kind.mutable else 'r'}"
 
@@ -109,7 +104,7 @@ def build_compiled_core(root: Path) -> Path:
     compiler.verbose = False
     exported, skipped, arguments = [], [], {}
     for kernel in entry_kernels():
-        target = _numba_dispatcher(kernel)
+        target = dispatcher(kernel)
         signatures = target.nopython_signatures
         name = target.py_func.__name__
         if len(signatures) != 1:
