@@ -13,7 +13,8 @@ and its options and imports nothing. On a kernel's first call from Python:
 * otherwise every deferred kernel becomes a numba dispatcher at once (``numba.njit`` with its
   options), the kernel modules' globals are pointed at the dispatchers (numba resolves a
   kernel's callees there when it compiles it), and the call goes to the dispatcher: numba's
-  on-disk cache, or a compilation, as before.
+  on-disk cache, or a compilation, as before. The same step points the globals named
+  ``borrowed`` (:mod:`bauv_cli.dynamics.borrow`, the identity in Python) at numba's intrinsic.
 
 ``BAUV_AOT=0`` in the environment turns the ahead-of-time core off (numba's JIT alone).
 Nothing here reads more than the package's own files; the state is one resolved core per
@@ -36,6 +37,8 @@ from typing import Any
 
 import numpy as np
 
+from bauv_cli.dynamics.borrow import borrowed, borrowed_intrinsic
+
 #: numba's options of every kernel: the on-disk cache, numpy's error model (a division by
 #: zero gives inf or NaN, which the state checks catch), the GIL released.
 KERNEL_OPTIONS = {"cache": True, "error_model": "numpy", "nogil": True}
@@ -53,6 +56,7 @@ SOURCE_MODULES = (
     *KERNEL_MODULES,
     "bauv_cli.dynamics.kernel_status",
     "bauv_cli.dynamics.kinematics",
+    "bauv_cli.dynamics.borrow",
 )
 #: The ahead-of-time core's module and its manifest (in the package's root folder).
 CORE_MODULE = "bauv_cli._compiled_core"
@@ -178,11 +182,14 @@ def _make_dispatchers() -> None:
     for kernel in _REGISTRY:
         if kernel.made is None:
             kernel.made = numba.njit(**kernel.options)(kernel.py_func)
+    view = borrowed_intrinsic()
     for kernel in _REGISTRY:
         namespace = kernel.py_func.__globals__
         for name, value in list(namespace.items()):
             if isinstance(value, DeferredKernel) and value.made is not None:
                 namespace[name] = value.made
+            elif value is borrowed:
+                namespace[name] = view
 
 
 def _kernel_named(module: str, name: str) -> Any:
@@ -208,6 +215,7 @@ def _numba_call(kernel: DeferredKernel, args: tuple) -> Any:
 def _restore_globals() -> None:
     """Point the kernel modules' globals back at the deferred kernels (undoes the dispatchers)."""
     kernels = {id(kernel.made): kernel for kernel in _REGISTRY if kernel.made is not None}
+    kernels[id(borrowed_intrinsic())] = borrowed
     for kernel in _REGISTRY:
         namespace = kernel.py_func.__globals__
         for name, value in list(namespace.items()):

@@ -134,21 +134,26 @@ class CompiledSwim:
         """The packed generator of ``params`` (each generator packs itself once, ``.packed``)."""
         return self.generator_of(params).packed
 
-    def buffers(self) -> tuple[np.ndarray, ...]:
-        """Per-call scratch of :meth:`outputs` (one set per run)."""
+    def buffers(self) -> tuple[Any, ...]:
+        """Work arrays of :meth:`outputs` and :meth:`advance` (one set per run).
+
+        (scratch, status, info, stages): the propulsion's result, work and six-zero buffers, the
+        status and info of a kernel call, the RK4 stages (5, n_states).
+        """
         scratch = self._packed.get("scratch")
         if scratch is None:
             scratch = (
                 (np.empty(RESULT_SIZE), np.zeros(WORK_SIZE), np.zeros(6)),
                 np.zeros(2, np.int64),
                 np.zeros(8),
+                np.empty((5, self.n_states)),
             )
             self._packed["scratch"] = scratch
         return scratch
 
     def outputs(self, t: float, x: np.ndarray, params: Any) -> np.ndarray:
         """The swimming outputs (SWIM_OUTPUT_NAMES) at (t, x)."""
-        scratch, status, info = self.buffers()
+        scratch, status, info, _ = self.buffers()
         status[:] = 0
         row = np.empty(N_OUTPUTS)
         gen = self.generator_table(params)
@@ -169,13 +174,13 @@ class CompiledSwim:
         SimulationError
             As the reference path would, with the time of the failing step.
         """
-        _, status, info = self.buffers()
+        scratch, status, info, stages = self.buffers()
         status[:] = 0
         times, samples, outputs = sampled
         done, count = advance_kernel(
             self.plant, self.slices, self.mech, self.fin, self.generator_table(params), self.current,
             self.n_propulsion, self.path_length, self.energy, x, x_prev, clock, watch, bounds,
-            self.min_fraction, times, samples, outputs, count, status, info,
+            self.min_fraction, times, samples, outputs, count, stages, scratch, status, info,
         )  # fmt: skip
         if status[0] == SURFACED:
             info[1] = self.min_fraction

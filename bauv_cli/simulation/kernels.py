@@ -22,6 +22,7 @@ import numpy as np
 
 # status codes: one table for every kernel
 from bauv_cli.config.nomenclature import SWIM_OUTPUT_NAMES as SWIM_OUTPUT_NAMES  # the names alone
+from bauv_cli.dynamics.borrow import borrowed
 from bauv_cli.dynamics.jit import njit  # numba's, deferred (or the ahead-of-time core)
 from bauv_cli.dynamics.kernel_status import NOT_FINITE as NOT_FINITE
 from bauv_cli.dynamics.kernel_status import OUT_OF_BOUNDS as OUT_OF_BOUNDS
@@ -224,7 +225,7 @@ def _check_submerged(plant, slices, x, min_fraction, status, info):
 @njit(**KERNEL_OPTIONS)
 def advance_kernel(
     plant, slices, mech, fin, gen, current, n_p, path, energy, x, x_prev, clock, watch, bounds,
-    min_fraction, times, samples, outputs, count, status, info,
+    min_fraction, times, samples, outputs, count, stages, scratch, status, info,
 ):  # fmt: skip
     """Up to ``clock[3]`` RK4 steps from ``x`` (updated in place); returns (steps, count).
 
@@ -234,12 +235,22 @@ def advance_kernel(
     fired ends the chunk. ``bounds``: |x_i| <= bounds[i]; ``min_fraction``: the smallest
     submerged fraction of the hull volume accepted (0: unchecked). Samples strictly inside
     the chunk are written at ``count`` onwards; the chunk's last step is left to the caller.
+    ``stages`` (5, n) and ``scratch`` (the result, work and six-zero buffers of
+    :func:`swim_rhs_kernel`): the caller's work arrays. Every array is used
+    through a :func:`~bauv_cli.dynamics.borrow.borrowed` view (no reference counting in the
+    steps; the caller owns them all through the call).
     """
+    plant, slices, mech, fin, gen, current = (
+        borrowed(plant), borrowed(slices), borrowed(mech), borrowed(fin), borrowed(gen),
+        borrowed(current),
+    )  # fmt: skip
+    x, x_prev, watch, bounds = borrowed(x), borrowed(x_prev), borrowed(watch), borrowed(bounds)
+    times, samples, outputs = borrowed(times), borrowed(samples), borrowed(outputs)
+    stages, status, info = borrowed(stages), borrowed(status), borrowed(info)
+    scratch = (borrowed(scratch[0]), borrowed(scratch[1]), borrowed(scratch[2]))
     t_start, dt = clock[0], clock[1]
     first, n_chunk, n_full = int(clock[2]), int(clock[3]), int(clock[4])
     remainder, duration, n_steps, every = clock[5], clock[6], int(clock[7]), int(clock[8])
-    stages = np.empty((5, x.shape[0]))
-    scratch = (np.empty(RESULT_SIZE), np.zeros(WORK_SIZE), np.zeros(6))
     for j in range(n_chunk):
         step = first + j
         h = dt if step < n_full else remainder
