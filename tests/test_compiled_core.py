@@ -107,6 +107,9 @@ def test_the_built_manifest_holds_what_loading_checks(core):
         "vehicle_forces_kernel", "fin_terms_kernel", "captive_advance_kernel", "captive_outputs_kernel",
     }  # fmt: skip
     assert jit.core_mismatch(manifest, core) is None
+    from bauv_cli.dynamics.cpu_level import cpu_flags, cpu_level
+
+    assert manifest["cpu"] == cpu_level(cpu_flags())  # built for this machine's level
     # the plant constants are read-only, the slice table (its scratch rows) written: both said
     assert manifest["arguments.advance_kernel"].startswith("a:float64:1:r;a:float64:2:w;")
     assert "t3:a:float64:1:w" in manifest["arguments.swim_outputs_kernel"]  # the scratch tuple
@@ -146,6 +149,62 @@ def test_a_core_that_does_not_match_is_refused_with_its_reason(tmp_path, changes
     choice = jit.load_core(tmp_path)
     assert choice.module is None and choice.shipped
     assert said in choice.reason
+
+
+V3_FLAGS = frozenset(
+    {"cx16", "lahf_lm", "popcnt", "sse4_1", "sse4_2", "ssse3", "abm", "avx", "avx2", "bmi1", "bmi2", "f16c"}
+    | {"fma", "movbe", "xsave"}
+)
+V4_FLAGS = V3_FLAGS | {"avx512bw", "avx512cd", "avx512dq", "avx512f", "avx512vl"}
+
+
+def test_the_cpu_level_is_the_highest_whose_features_the_cpu_has(tmp_path):
+    from bauv_cli.dynamics import cpu_level as levels
+
+    assert levels.cpu_level(V4_FLAGS | {"sse2"}) == "x86-64-v4"
+    assert levels.cpu_level(V3_FLAGS) == "x86-64-v3"
+    assert levels.cpu_level(V4_FLAGS - {"avx512vl"}) == "x86-64-v3"
+    assert levels.cpu_level(V3_FLAGS - {"fma"}) == levels.BASELINE
+    assert levels.cpu_level(None) == levels.BASELINE
+    assert levels.missing_features("x86-64-v4", V3_FLAGS) == [
+        "avx512bw", "avx512cd", "avx512dq", "avx512f", "avx512vl"
+    ]  # fmt: skip
+    assert levels.missing_features(levels.BASELINE, None) == []
+    info = tmp_path / "cpuinfo"
+    info.write_text("processor\t: 0\nmodel name\t: Some CPU\nflags\t\t: fpu sse2 avx2\n\nprocessor\t: 1\n")
+    if levels.cpu_flags() is not None:  # an x86-64 machine with /proc/cpuinfo
+        assert levels.cpu_flags(info) == {"fpu", "sse2", "avx2"}
+    assert levels.cpu_flags(tmp_path / "absent") is None
+
+
+def test_a_core_for_a_cpu_level_this_cpu_lacks_is_refused(tmp_path, monkeypatch):
+    _fake_core(tmp_path, cpu="x86-64-v4")
+    monkeypatch.setattr(jit, "cpu_flags", lambda: V3_FLAGS)
+    choice = jit.load_core(tmp_path)
+    assert choice.module is None and choice.shipped
+    assert choice.reason == (
+        "it was built for x86-64-v4 and this CPU lacks avx512bw, avx512cd, avx512dq, avx512f, avx512vl"
+    )
+    monkeypatch.setattr(jit, "cpu_flags", lambda: V4_FLAGS)
+    assert "does not load" in jit.load_core(tmp_path).reason  # the level holds: the module is tried
+    _fake_core(tmp_path, cpu="x86-64-v9")
+    assert "unknown CPU level 'x86-64-v9'" in jit.load_core(tmp_path).reason
+
+
+def test_the_build_level_follows_the_machine_unless_chosen(monkeypatch):
+    from bauv_cli.dynamics.cpu_level import cpu_flags, cpu_level
+    from bauv_cli.simulation import aot
+
+    monkeypatch.delenv(aot.CORE_CPU_VARIABLE, raising=False)
+    assert aot.core_cpu_level() == cpu_level(cpu_flags())
+    monkeypatch.setenv(aot.CORE_CPU_VARIABLE, "baseline")
+    assert aot.core_cpu_level() == "baseline"
+    monkeypatch.setenv(aot.CORE_CPU_VARIABLE, "x86-64-v3")
+    assert aot.core_cpu_level() == "x86-64-v3"
+    monkeypatch.setenv(aot.CORE_CPU_VARIABLE, "pentium")
+    said = "BAUV_CORE_CPU='pentium': not one of baseline, x86-64-v4, x86-64-v3"
+    with pytest.raises(ValueError, match=said):
+        aot.core_cpu_level()
 
 
 def test_a_missing_or_unloadable_module_is_refused_not_raised(tmp_path):

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from bauv_cli.dynamics.borrow import borrowed, borrowed_intrinsic
+from bauv_cli.dynamics.cpu_level import BASELINE, cpu_flags, missing_features
 
 #: numba's options of every kernel: the on-disk cache, numpy's error model (a division by
 #: zero gives inf or NaN, which the state checks catch), the GIL released.
@@ -367,6 +368,13 @@ def core_mismatch(manifest: dict[str, str], root: Path) -> str | None:
     name = manifest["file"]
     if "/" in name or "\\" in name or name.startswith("."):
         return "its manifest is malformed"
+    level = manifest.get("cpu", BASELINE)  # a manifest from before the levels: the baseline
+    try:
+        missing = missing_features(level, cpu_flags())
+    except KeyError:
+        return f"it was built for an unknown CPU level {level!r}"
+    if missing:
+        return f"it was built for {level} and this CPU lacks {', '.join(missing)}"
     try:
         digest = hashlib.sha256((root / name).read_bytes()).hexdigest()
     except OSError:

@@ -12,8 +12,10 @@ numpy's version, the kernel sources' fingerprint, the module's sha256:
 Each exported function is a two-line wrapper that calls the kernel's own numba dispatcher, so
 the code inside is the dispatcher's, compiled with the kernels' options (numpy's error model):
 the same kernels, the same results (tests/test_compiled_core.py compares them bit for bit).
-``pycc`` targets the architecture's baseline CPU, so the module runs on any machine of its
-architecture. numba marks ``pycc`` as pending deprecation; when a numba without it is
+The module is compiled for the building machine's x86-64 level (``x86-64-v4``, ``-v3``, or
+the baseline; ``BAUV_CORE_CPU`` chooses another), recorded in the manifest as ``cpu``; the
+loader refuses it on a CPU without that level's features (:mod:`bauv_cli.dynamics.cpu_level`).
+numba marks ``pycc`` as pending deprecation; when a numba without it is
 installed, the build ships numba's cache alone (docs/model.md, "Shipped compiled core").
 """
 
@@ -21,12 +23,17 @@ from __future__ import annotations
 
 import hashlib
 import inspect
+import os
 import warnings
 from pathlib import Path
 from typing import Any
 
+from bauv_cli.dynamics.cpu_level import BASELINE, LEVELS, cpu_flags, cpu_level
 from bauv_cli.dynamics.jit import ARRAY_DTYPES, CORE_MANIFEST, CORE_MODULE, core_built_with, dispatcher
 from bauv_cli.simulation.warm import entry_kernels
+
+#: The build-time environment variable that chooses the core's CPU level (cpu_level.py).
+CORE_CPU_VARIABLE = "BAUV_CORE_CPU"
 
 
 def entry_wrapper(kernel: Any) -> Any:
@@ -82,6 +89,22 @@ def remove_compiled_core(root: Path) -> list[Path]:
     return removed
 
 
+def core_cpu_level() -> str:
+    """The CPU level to build the core for: ``BAUV_CORE_CPU``, else this machine's (cpu_level).
+
+    Raises
+    ------
+    ValueError
+        For a ``BAUV_CORE_CPU`` that is neither ``baseline`` nor one of ``cpu_level.LEVELS``.
+    """
+    chosen = os.environ.get(CORE_CPU_VARIABLE)
+    if chosen is None:
+        return cpu_level(cpu_flags())
+    if chosen != BASELINE and chosen not in LEVELS:
+        raise ValueError(f"{CORE_CPU_VARIABLE}={chosen!r}: not one of {', '.join([BASELINE, *LEVELS])}")
+    return chosen
+
+
 def build_compiled_core(root: Path) -> Path:
     """Compile the entry kernels into ``root/_compiled_core.*`` and write its manifest; returns it.
 
@@ -99,9 +122,11 @@ def build_compiled_core(root: Path) -> Path:
         warnings.simplefilter("ignore")  # pycc's pending deprecation
         from numba.pycc import CC
 
+    level = core_cpu_level()
     compiler = CC(stem)
     compiler.output_dir = str(root)
     compiler.verbose = False
+    compiler.target_cpu = "" if level == BASELINE else level  # "": pycc's generic CPU
     exported, skipped, arguments = [], [], {}
     for kernel in entry_kernels():
         target = dispatcher(kernel)
@@ -122,6 +147,7 @@ def build_compiled_core(root: Path) -> Path:
     module = built[0]
     entries = {
         **core_built_with(),
+        "cpu": level,
         "file": module.name,
         "sha256": hashlib.sha256(module.read_bytes()).hexdigest(),
         "exports": ",".join(exported),
