@@ -99,7 +99,7 @@ def flapping_reference_kernel(gen, t):
     return 0.0, 0.0, 0.0, gamma, gamma_dot, gamma_ddot, sign
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def pose_kernel(mech, alpha, beta, gamma, out, status, info):
     """Mechanism pose at platform angles (alpha, beta_M, gamma) into ``out`` (POSE_SIZE).
 
@@ -164,7 +164,7 @@ def drag_integrals_kernel(w0, w1, a, b):
     return j0, j1
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def fin_terms_kernel(fin, e, n, omega_fin, omega_fin_dot, nu, nu_dot, out):
     """The parts of the fin load (24 values, FinLoadTerms order) into ``out`` (Eqs. F2-F8).
 

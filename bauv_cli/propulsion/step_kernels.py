@@ -6,6 +6,13 @@ controller"); the ideal step makes beta exact and finds the limb forces by inver
 Both write a :class:`~bauv_cli.propulsion.controller.PropulsionOutput` into ``res`` at the
 ``R_*`` offsets of :mod:`bauv_cli.propulsion.kernels`. The readable reference is
 :mod:`bauv_cli.propulsion.reference`.
+
+The parts a step calls once or twice per evaluation (``inline="always"``, here and for the pose
+and the fin terms) are inlined by numba into their caller: each call of a kernel passes every
+array as seven machine words and LLVM does not inline kernels of this size itself. Measured on
+the Table 4 mission (numba's JIT, the run loop's borrowed views): kernels 55.4 -> 47.2 ms per
+run, the runs bit for bit the same, a cold compile of all kernels 22 -> 28 s (docs/model.md,
+"The run loop: no reference counting, inlined steps, the core's CPU level").
 """
 
 from __future__ import annotations
@@ -74,7 +81,7 @@ def solve2_kernel(a, b, c, d, r0, r1, status, info):
     return (d * r0 - b * r1) / det, (a * r1 - c * r0) / det
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def free_axis_gram_kernel(ju, alpha, beta, gamma, status, info):
     """(J U)^T (J U) = [[a, b], [b, d]], SINGULAR_POSE when cond(J U) > 100."""
     a = ju[0] * ju[0] + ju[2] * ju[2] + ju[4] * ju[4]
@@ -89,7 +96,7 @@ def free_axis_gram_kernel(ju, alpha, beta, gamma, status, info):
     return a, b, d
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def body_inertia_kernel(mech, pose):
     """(Ixx, Iyy, Izz, Ixy, Ixz, Iyz) of R I_P R^T in body axes (Eqs. 30-31)."""
     xx, yy, zz = mech[M_INERTIA], mech[M_INERTIA + 1], mech[M_INERTIA + 2]
@@ -105,7 +112,7 @@ def body_inertia_kernel(mech, pose):
     )  # fmt: skip
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def loads_kernel(mech, inertia, pose, omega, omega_dot, res):
     """Restrictive force, joint couple and vehicle wrench from the limb forces in ``res``.
 
@@ -162,7 +169,7 @@ def _frame_axes(mech, gamma):
     return f[0] * -sg + f[1] * cg, f[3] * -sg + f[4] * cg, f[6] * -sg + f[7] * cg
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def desired_motion_kernel(mech, ref):
     """(u_y, omega, omega_dot) of the reference motion alpha = 0, beta_M = s beta (Eq. 10)."""
     _, beta_dot, beta_ddot, gamma, gamma_dot, gamma_ddot, s = ref
@@ -181,7 +188,7 @@ def desired_motion_kernel(mech, ref):
     return (uyx, uyy, uyz), omega, omega_dot
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def platform_motion_kernel(mech, pose, beta_m, gamma, alpha_dot, beta_m_dot, gamma_dot, gamma_ddot):
     """(u_y, omega, a_v) of a platform motion: omega_dot = u_x alpha_ddot + u_y beta_M_ddot + a_v.
 
@@ -223,7 +230,7 @@ def _velocity_term(pose, o, wx, wy, wz):
     return nx * ax + ny * ay + nz * az + (vx * vx + vy * vy + vz * vz - nv * nv) / pose[o + 15]
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def _store_pose(pose, desired, res, omega):
     """Limb lengths (actual, desired) and speeds d_dot = J omega into ``res``."""
     for i in range(3):
@@ -234,7 +241,7 @@ def _store_pose(pose, desired, res, omega):
     res[R_FIN_AXIS], res[R_FIN_AXIS + 1], res[R_FIN_AXIS + 2] = pose[2], pose[5], pose[8]
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def fin_load_kernel(fin, pose, omega, omega_dot, nu, nu_dot, work, status):
     """The fin load at the pose's axes (e = z_M, n = x_M): force and moment about the pivot."""
     s = work[_SCRATCH : _SCRATCH + 12]
@@ -268,7 +275,7 @@ def propulsion_kernel(mech, fin, gen, t, xp, nu, nu_dot, res, work, status, info
         _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info)
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def _limb_commands(mech, pose, desired, omega, bias, u_y, des_omega, des_accel, ju):
     """Per limb f' = d_ddot_D + kp e + kv e_dot (Eqs. 28-29) and the rows of J U into ``ju``.
 
@@ -405,7 +412,7 @@ def _fin_maps(fin, u_x, u_y, e):
     return kfx, kfy, kmx, kmy
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def _plant_accelerations(inertia, u_x, u_y, bias, gyro, m_a, kmx, kmy, limb_load, status, info):
     """q_ddot of U^T (I_P - K_m) U q_ddot = U^T (m_a - omega x I_P omega - I_P a_v) + (J U)^T F.
 
@@ -421,7 +428,7 @@ def _plant_accelerations(inertia, u_x, u_y, bias, gyro, m_a, kmx, kmy, limb_load
     )  # fmt: skip
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def _pd_step(mech, fin, t, ref, xp, desired, nu, nu_dot, res, work, status, info):
     """Computed-torque pd limbs (Eqs. 28-31) driving the moving part's rotation (plant)."""
     alpha, beta_m, alpha_dot, beta_m_dot = xp[0], xp[1], xp[2], xp[3]
