@@ -268,3 +268,15 @@ def test_the_store_keeps_one_row_per_key_and_refuses_another_campaigns_directory
     )
     with pytest.raises(InputError, match="holds the results of another campaign"):
         CampaignStore(out, other, 2, batch_rows=2).stored()
+
+
+def test_the_embedded_workers_run_without_dask_s_profiler():
+    import dask.config
+
+    from bauv_cli.campaigns.engine import local_client
+
+    before = dask.config.get("distributed.worker.profile.enabled")
+    with local_client(1) as client:
+        said = client.run(lambda: dask.config.get("distributed.worker.profile.enabled"))
+    assert list(said.values()) == [False]  # the worker's statistical profiler is off
+    assert dask.config.get("distributed.worker.profile.enabled") == before  # the caller's own

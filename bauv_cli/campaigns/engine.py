@@ -48,6 +48,11 @@ MAX_RUNS_PER_TASK = 8
 #: ``distributed.comm.timeouts.connect`` (it has 30 s by default; the environment variable
 #: ``DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT=10s`` sets it).
 CONNECT_TIMEOUT = 30.0
+#: Dask settings of the embedded cluster's workers: no statistical profiler. It samples every
+#: thread's stack each 10 ms for the dashboard's profile (this cluster has none), taking the GIL
+#: from the run each time (the ahead-of-time core holds it through a chunk of steps); off, one
+#: worker flew the 1,000-run guidance design at 554 instead of 508 simulated s per wall s.
+EMBEDDED_WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 #: Most message frames a Dask scheduler's first message has (its handshake has one or two).
 MAX_HANDSHAKE_FRAMES = 64
 #: Seconds between two messages while waiting for workers to join.
@@ -81,11 +86,13 @@ def local_client(
     The cluster starts inside ``starting()`` (the CLI holds SIGINT and SIGTERM there, so that a
     stop while it starts closes a whole cluster instead of leaving a half-built one to Dask's
     exit handler). The scheduler's HTTP server (health and metrics routes; there is no
-    dashboard) listens on a free port: Dask's 8787 may be another cluster's.
+    dashboard) listens on a free port: Dask's 8787 may be another cluster's. The workers get
+    :data:`EMBEDDED_WORKER_CONFIG` (the nannies hand their configuration to the workers they
+    start, and start again).
     """
     cluster = client = None
     try:
-        with starting():
+        with starting(), dask.config.set(EMBEDDED_WORKER_CONFIG):
             cluster = LocalCluster(
                 n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                 scheduler_kwargs={"dashboard": False}, silence_logs=logging.CRITICAL,
