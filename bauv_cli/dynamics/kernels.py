@@ -412,3 +412,7 @@ def vehicle_rates_kernel(c, slices, x, tau, current, plane, out, status, info):
         )  # fmt: skip
     if plane != 0.0:
         _plane_correction(c, plane, out[6:12], x[6], x[7], x[8], x[9], x[10], x[11])
+
+
+#: :func:`vehicle_rates_kernel` for the swimming right-hand side, inlined there by numba.
+vehicle_rates_inlined = njit(**KERNEL_OPTIONS, inline="always")(vehicle_rates_kernel.py_func)

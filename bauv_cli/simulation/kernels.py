@@ -12,6 +12,11 @@ decisions, errors and I/O stay in Python between chunks (:mod:`bauv_cli.simulati
 ``captive_advance_kernel`` and ``captive_outputs_kernel`` run the propulsion alone at a held
 vehicle velocity (the captive or towed sweep, the stability criterion's cycle means), the same
 RK4 steps and samples as :func:`~bauv_cli.simulation.integrator.simulate` over its rates.
+
+The RK4 step calls the right-hand side from one site, and numba inlines it there
+(``inline="always"``), with the plant's rates (``vehicle_rates_inlined``, the same function):
+a call passes every array as seven machine words, and the four calls a step made cost as much
+as their arithmetic (``perf annotate``: the step's time was its argument pushes).
 """
 
 from __future__ import annotations
@@ -35,7 +40,7 @@ from bauv_cli.dynamics.kernels import (
     P_XMAX,
     P_XMIN,
     slice_sums_kernel,
-    vehicle_rates_kernel,
+    vehicle_rates_inlined,
 )
 from bauv_cli.propulsion.kernels import (
     M_PIVOT,
@@ -60,7 +65,7 @@ N_OUTPUTS = len(SWIM_OUTPUT_NAMES)
 WATCH_MARGIN = 1e-9
 
 
-@njit(**KERNEL_OPTIONS)
+@njit(**KERNEL_OPTIONS, inline="always")
 def swim_rhs_kernel(
     plant, slices, mech, fin, gen, current, n_p, path, energy, t, x, out, scratch, status, info
 ):
@@ -81,7 +86,7 @@ def swim_rhs_kernel(
         return
     sin_gamma = math.sin(res[R_GAMMA])  # the flapping plane turns the lateral terms
     plane = sin_gamma * sin_gamma
-    vehicle_rates_kernel(plant, slices, x, res[R_WRENCH : R_WRENCH + 6], current, plane, out, status, info)
+    vehicle_rates_inlined(plant, slices, x, res[R_WRENCH : R_WRENCH + 6], current, plane, out, status, info)
     for i in range(n_p):
         out[12 + i] = res[i]
     if path:
@@ -161,20 +166,21 @@ def rk4_step_kernel(
     k1, k2, k3, k4, stage = stages[0], stages[1], stages[2], stages[3], stages[4]
     n = x.shape[0]
     half = 0.5 * h
-    swim_rhs_kernel(
-        plant, slices, mech, fin, gen, current, n_p, path, energy, t, x, k1, scratch, status, info
-    )
-    for k, previous, factor in ((k2, k1, half), (k3, k2, half), (k4, k3, h)):
+    for j in range(4):  # k1 at (t, x); k2, k3 at t + h/2; k4 at t + h: one call site (inlined)
+        factor = 0.0 if j == 0 else (half if j < 3 else h)
+        if j == 0:
+            for i in range(n):
+                stage[i] = x[i]
+        else:
+            previous = stages[j - 1]
+            for i in range(n):
+                stage[i] = x[i] + factor * previous[i]
+        swim_rhs_kernel(
+            plant, slices, mech, fin, gen, current, n_p, path, energy, t + factor if j else t, stage,
+            stages[j], scratch, status, info,
+        )  # fmt: skip
         if status[0] != 0:
             return
-        for i in range(n):
-            stage[i] = x[i] + factor * previous[i]
-        swim_rhs_kernel(
-            plant, slices, mech, fin, gen, current, n_p, path, energy, t + factor, stage, k, scratch,
-            status, info,
-        )  # fmt: skip
-    if status[0] != 0:
-        return
     scale = h / 6.0
     for i in range(n):
         x_prev[i] = x[i]
