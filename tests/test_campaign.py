@@ -280,3 +280,14 @@ def test_the_embedded_workers_run_without_dask_s_profiler():
         said = client.run(lambda: dask.config.get("distributed.worker.profile.enabled"))
     assert list(said.values()) == [False]  # the worker's statistical profiler is off
     assert dask.config.get("distributed.worker.profile.enabled") == before  # the caller's own
+
+
+@pytest.mark.parametrize(
+    ("name", "runs"), [("guidance-1000", 1000), ("headings-1000", 1000), ("guidance-10000", 10000)]
+)
+def test_the_benchmark_campaigns_are_valid_table_4_campaigns(name, runs):
+    from bauv_cli.campaigns.setup import prepare_campaign
+
+    prepared = prepare_campaign(ROOT / "bench" / "campaigns" / f"{name}.yaml")
+    assert len(prepared.runs()) == runs  # bench/results.md extrapolates and measures on these
+    assert prepared.campaign.base.mission == "paper-table4"
