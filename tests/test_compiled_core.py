@@ -336,9 +336,10 @@ tau = np.arange(12.0)[::2] * 0.01  # strided: the core was not built for it
 strided = vehicle_derivatives(model, eta, nu, tau)
 whole = vehicle_derivatives(model, eta, nu, np.ascontiguousarray(tau))  # the core
 from bauv_cli.simulation import compiled, kernels  # imported after numba compiled for the call
+from bauv_cli.dynamics.borrow import borrowed
 print(np.array_equal(strided, whole), isinstance(compiled.advance_kernel, jit.DeferredKernel),
-      isinstance(kernels.vehicle_rates_kernel, jit.DeferredKernel),
-      isinstance(plant_module.vehicle_rates_kernel, jit.DeferredKernel))
+      isinstance(kernels.vehicle_rates_inlined, jit.DeferredKernel),
+      isinstance(plant_module.vehicle_rates_kernel, jit.DeferredKernel), kernels.borrowed is borrowed)
 """
 
 
@@ -346,7 +347,7 @@ print(np.array_equal(strided, whole), isinstance(compiled.advance_kernel, jit.De
 def test_a_call_the_core_was_not_built_for_goes_to_numba_and_leaves_the_core_in_place(core):
     done = _python(REJECTED.format(core=str(core)), ROOT)
     assert done.returncode == 0, done.stderr[-2000:]
-    assert done.stdout.split() == ["True", "True", "True", "True"]
+    assert done.stdout.split() == ["True", "True", "True", "True", "True"]
 
 
 def test_a_manifest_whose_argument_types_cannot_be_read_refuses_the_core(tmp_path):
