@@ -35,3 +35,15 @@ def test_a_borrowed_view_reads_and_writes_the_same_memory_in_compiled_code():
         return view(array).sum()
 
     assert total(read_only) == 6.0  # a read-only array's view stays read-only (its type kept)
+
+
+def test_the_run_loop_refuses_a_state_its_buffers_were_not_made_for():
+    from bauv_cli.config import load_vehicle
+    from bauv_cli.simulation.swim import build_swim_model, compiled_swim
+
+    swim = compiled_swim(build_swim_model(load_vehicle()))
+    n = swim.n_states
+    clock, watch = np.zeros(9), np.zeros((4, 6))
+    sampled = (np.zeros(2), np.zeros((2, n)), np.zeros((2, 22)))
+    with pytest.raises(ValueError, match=f"a state of shape \\({n + 1},\\) for a vehicle of {n} states"):
+        swim.advance(np.zeros(n + 1), np.zeros(n + 1), None, clock, watch, np.ones(n + 1), (), sampled, 0)

@@ -152,8 +152,8 @@ def test_a_core_that_does_not_match_is_refused_with_its_reason(tmp_path, changes
 
 
 V3_FLAGS = frozenset(
-    {"cx16", "lahf_lm", "popcnt", "sse4_1", "sse4_2", "ssse3", "abm", "avx", "avx2", "bmi1", "bmi2", "f16c"}
-    | {"fma", "movbe", "xsave"}
+    {"cx16", "lahf_lm", "pni", "popcnt", "sse4_1", "sse4_2", "ssse3", "abm", "avx", "avx2", "bmi1"}
+    | {"bmi2", "f16c", "fma", "movbe", "xsave"}
 )
 V4_FLAGS = V3_FLAGS | {"avx512bw", "avx512cd", "avx512dq", "avx512f", "avx512vl"}
 
@@ -377,3 +377,27 @@ def test_a_deferred_kernel_pickles_by_name():
     kernel = next(k for k in jit._REGISTRY if k.__module__ == "bauv_cli.dynamics.kernels")
     again = pickle.loads(pickle.dumps(kernel))
     assert again.py_func is kernel.py_func  # the same kernel (deferred, or numba's by now)
+
+
+def test_every_call_the_core_refuses_compiles_with_the_kernel_globals_pointed(monkeypatch):
+    """A second refused call compiles as the first did (borrowed views need the intrinsic)."""
+    pytest.importorskip("numba")
+    monkeypatch.setattr(jit, "_CHOICE", [jit.CoreChoice(object(), None, shipped=True)])
+    monkeypatch.setattr(jit, "_REGISTRY", list(jit._REGISTRY))
+    options = {**jit.KERNEL_OPTIONS, "cache": False}  # compiled here, never from a cache
+    first = jit.njit(**options)(_first_refused)
+    second = jit.njit(**options)(_second_refused)
+    assert jit._numba_call(first, (np.arange(3.0),)) == 3.0
+    assert jit._numba_call(second, (np.arange(4.0),)) == 6.0  # compiled after the globals went back
+    assert globals()["borrowed"] is borrowed  # given back to Python's identity after each call
+
+
+from bauv_cli.dynamics.borrow import borrowed  # noqa: E402 - the kernels below read it as a global
+
+
+def _first_refused(values):
+    return borrowed(values)[1] + 2.0
+
+
+def _second_refused(values):
+    return borrowed(values).sum()

@@ -22,7 +22,7 @@ from pathlib import Path
 
 #: The baseline target (``pycc``'s default: the architecture's generic CPU).
 BASELINE = "baseline"
-_V2 = ("cx16", "lahf_lm", "popcnt", "sse4_1", "sse4_2", "ssse3")
+_V2 = ("cx16", "lahf_lm", "pni", "popcnt", "sse4_1", "sse4_2", "ssse3")  # pni: SSE3
 _V3 = (*_V2, "abm", "avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "movbe", "xsave")
 _V4 = (*_V3, "avx512bw", "avx512cd", "avx512dq", "avx512f", "avx512vl")
 #: The levels a core is built for, highest first, and the ``/proc/cpuinfo`` flags each needs

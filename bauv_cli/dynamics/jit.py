@@ -183,6 +183,11 @@ def _make_dispatchers() -> None:
     for kernel in _REGISTRY:
         if kernel.made is None:
             kernel.made = numba.njit(**kernel.options)(kernel.py_func)
+    _point_globals()
+
+
+def _point_globals() -> None:
+    """Point the kernel modules' globals at the dispatchers made and ``borrowed`` at its intrinsic."""
     view = borrowed_intrinsic()
     for kernel in _REGISTRY:
         namespace = kernel.py_func.__globals__
@@ -202,12 +207,15 @@ def _numba_call(kernel: DeferredKernel, args: tuple) -> Any:
     """A call the ahead-of-time core was not built for, on numba's dispatcher.
 
     numba compiles a kernel's callees from its module's globals, so they name the dispatchers
-    during the call; with a core loaded they are given back to the deferred kernels after it,
-    so that modules imported later still call the core.
+    (and ``borrowed`` its intrinsic) during the call, every call; with a core loaded they are
+    given back to the deferred kernels after it, so that modules imported later still call the
+    core.
     """
     with _LOCK:
         try:
-            return dispatcher(kernel)(*args)
+            target = dispatcher(kernel)
+            _point_globals()  # a second such call: the globals were given back after the first
+            return target(*args)
         finally:
             if compiled_core().module is not None:
                 _restore_globals()

@@ -175,6 +175,8 @@ class CompiledSwim:
             As the reference path would, with the time of the failing step.
         """
         scratch, status, info, stages = self.buffers()
+        if x.shape != (stages.shape[1],) or x_prev.shape != x.shape:  # the kernel checks no bounds
+            raise ValueError(f"a state of shape {x.shape} for a vehicle of {stages.shape[1]} states")
         status[:] = 0
         times, samples, outputs = sampled
         done, count = advance_kernel(
