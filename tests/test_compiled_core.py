@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from bauv_cli.dynamics import jit
+from bauv_cli.dynamics.borrow import borrowed  # the refused kernels below read it as a global
 from tests.helpers import call_bauv
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -390,9 +391,6 @@ def test_every_call_the_core_refuses_compiles_with_the_kernel_globals_pointed(mo
     assert jit._numba_call(first, (np.arange(3.0),)) == 3.0
     assert jit._numba_call(second, (np.arange(4.0),)) == 6.0  # compiled after the globals went back
     assert globals()["borrowed"] is borrowed  # given back to Python's identity after each call
-
-
-from bauv_cli.dynamics.borrow import borrowed  # noqa: E402 - the kernels below read it as a global
 
 
 def _first_refused(values):

@@ -167,17 +167,19 @@ def rk4_step_kernel(
     n = x.shape[0]
     half = 0.5 * h
     for j in range(4):  # k1 at (t, x); k2, k3 at t + h/2; k4 at t + h: one call site (inlined)
-        factor = 0.0 if j == 0 else (half if j < 3 else h)
         if j == 0:
+            stage_time = t
             for i in range(n):
                 stage[i] = x[i]
         else:
+            factor = half if j < 3 else h
+            stage_time = t + factor
             previous = stages[j - 1]
             for i in range(n):
                 stage[i] = x[i] + factor * previous[i]
         swim_rhs_kernel(
-            plant, slices, mech, fin, gen, current, n_p, path, energy, t + factor if j else t, stage,
-            stages[j], scratch, status, info,
+            plant, slices, mech, fin, gen, current, n_p, path, energy, stage_time, stage, stages[j],
+            scratch, status, info,
         )  # fmt: skip
         if status[0] != 0:
             return
@@ -242,9 +244,9 @@ def advance_kernel(
     submerged fraction of the hull volume accepted (0: unchecked). Samples strictly inside
     the chunk are written at ``count`` onwards; the chunk's last step is left to the caller.
     ``stages`` (5, n) and ``scratch`` (the result, work and six-zero buffers of
-    :func:`swim_rhs_kernel`): the caller's work arrays. Every array is used
+    :func:`swim_rhs_kernel`): the caller's work arrays. Every array the steps use goes
     through a :func:`~bauv_cli.dynamics.borrow.borrowed` view (no reference counting in the
-    steps; the caller owns them all through the call).
+    steps; the caller owns them all through the call; ``clock`` is read once, here).
     """
     plant, slices, mech, fin, gen, current = (
         borrowed(plant), borrowed(slices), borrowed(mech), borrowed(fin), borrowed(gen),
